@@ -1,0 +1,67 @@
+use super::*;
+
+fn p(x: f64, y: f64) -> Point {
+    Point::new(x, y)
+}
+
+#[test]
+fn crossing_segments_have_zero_distance() {
+    assert_eq!(segment_segment_distance(p(0., 0.), p(2., 2.), p(0., 2.), p(2., 0.)), 0.0);
+    let d = segment_segment_distance(p(0., 0.), p(2., 0.), p(0., 1.), p(2., 1.));
+    assert!((d - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn swap_is_caught_by_closest_approach() {
+    // Two robots trading places pass through each other halfway.
+    let d = closest_approach(p(0., 0.), p(1., 0.), p(1., 0.), p(0., 0.));
+    assert!(d < 1e-12);
+    // Parallel moves keep their distance.
+    let d = closest_approach(p(0., 0.), p(1., 0.), p(0., 1.), p(1., 1.));
+    assert!((d - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn rect_distance_and_segment_entry() {
+    let r = Shape::Rect { min: p(1., 1.), max: p(3., 2.) };
+    assert!((r.distance(p(0., 1.5)) - 1.0).abs() < 1e-12);
+    assert_eq!(r.distance(p(2., 1.5)), 0.0);
+    assert!(r.segment_enters(p(0., 1.5), p(4., 1.5)));
+    // Sliding along an edge touches but does not enter.
+    assert!(!r.segment_enters(p(0., 1.0), p(4., 1.0)));
+}
+
+#[test]
+fn polygon_entry_is_exact_for_thin_cuts() {
+    let tri = vec![p(0., 0.), p(4., 0.), p(0., 4.)];
+    assert!(segment_enters_polygon(p(-1., 1.), p(5., 1.), &tri));
+    // Touching one vertex from outside is allowed.
+    assert!(!segment_enters_polygon(p(-1., 0.), p(-1., 4.), &tri));
+    assert!(!segment_enters_polygon(p(4., 0.), p(4., 4.), &tri));
+    // Along an edge is allowed.
+    assert!(!segment_enters_polygon(p(0., 0.), p(4., 0.), &tri));
+    // A chord between two vertices runs through the interior of a non-convex polygon's notch.
+    let u = vec![p(0., 0.), p(3., 0.), p(3., 3.), p(2., 3.), p(2., 1.), p(1., 1.), p(1., 3.), p(0., 3.)];
+    assert!(!segment_enters_polygon(p(1., 3.), p(2., 3.), &u));
+    assert!(segment_enters_polygon(p(0.5, 2.), p(2.5, 2.), &u));
+}
+
+#[test]
+fn enclosing_circle_contains_every_vertex_and_is_tight() {
+    let sq = vec![p(0., 0.), p(2., 0.), p(2., 2.), p(0., 2.)];
+    let (c, r) = smallest_enclosing_circle(&sq);
+    assert!((c - p(1., 1.)).length() < 1e-9);
+    assert!((r - 2f64.sqrt()).abs() < 1e-9);
+    let tri = vec![p(0., 0.), p(10., 0.), p(5., 1.)];
+    let (c, r) = smallest_enclosing_circle(&tri);
+    assert!((c - p(5., 0.)).length() < 1e-9 && (r - 5.0).abs() < 1e-9);
+}
+
+#[test]
+fn circle_closest_point_gives_eq7_direction() {
+    let c = Shape::Circle { center: p(0., 0.), radius: 1.0 };
+    let q = p(3., 4.);
+    let cp = c.closest_point(q);
+    assert!((cp - p(0.6, 0.8)).length() < 1e-12);
+    assert!((c.distance(q) - 4.0).abs() < 1e-12);
+}

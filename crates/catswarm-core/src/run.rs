@@ -1,0 +1,80 @@
+//! What the online phase produces: every agent's position at every step, and how it got there.
+
+use crate::geometry::Point;
+
+/// How a robot got to its position at a step (the contract's `mode` column).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Mode {
+    Start,
+    Path,
+    Seek,
+    Track,
+    Wait,
+    Arrived,
+}
+
+impl Mode {
+    /// The contract's spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Mode::Start => "start",
+            Mode::Path => "path",
+            Mode::Seek => "seek",
+            Mode::Track => "track",
+            Mode::Wait => "wait",
+            Mode::Arrived => "arrived",
+        }
+    }
+}
+
+/// One robot over the run.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RobotTrack {
+    /// Position at steps `0..=steps`.
+    pub positions: Vec<Point>,
+    /// Mode at steps `0..=steps` (`Start` at step 0).
+    pub modes: Vec<Mode>,
+    pub seek_steps: usize,
+    pub track_steps: usize,
+    pub wait_steps: usize,
+}
+
+impl RobotTrack {
+    /// The first step from which the robot stays within 1e-6 of `goal` to the end.
+    pub fn arrival_step(&self, goal: Point) -> Option<usize> {
+        let last = self.positions.last()?;
+        if last.distance(goal) > 1e-6 {
+            return None;
+        }
+        let mut k = self.positions.len() - 1;
+        while k > 0 && self.positions[k - 1].distance(goal) <= 1e-6 {
+            k -= 1;
+        }
+        Some(k)
+    }
+
+    /// Points of the path actually driven: one per step that moved (waiting adds none), plus the start.
+    pub fn driven_points(&self) -> usize {
+        1 + self.positions.windows(2).filter(|w| w[0].distance(w[1]) > 1e-12).count()
+    }
+
+    /// Length of the path actually driven.
+    pub fn driven_length(&self) -> f64 {
+        self.positions.windows(2).map(|w| w[0].distance(w[1])).sum()
+    }
+}
+
+/// The whole online phase.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Run {
+    /// The last step; every track has `steps + 1` positions.
+    pub steps: usize,
+    /// In scenario order.
+    pub robots: Vec<RobotTrack>,
+    /// Moving blocks' centres at steps `0..=steps`, in scenario order.
+    pub blocks: Vec<Vec<Point>>,
+    /// How often a deadlock was detected and resolved (beyond the paper).
+    pub deadlocks_resolved: usize,
+    /// Seek-mode decisions made (for the paper's seek-mode timing).
+    pub seek_decisions: usize,
+}

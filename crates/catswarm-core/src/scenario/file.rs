@@ -1,0 +1,109 @@
+//! The permissive, serde-shaped scenario file: what a user wrote, before validation.
+
+use serde::Deserialize;
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    pub name: Option<String>,
+    pub seed: Option<u64>,
+    pub workspace: WorkspaceFile,
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleFile>,
+    #[serde(default)]
+    pub moving_obstacles: Vec<MovingFile>,
+    #[serde(default)]
+    pub robots: Vec<RobotFile>,
+    pub robots_from_scen: Option<ScenRefFile>,
+    #[serde(default)]
+    pub apf: ApfFile,
+    #[serde(default)]
+    pub csa: CsaFile,
+    #[serde(default)]
+    pub sim: SimFile,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorkspaceFile {
+    pub width: Option<f64>,
+    pub height: Option<f64>,
+    pub resolution: Option<f64>,
+    pub boundary: Option<String>,
+    pub map: Option<String>,
+    pub spherical: Option<bool>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleFile {
+    pub circle: Option<CircleFile>,
+    pub rect: Option<RectFile>,
+    pub polygon: Option<Vec<[f64; 2]>>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CircleFile {
+    pub center: [f64; 2],
+    pub radius: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RectFile {
+    pub min: [f64; 2],
+    pub max: [f64; 2],
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MovingFile {
+    pub name: String,
+    pub center: [f64; 2],
+    pub size: Option<[f64; 2]>,
+    pub velocity: [f64; 2],
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotFile {
+    pub name: String,
+    pub start: [f64; 2],
+    pub goal: [f64; 2],
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenRefFile {
+    pub file: String,
+    pub count: i64,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ApfFile {
+    pub zeta: Option<f64>,
+    pub d_goal: Option<f64>,
+    pub eta: Option<f64>,
+    pub q_star: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CsaFile {
+    pub mixture_ratio: Option<f64>,
+    pub smp: Option<i64>,
+    pub srd: Option<f64>,
+    pub cdc: Option<i64>,
+    pub spc: Option<bool>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimFile {
+    pub max_steps: Option<i64>,
+    pub robot_separation: Option<f64>,
+    pub obstacle_clearance: Option<f64>,
+    pub moves: Option<i64>,
+}
