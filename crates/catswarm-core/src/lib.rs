@@ -22,3 +22,4 @@ pub use scenario::Scenario;
 pub use workspace::Workspace;
 pub mod offline;
 pub mod run;
+pub mod verify;
