@@ -1,0 +1,196 @@
+//! The modified cat swarm algorithm (Algorithm 4, eq. 10–17): the mixture ratio splits the robots
+//! into seek and track mode; seek mode spreads copies of a robot around it and keeps the copy
+//! whose path to the goal is shortest (eq. 12), breaking ties by eq. 13–15; track mode follows the
+//! path or waits (eq. 16–17).
+
+use rand::seq::SliceRandom;
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::geometry::Point;
+use crate::scenario::CsaParams;
+use crate::workspace::DIRS;
+
+/// Eq. 10: robots in seek mode, `round(MR × n)` (half away from zero: 0.4 × 12 = 4.8 → 5).
+///
+/// # Example
+/// ```
+/// assert_eq!(catswarm_core::csa::seek_count(0.4, 12), 5);
+/// assert_eq!(catswarm_core::csa::track_count(0.4, 12), 7);
+/// ```
+pub fn seek_count(mixture_ratio: f64, robots: usize) -> usize {
+    ((mixture_ratio * robots as f64).round() as usize).min(robots)
+}
+
+/// Eq. 11: the rest are in track mode.
+pub fn track_count(mixture_ratio: f64, robots: usize) -> usize {
+    robots - seek_count(mixture_ratio, robots)
+}
+
+/// Algorithm 4 steps 1–2: flags by remaining path length, the longest in seek mode (`true`);
+/// equal lengths are ordered by a draw from the seed (the paper: "randomly select").
+/// `remaining[i] = None` leaves robot `i` out (it has arrived).
+pub fn assign_flags(
+    remaining: &[Option<f64>],
+    mixture_ratio: f64,
+    rng: &mut ChaCha8Rng,
+) -> Vec<bool> {
+    let mut active: Vec<(usize, f64, u64)> = remaining
+        .iter()
+        .enumerate()
+        .filter_map(|(i, r)| r.map(|l| (i, l, rng.gen::<u64>())))
+        .collect();
+    active.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.2.cmp(&b.2)));
+    let n_seek = seek_count(mixture_ratio, active.len());
+    let mut flags = vec![false; remaining.len()];
+    for &(i, _, _) in active.iter().take(n_seek) {
+        flags[i] = true;
+    }
+    flags
+}
+
+/// The unit moves a copy may take: with CDC = 2 both coordinates change (8 directions), with
+/// CDC = 1 only one (4 directions); `moves = 4` also restricts to the axes.
+pub fn copy_directions(params: &CsaParams, moves: u8) -> Vec<Point> {
+    DIRS.iter()
+        .enumerate()
+        .filter(|(d, _)| (params.cdc == 2 && moves == 8) || d % 2 == 0)
+        .map(|(_, &(dx, dy))| Point::new(dx as f64, dy as f64))
+        .collect()
+}
+
+/// Algorithm 4 steps 6.1–6.2: the candidates of seek mode. SMP copies, each SRD cells away in a
+/// direction drawn without replacement from the seed; with SPC one copy fewer and the present
+/// position as a candidate (it comes first in the list).
+pub fn seek_copies(
+    pos: Point,
+    resolution: f64,
+    params: &CsaParams,
+    moves: u8,
+    rng: &mut ChaCha8Rng,
+) -> Vec<Point> {
+    let mut dirs = copy_directions(params, moves);
+    let want = if params.spc {
+        params.smp.saturating_sub(1)
+    } else {
+        params.smp
+    } as usize;
+    let mut out = Vec::with_capacity(want + 1);
+    if params.spc {
+        out.push(pos);
+    }
+    if want < dirs.len() {
+        dirs.shuffle(rng);
+        dirs.truncate(want);
+        // Keep the list in a fixed direction order so later ties do not depend on the shuffle.
+        dirs.sort_by(|a, b| a.y.total_cmp(&b.y).then(a.x.total_cmp(&b.x)));
+    }
+    out.extend(
+        dirs.into_iter()
+            .map(|d| pos + d * (params.srd * resolution)),
+    );
+    out
+}
+
+/// Eq. 13–15, the tie-break: `D / L`, where `D` sums the Euclidean distances between every pair
+/// of points `i > j` of the copy's path and `L` is its number of points. Smaller is better: it
+/// favours the path that stays compact, i.e. heads forward rather than back.
+pub fn tie_break_score(path: &[Point]) -> f64 {
+    if path.is_empty() {
+        return f64::INFINITY;
+    }
+    let mut d = 0.0;
+    for i in 0..path.len() {
+        for j in 0..i {
+            d += path[i].distance(path[j]);
+        }
+    }
+    d / path.len() as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn eq10_11_split_twelve_robots_five_and_seven() {
+        assert_eq!((seek_count(0.4, 12), track_count(0.4, 12)), (5, 7));
+        assert_eq!((seek_count(0.4, 2), track_count(0.4, 2)), (1, 1));
+        assert_eq!(seek_count(0.0, 7), 0);
+        assert_eq!(seek_count(1.0, 7), 7);
+    }
+
+    #[test]
+    fn flags_go_to_the_longest_remaining_paths() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let rem = [Some(5.0), Some(9.0), None, Some(1.0), Some(7.0)];
+        let f = assign_flags(&rem, 0.5, &mut rng);
+        // Four active robots, two seek: the 9 and the 7.
+        assert_eq!(f, vec![false, true, false, false, true]);
+    }
+
+    #[test]
+    fn equal_lengths_are_split_by_the_seed() {
+        let rem = vec![Some(4.0); 10];
+        let picks: std::collections::HashSet<Vec<bool>> = (0..8)
+            .map(|s| assign_flags(&rem, 0.3, &mut ChaCha8Rng::seed_from_u64(s)))
+            .collect();
+        assert!(picks.iter().all(|f| f.iter().filter(|b| **b).count() == 3));
+        assert!(
+            picks.len() > 1,
+            "different seeds should pick different robots"
+        );
+        let a = assign_flags(&rem, 0.3, &mut ChaCha8Rng::seed_from_u64(5));
+        let b = assign_flags(&rem, 0.3, &mut ChaCha8Rng::seed_from_u64(5));
+        assert_eq!(a, b);
+    }
+
+    #[test]
+    fn seek_copies_spread_srd_cells_in_distinct_directions() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let p = CsaParams {
+            spc: false,
+            ..CsaParams::default()
+        };
+        let c = seek_copies(Point::new(5.0, 5.0), 1.0, &p, 8, &mut rng);
+        assert_eq!(c.len(), 8);
+        for q in &c {
+            let d = *q - Point::new(5.0, 5.0);
+            assert!(d.x.abs() == 1.0 || d.y.abs() == 1.0);
+            assert!(d.x.abs() <= 1.0 && d.y.abs() <= 1.0);
+        }
+        let uniq: std::collections::HashSet<(i64, i64)> =
+            c.iter().map(|q| (q.x as i64, q.y as i64)).collect();
+        assert_eq!(uniq.len(), 8);
+        // SPC: the present position plus SMP - 1 = 7 copies.
+        let p = CsaParams::default();
+        let c = seek_copies(Point::new(5.0, 5.0), 1.0, &p, 8, &mut rng);
+        assert_eq!(c.len(), 8);
+        assert_eq!(c[0], Point::new(5.0, 5.0));
+        // CDC = 1 changes one coordinate only: the four axis moves.
+        let p = CsaParams {
+            cdc: 1,
+            spc: false,
+            ..CsaParams::default()
+        };
+        let c = seek_copies(Point::new(5.0, 5.0), 0.5, &p, 8, &mut rng);
+        assert_eq!(c.len(), 4);
+        assert!(c
+            .iter()
+            .all(|q| (*q - Point::new(5.0, 5.0)).length() == 0.5));
+    }
+
+    #[test]
+    fn eq13_prefers_the_forward_path_among_equal_lengths() {
+        // Both paths have 3 points; the straight one spreads its points wider (D larger) than the
+        // folded one, so eq. 13 as written picks the folded one. Worked by hand:
+        // straight (0,0),(1,0),(2,0): D = 1 + 2 + 1 = 4, D/L = 4/3;
+        // folded (0,0),(1,0),(1,1): D = 1 + sqrt 2 + 1 = 3.414.., D/L = 1.138..
+        let straight = [Point::new(0., 0.), Point::new(1., 0.), Point::new(2., 0.)];
+        let folded = [Point::new(0., 0.), Point::new(1., 0.), Point::new(1., 1.)];
+        assert!((tie_break_score(&straight) - 4.0 / 3.0).abs() < 1e-12);
+        assert!((tie_break_score(&folded) - (2.0 + 2f64.sqrt()) / 3.0).abs() < 1e-12);
+        assert!(tie_break_score(&folded) < tie_break_score(&straight));
+    }
+}

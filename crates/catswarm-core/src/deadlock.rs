@@ -1,0 +1,208 @@
+//! Deadlock: detection and resolution, beyond the paper.
+//!
+//! The paper claims its method is free of deadlock; it is not in general (two robots meeting
+//! head-on in a one-lane corridor, a robot whose goal blocks another's only way). A robot that has
+//! made no progress for [`STALL_STEPS`] steps is deadlocked. The robot in its way with the lower
+//! priority backs off: it plans a way (breadth-first over the grid, never through the stalled
+//! robot) to the nearest free node off the stalled robot's path, holds there until that robot has
+//! passed, then returns to its own goal. An order carries the priority of the robot it serves, so a
+//! robot backing off can in turn move a lower robot out of its own way (priority inheritance), and
+//! no two robots can order each other out of the way in a cycle.
+
+use std::collections::VecDeque;
+
+use crate::detect::SpatialHash;
+use crate::geometry::Point;
+use crate::navigate::{attach, GoalField};
+use crate::sim::{field, Bot};
+use crate::workspace::Workspace;
+
+/// Steps without progress after which a robot counts as deadlocked.
+pub const STALL_STEPS: u32 = 6;
+/// How far along the stalled robot's path the refuge must stay clear of.
+const PATH_HORIZON: usize = 48;
+/// How many nodes the search for a refuge may visit.
+const SEARCH_LIMIT: usize = 4096;
+
+/// An order to back off for another robot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evade {
+    /// The robot served.
+    pub for_robot: usize,
+    /// The priority of the order: that of the root of the chain (lower wins).
+    pub priority: u32,
+    pub refuge: Point,
+    /// The step after which the order lapses in any case.
+    pub deadline: usize,
+}
+
+fn priority(b: &Bot) -> u32 {
+    b.evade.as_ref().map_or(b.rank, |e| e.priority.min(b.rank))
+}
+
+/// Releases finished orders and issues new ones; returns how many deadlocks it resolved.
+pub(crate) fn resolve(
+    bots: &mut [Bot],
+    ws: &Workspace,
+    hash: &SpatialHash,
+    sep: f64,
+    t: usize,
+    fields: &mut [Option<Option<GoalField>>],
+) -> usize {
+    let hop = ws.resolution * std::f64::consts::SQRT_2;
+    // Release: the served robot has passed (its way ahead keeps clear of us), arrived, or time is up.
+    for i in 0..bots.len() {
+        let Some(e) = bots[i].evade.clone() else {
+            continue;
+        };
+        let served = &bots[e.for_robot];
+        let at_refuge = bots[i].pos.distance(e.refuge) <= 1e-9;
+        let clear = served
+            .ahead(PATH_HORIZON)
+            .iter()
+            .chain(std::iter::once(&served.pos))
+            .all(|p| p.distance(bots[i].pos) > sep + hop);
+        if t > e.deadline || (at_refuge && (clear || served.arrived)) {
+            bots[i].evade = None;
+            let goal = bots[i].goal;
+            let pos = bots[i].pos;
+            if let Some(route) = field(fields, ws, i, goal).and_then(|f| f.route(ws, pos)) {
+                bots[i].set_path(route);
+                bots[i].arrived = false;
+            }
+        }
+    }
+    let mut resolved = 0;
+    let mut order: Vec<usize> = (0..bots.len())
+        .filter(|&i| !bots[i].arrived && bots[i].stall >= STALL_STEPS)
+        .collect();
+    order.sort_by_key(|&i| (priority(&bots[i]), i));
+    let mut near = Vec::new();
+    for a in order {
+        if bots[a].stall < STALL_STEPS {
+            continue;
+        }
+        // The robot in the way: the nearest one close to the next few points of a's plan.
+        let ahead: Vec<Point> = bots[a].ahead(3).to_vec();
+        hash.near(bots[a].pos, sep + 4.0 * hop, &mut near);
+        let blocker = near
+            .iter()
+            .copied()
+            .filter(|&j| j != a)
+            .filter(|&j| {
+                ahead
+                    .iter()
+                    .any(|p| p.distance(bots[j].pos) < sep + hop * 0.5)
+            })
+            .filter(|&j| bots[j].stall > 0 || bots[j].arrived || bots[j].evade.is_some())
+            .min_by(|&x, &y| {
+                bots[x]
+                    .pos
+                    .distance(bots[a].pos)
+                    .total_cmp(&bots[y].pos.distance(bots[a].pos))
+                    .then(x.cmp(&y))
+            });
+        let Some(b) = blocker else {
+            // Nothing to move: a fresh plan may find another way.
+            if bots[a].stall >= 2 * STALL_STEPS && bots[a].evade.is_none() {
+                let (goal, pos) = (bots[a].goal, bots[a].pos);
+                if let Some(route) = field(fields, ws, a, goal).and_then(|f| f.route(ws, pos)) {
+                    bots[a].set_path(route);
+                }
+            }
+            continue;
+        };
+        let (pa, pb) = (priority(&bots[a]), priority(&bots[b]));
+        let (mover, served) = if pa < pb || bots[b].arrived {
+            (b, a)
+        } else {
+            (a, b)
+        };
+        if bots[mover]
+            .evade
+            .as_ref()
+            .is_some_and(|e| e.for_robot == served)
+        {
+            continue;
+        }
+        if let Some(way) = refuge(ws, hash, bots, mover, served, sep) {
+            let p = priority(&bots[served]);
+            let refuge = *way.last().expect("a way has points");
+            let deadline = t + 8 * way.len() + 4 * PATH_HORIZON;
+            bots[mover].evade = Some(Evade {
+                for_robot: served,
+                priority: p,
+                refuge,
+                deadline,
+            });
+            bots[mover].set_path(way);
+            bots[mover].arrived = false;
+            bots[a].stall = 0;
+            resolved += 1;
+        }
+    }
+    resolved
+}
+
+/// A way for `mover` to a free node off `served`'s path: breadth-first over the grid, never
+/// within the separation of `served`, ending where no other robot stands.
+fn refuge(
+    ws: &Workspace,
+    hash: &SpatialHash,
+    bots: &[Bot],
+    mover: usize,
+    served: usize,
+    sep: f64,
+) -> Option<Vec<Point>> {
+    let s = &bots[served];
+    let hop = ws.resolution * std::f64::consts::SQRT_2;
+    let mut avoid: Vec<Point> = vec![s.pos];
+    avoid.extend_from_slice(s.ahead(PATH_HORIZON));
+    let on_path = |q: Point| avoid.iter().any(|p| p.distance(q) < sep + hop * 0.5);
+    let blocked_by_served = |q: Point| q.distance(s.pos) < sep + 1e-6;
+    let mut near = Vec::new();
+    let taken = |q: Point, near: &mut Vec<usize>| {
+        hash.near(q, sep + hop, near);
+        near.iter()
+            .any(|&j| j != mover && bots[j].pos.distance(q) < sep + 1e-6)
+    };
+    let start = bots[mover].pos;
+    let mut parent = std::collections::HashMap::new();
+    let mut queue = VecDeque::new();
+    for (n, _) in attach(ws, start) {
+        if !blocked_by_served(ws.node_point(n)) && !parent.contains_key(&n) {
+            parent.insert(n, usize::MAX);
+            queue.push_back(n);
+        }
+    }
+    let mut visited = 0;
+    while let Some(n) = queue.pop_front() {
+        visited += 1;
+        if visited > SEARCH_LIMIT {
+            return None;
+        }
+        let q = ws.node_point(n);
+        if !on_path(q) && !taken(q, &mut near) {
+            let mut way = vec![q];
+            let mut k = n;
+            while let Some(&p) = parent.get(&k) {
+                if p == usize::MAX {
+                    break;
+                }
+                way.push(ws.node_point(p));
+                k = p;
+            }
+            way.push(start);
+            way.reverse();
+            way.dedup_by(|x, y| x.distance(*y) <= 1e-12);
+            return Some(way);
+        }
+        for (m, _) in ws.neighbors(n) {
+            if !parent.contains_key(&m) && !blocked_by_served(ws.node_point(m)) {
+                parent.insert(m, n);
+                queue.push_back(m);
+            }
+        }
+    }
+    None
+}
