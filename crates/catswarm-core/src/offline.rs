@@ -30,7 +30,11 @@ pub struct PlanError {
 }
 
 /// Plans one robot (Algorithm 1, steps 5–8).
-pub fn plan_robot(ws: &Workspace, robot: &Robot, apf: &ApfParams) -> Result<OfflinePath, PlanError> {
+pub fn plan_robot(
+    ws: &Workspace,
+    robot: &Robot,
+    apf: &ApfParams,
+) -> Result<OfflinePath, PlanError> {
     let _ = (ws, apf);
     Ok(OfflinePath {
         points: vec![robot.start, robot.goal],
@@ -43,7 +47,11 @@ pub fn plan_robot(ws: &Workspace, robot: &Robot, apf: &ApfParams) -> Result<Offl
 
 /// Plans every robot (Algorithm 1, steps 3–10), in parallel; the result does not depend on the
 /// number of threads. The first robot (in scenario order) without a path is the error.
-pub fn plan_all(ws: &Workspace, robots: &[Robot], apf: &ApfParams) -> Result<Vec<OfflinePath>, PlanError> {
+pub fn plan_all(
+    ws: &Workspace,
+    robots: &[Robot],
+    apf: &ApfParams,
+) -> Result<Vec<OfflinePath>, PlanError> {
     use rayon::prelude::*;
     robots.par_iter().map(|r| plan_robot(ws, r, apf)).collect()
 }
