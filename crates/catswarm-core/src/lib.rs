@@ -9,6 +9,7 @@
 //! | [`mapf`] | — | MovingAI `.map` and `.scen` text formats |
 //! | [`geometry`] | — | points, shapes, each distance test once |
 //! | [`workspace`] | Alg. 1 step 1 | the prepared (spherical) workspace and planning grid |
+//! | [`report`] | Table 1 | `report.json` and `trajectories.csv` as data (the CLI writes them) |
 #![forbid(unsafe_code)]
 
 pub mod geometry;
@@ -21,5 +22,7 @@ pub use geometry::Point;
 pub use scenario::Scenario;
 pub use workspace::Workspace;
 pub mod offline;
+pub mod report;
 pub mod run;
+pub mod sim;
 pub mod verify;

@@ -1,0 +1,578 @@
+//! What a run writes, as data: the contract's `report.json` ([`RunReport`], [`PlanReport`]) and
+//! `trajectories.csv` ([`trajectories_csv`]). No I/O: the CLI writes the strings.
+//!
+//! Numbers are written so that they re-read bit-identical: JSON through `serde_json` (shortest
+//! round-trip), CSV through Rust's `{}` for `f64` (also shortest round-trip, never an exponent).
+//! So `catswarm verify` on the files finds exactly what the in-process verifier found.
+
+use serde::Serialize;
+
+use crate::geometry::Point;
+use crate::offline::OfflinePath;
+use crate::run::Run;
+use crate::scenario::Scenario;
+use crate::verify::{Trajectories, Verdict};
+
+/// The contract's report format tag.
+pub const FORMAT: &str = "catswarm-report/1";
+
+/// Who checked the run (`summary.verifier`).
+pub const VERIFIER: &str = "catswarm-verify";
+
+/// A point as the report writes it, `[x, y]`.
+pub type Xy = [f64; 2];
+
+fn xy(p: Point) -> Xy {
+    [p.x, p.y]
+}
+
+/// Wall-clock seconds of each phase. All zero for a reproducible report.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Timings {
+    pub offline: f64,
+    pub online: f64,
+    pub verify: f64,
+}
+
+/// `report.json` of `catswarm run` and `catswarm demo`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunReport {
+    pub format: &'static str,
+    /// Which command wrote it: `run` (beyond the contract).
+    pub phase: &'static str,
+    pub scenario: String,
+    pub seed: u64,
+    pub summary: RunSummary,
+    pub robots: Vec<RobotRun>,
+    pub violations: Vec<ViolationEntry>,
+}
+
+/// The run's figures.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary {
+    pub robots: usize,
+    /// Robots whose last position is on their goal, as the verifier found.
+    pub reached: usize,
+    /// The number of entries in `violations`.
+    pub collisions: usize,
+    pub steps: usize,
+    /// The largest arrival step; `null` when some robot did not arrive.
+    pub makespan: Option<usize>,
+    /// The arrival steps of the robots that arrived, added up.
+    pub sum_of_costs: usize,
+    pub offline_seconds: f64,
+    pub online_seconds: f64,
+    pub verify_seconds: f64,
+    pub deadlocks_resolved: usize,
+    /// Seek-mode decisions made over the run (the paper times this work).
+    pub seek_decisions: usize,
+    /// Robots whose APF descent stalled and A* completed the path.
+    pub local_minima: usize,
+    pub moving_obstacles: usize,
+    pub verifier: &'static str,
+}
+
+/// One robot's line of the run report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RobotRun {
+    pub name: String,
+    pub start: Xy,
+    pub goal: Xy,
+    pub reached: bool,
+    /// The first step from which the robot stays on its goal; `null` when it did not arrive.
+    pub arrival_step: Option<usize>,
+    /// Points of the offline path (the paper's "path length before path following").
+    pub offline_points: usize,
+    /// Points of the path driven, waiting adds none ("after path following").
+    pub online_points: usize,
+    pub offline_length: f64,
+    pub online_length: f64,
+    pub local_minimum: bool,
+    pub seek_steps: usize,
+    pub track_steps: usize,
+    pub wait_steps: usize,
+    /// `offline_path[..apf_points]` came from the APF descent, the rest from A* + B-spline.
+    pub apf_points: usize,
+    /// SS, where the APF descent stalled.
+    pub stuck_at: Option<Xy>,
+    pub offline_path: Vec<Xy>,
+}
+
+/// One violation as the verifier found it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ViolationEntry {
+    pub kind: &'static str,
+    pub step: usize,
+    pub agents: Vec<String>,
+    pub distance: Option<f64>,
+}
+
+/// `report.json` of `catswarm plan`: the offline phase only.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlanReport {
+    pub format: &'static str,
+    /// Which command wrote it: `plan` (beyond the contract).
+    pub phase: &'static str,
+    pub scenario: String,
+    pub seed: u64,
+    pub summary: PlanSummary,
+    pub robots: Vec<RobotPlan>,
+}
+
+/// The offline phase's figures.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlanSummary {
+    pub robots: usize,
+    pub local_minima: usize,
+    pub offline_seconds: f64,
+}
+
+/// One robot's offline path.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RobotPlan {
+    pub name: String,
+    pub start: Xy,
+    pub goal: Xy,
+    pub offline_points: usize,
+    pub offline_length: f64,
+    pub local_minimum: bool,
+    pub apf_points: usize,
+    pub stuck_at: Option<Xy>,
+    pub offline_path: Vec<Xy>,
+}
+
+impl RunReport {
+    /// The report of a finished run: `verdict` is the verifier's finding on `run`, which the
+    /// report repeats (`reached`, `collisions`, `violations`).
+    ///
+    /// # Example
+    /// ```
+    /// use catswarm_core::{report::{RunReport, Timings}, run::Run, verify::Verdict, Scenario};
+    /// let sc = Scenario::paper();
+    /// let run = Run { robots: vec![Default::default(); 12], ..Default::default() };
+    /// let verdict = Verdict { reached: vec![false; 12], ..Default::default() };
+    /// let r = RunReport::new(&sc, &[], &run, &verdict, Timings::default());
+    /// assert_eq!((r.summary.robots, r.summary.reached, r.summary.makespan), (12, 0, None));
+    /// ```
+    pub fn new(
+        sc: &Scenario,
+        paths: &[OfflinePath],
+        run: &Run,
+        verdict: &Verdict,
+        t: Timings,
+    ) -> RunReport {
+        let mut robots = Vec::with_capacity(sc.robots.len());
+        for (i, r) in sc.robots.iter().enumerate() {
+            let plan = RobotPlan::new(r, paths.get(i));
+            let track = run.robots.get(i);
+            let reached = verdict.reached.get(i).copied().unwrap_or(false);
+            let arrival_step = if reached {
+                track.and_then(|k| k.arrival_step(r.goal))
+            } else {
+                None
+            };
+            robots.push(RobotRun {
+                name: plan.name,
+                start: plan.start,
+                goal: plan.goal,
+                reached,
+                arrival_step,
+                offline_points: plan.offline_points,
+                online_points: track.map_or(0, |k| k.driven_points()),
+                offline_length: plan.offline_length,
+                online_length: track.map_or(0.0, |k| k.driven_length()),
+                local_minimum: plan.local_minimum,
+                seek_steps: track.map_or(0, |k| k.seek_steps),
+                track_steps: track.map_or(0, |k| k.track_steps),
+                wait_steps: track.map_or(0, |k| k.wait_steps),
+                apf_points: plan.apf_points,
+                stuck_at: plan.stuck_at,
+                offline_path: plan.offline_path,
+            });
+        }
+        let arrivals: Vec<Option<usize>> = robots.iter().map(|r| r.arrival_step).collect();
+        let violations: Vec<ViolationEntry> = verdict
+            .violations
+            .iter()
+            .map(|v| ViolationEntry {
+                kind: v.kind.as_str(),
+                step: v.step,
+                agents: v.agents.clone(),
+                distance: v.distance,
+            })
+            .collect();
+        RunReport {
+            format: FORMAT,
+            phase: "run",
+            scenario: sc.name.clone(),
+            seed: sc.seed,
+            summary: RunSummary {
+                robots: sc.robots.len(),
+                reached: robots.iter().filter(|r| r.reached).count(),
+                collisions: violations.len(),
+                steps: run.steps,
+                makespan: arrivals
+                    .iter()
+                    .copied()
+                    .try_fold(0, |m, a| a.map(|a| m.max(a))),
+                sum_of_costs: arrivals.iter().flatten().sum(),
+                offline_seconds: t.offline,
+                online_seconds: t.online,
+                verify_seconds: t.verify,
+                deadlocks_resolved: run.deadlocks_resolved,
+                seek_decisions: run.seek_decisions,
+                local_minima: robots.iter().filter(|r| r.local_minimum).count(),
+                moving_obstacles: sc.moving.len(),
+                verifier: VERIFIER,
+            },
+            robots,
+            violations,
+        }
+    }
+
+    /// Every robot reached its goal and the verifier found no violation (exit status 0).
+    pub fn success(&self) -> bool {
+        self.summary.reached == self.summary.robots && self.summary.collisions == 0
+    }
+
+    /// The report as pretty JSON, ending in a newline.
+    pub fn to_json(&self) -> String {
+        to_json(self)
+    }
+}
+
+impl PlanReport {
+    /// The report of the offline phase.
+    pub fn new(sc: &Scenario, paths: &[OfflinePath], offline_seconds: f64) -> PlanReport {
+        let robots: Vec<RobotPlan> = sc
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(i, r)| RobotPlan::new(r, paths.get(i)))
+            .collect();
+        PlanReport {
+            format: FORMAT,
+            phase: "plan",
+            scenario: sc.name.clone(),
+            seed: sc.seed,
+            summary: PlanSummary {
+                robots: robots.len(),
+                local_minima: robots.iter().filter(|r| r.local_minimum).count(),
+                offline_seconds,
+            },
+            robots,
+        }
+    }
+
+    /// The report as pretty JSON, ending in a newline.
+    pub fn to_json(&self) -> String {
+        to_json(self)
+    }
+}
+
+impl RobotPlan {
+    fn new(r: &crate::scenario::Robot, path: Option<&OfflinePath>) -> RobotPlan {
+        RobotPlan {
+            name: r.name.clone(),
+            start: xy(r.start),
+            goal: xy(r.goal),
+            offline_points: path.map_or(0, |p| p.points.len()),
+            offline_length: path.map_or(0.0, |p| p.length),
+            local_minimum: path.is_some_and(|p| p.local_minimum),
+            apf_points: path.map_or(0, |p| p.apf_points),
+            stuck_at: path.and_then(|p| p.stuck_at).map(xy),
+            offline_path: path
+                .map_or_else(Vec::new, |p| p.points.iter().copied().map(xy).collect()),
+        }
+    }
+}
+
+/// Pretty JSON with every array that holds no object on one line (`[4.0, 12.5]`, a whole
+/// `offline_path`), as the contract's example writes it. Numbers are serde_json's (shortest
+/// round-trip); only whitespace outside strings changes.
+fn to_json<T: Serialize>(v: &T) -> String {
+    // Serializing plain structs of numbers, strings and vectors cannot fail.
+    let pretty = serde_json::to_string_pretty(v).expect("a report serializes");
+    let mut s = inline_flat_arrays(&pretty);
+    s.push('\n');
+    s
+}
+
+/// Joins onto one line each array of `pretty` that contains no object.
+fn inline_flat_arrays(pretty: &str) -> String {
+    let b = pretty.as_bytes();
+    // Pass 1: for each `[`, whether an object opens before its `]`.
+    let mut flat = vec![false; b.len()];
+    let mut stack: Vec<(usize, bool)> = Vec::new();
+    let mut in_str = false;
+    let mut i = 0;
+    while i < b.len() {
+        let c = b[i];
+        if in_str {
+            match c {
+                b'\\' => i += 1,
+                b'"' => in_str = false,
+                _ => {}
+            }
+        } else {
+            match c {
+                b'"' => in_str = true,
+                b'[' => stack.push((i, false)),
+                b'{' => {
+                    if let Some(top) = stack.last_mut() {
+                        top.1 = true;
+                    }
+                }
+                b']' => {
+                    if let Some((open, has_object)) = stack.pop() {
+                        flat[open] = !has_object;
+                        if let (true, Some(top)) = (has_object, stack.last_mut()) {
+                            top.1 = true;
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        i += 1;
+    }
+    // Pass 2: inside a flat array, drop whitespace outside strings; a comma gets one space.
+    let mut out = String::with_capacity(pretty.len());
+    let (mut depth, mut in_str, mut escaped) = (0usize, false, false);
+    for (i, ch) in pretty.char_indices() {
+        if in_str {
+            out.push(ch);
+            if escaped {
+                escaped = false;
+            } else if ch == '\\' {
+                escaped = true;
+            } else if ch == '"' {
+                in_str = false;
+            }
+            continue;
+        }
+        match ch {
+            '"' => {
+                in_str = true;
+                out.push(ch);
+            }
+            '[' if depth > 0 || flat[i] => {
+                depth += 1;
+                out.push(ch);
+            }
+            ']' if depth > 0 => {
+                depth -= 1;
+                out.push(ch);
+            }
+            ',' if depth > 0 => out.push_str(", "),
+            c if depth > 0 && c.is_whitespace() => {}
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// The positions the verifier checks, taken from a run: exactly those that [`trajectories_csv`]
+/// writes, so verifying the file finds what verifying these finds.
+pub fn trajectories(sc: &Scenario, run: &Run) -> Trajectories {
+    let span = |v: Option<&Vec<Point>>, fallback: Point| -> Vec<Point> {
+        (0..=run.steps)
+            .map(|t| v.and_then(|v| at(v, t)).unwrap_or(fallback))
+            .collect()
+    };
+    Trajectories {
+        robots: sc
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(i, r)| span(run.robots.get(i).map(|k| &k.positions), r.start))
+            .collect(),
+        blocks: sc
+            .moving
+            .iter()
+            .enumerate()
+            .map(|(i, m)| span(run.blocks.get(i), m.center))
+            .collect(),
+    }
+}
+
+/// The contract's header of `trajectories.csv`.
+pub const CSV_HEADER: &str = "step,agent,kind,x,y,mode";
+
+/// `trajectories.csv`: for each step `0..=run.steps`, a row per robot (scenario order, its mode
+/// from the run) and then a row per moving block (mode `moving`).
+///
+/// A track shorter than the run (which the simulator never writes) repeats its last position,
+/// as [`trajectories`] does.
+///
+/// # Example
+/// ```
+/// use catswarm_core::{report::trajectories_csv, run::{Mode, Run, RobotTrack}, Point, Scenario};
+/// let mut sc = Scenario::paper();
+/// sc.robots.truncate(1);
+/// sc.moving.clear();
+/// let track = RobotTrack { positions: vec![Point::new(4.0, 12.5), Point::new(4.5, 13.0)],
+///     modes: vec![Mode::Start, Mode::Path], ..Default::default() };
+/// let run = Run { steps: 1, robots: vec![track], ..Default::default() };
+/// assert_eq!(trajectories_csv(&sc, &run),
+///     "step,agent,kind,x,y,mode\n0,R1,robot,4,12.5,start\n1,R1,robot,4.5,13,path\n");
+/// ```
+pub fn trajectories_csv(sc: &Scenario, run: &Run) -> String {
+    use std::fmt::Write;
+    let names: Vec<String> = sc.robots.iter().map(|r| csv_field(&r.name)).collect();
+    let blocks: Vec<String> = sc.moving.iter().map(|m| csv_field(&m.name)).collect();
+    let rows = (run.steps + 1) * (names.len() + blocks.len());
+    let mut s = String::with_capacity(32 + rows * 32);
+    s.push_str(CSV_HEADER);
+    s.push('\n');
+    for t in 0..=run.steps {
+        for (i, name) in names.iter().enumerate() {
+            let track = run.robots.get(i);
+            let p = track
+                .and_then(|k| at(&k.positions, t))
+                .unwrap_or(sc.robots[i].start);
+            let mode = track
+                .and_then(|k| at(&k.modes, t))
+                .map_or("wait", |m| m.as_str());
+            let _ = writeln!(s, "{t},{name},robot,{},{},{mode}", p.x, p.y);
+        }
+        for (i, name) in blocks.iter().enumerate() {
+            let p = run
+                .blocks
+                .get(i)
+                .and_then(|b| at(b, t))
+                .unwrap_or(sc.moving[i].center);
+            let _ = writeln!(s, "{t},{name},obstacle,{},{},moving", p.x, p.y);
+        }
+    }
+    s
+}
+
+fn at<T: Copy>(v: &[T], t: usize) -> Option<T> {
+    v.get(t).or(v.last()).copied()
+}
+
+/// A CSV field, quoted (RFC 4180) when it holds a comma, a quote or a line break.
+pub fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::run::{Mode, RobotTrack};
+    use crate::verify::{Violation, ViolationKind};
+
+    fn two_robots() -> Scenario {
+        let mut sc = Scenario::paper();
+        sc.robots.truncate(2);
+        sc.moving.truncate(1);
+        sc
+    }
+
+    fn track(points: &[(f64, f64)], modes: &[Mode]) -> RobotTrack {
+        RobotTrack {
+            positions: points.iter().map(|&(x, y)| Point::new(x, y)).collect(),
+            modes: modes.to_vec(),
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn makespan_is_null_when_a_robot_did_not_arrive() {
+        let sc = two_robots();
+        let g1 = sc.robots[0].goal;
+        let run = Run {
+            steps: 2,
+            robots: vec![
+                track(
+                    &[(4.0, 12.5), (g1.x, g1.y), (g1.x, g1.y)],
+                    &[Mode::Start, Mode::Path, Mode::Arrived],
+                ),
+                track(
+                    &[(6.1, 12.5), (6.5, 13.0), (7.0, 13.0)],
+                    &[Mode::Start, Mode::Path, Mode::Path],
+                ),
+            ],
+            blocks: vec![vec![sc.moving[0].center; 3]],
+            ..Default::default()
+        };
+        let verdict = Verdict {
+            violations: vec![Violation {
+                kind: ViolationKind::RobotRobot,
+                step: 1,
+                agents: vec!["R1".into(), "R2".into()],
+                distance: Some(0.7),
+            }],
+            reached: vec![true, false],
+            steps: 2,
+        };
+        let r = RunReport::new(&sc, &[], &run, &verdict, Timings::default());
+        assert_eq!(r.summary.makespan, None);
+        assert_eq!(r.summary.sum_of_costs, 1);
+        assert_eq!(r.summary.collisions, 1);
+        assert_eq!(r.robots[0].arrival_step, Some(1));
+        assert_eq!(r.robots[1].arrival_step, None);
+        assert!(!r.success());
+        let v: serde_json::Value = serde_json::from_str(&r.to_json()).unwrap();
+        assert!(v["summary"]["makespan"].is_null());
+        assert_eq!(v["violations"][0]["kind"], "robot-robot");
+        assert_eq!(v["violations"][0]["agents"][1], "R2");
+    }
+
+    #[test]
+    fn csv_positions_round_trip_bit_identical() {
+        let mut sc = two_robots();
+        sc.moving.clear();
+        sc.robots.truncate(1);
+        let odd = [
+            0.1 + 0.2,
+            1.0 / 3.0,
+            1e-7,
+            12.345678901234567,
+            -0.0,
+            1e15 + 0.5,
+        ];
+        let pts: Vec<(f64, f64)> = odd.iter().map(|&v| (v, v * 7.0)).collect();
+        let run = Run {
+            steps: pts.len() - 1,
+            robots: vec![track(&pts, &[Mode::Path; 6])],
+            ..Default::default()
+        };
+        let csv = trajectories_csv(&sc, &run);
+        for (line, &(x, y)) in csv.lines().skip(1).zip(&pts) {
+            let f: Vec<&str> = line.split(',').collect();
+            assert_eq!(
+                f[3].parse::<f64>().unwrap().to_bits(),
+                x.to_bits(),
+                "{line}"
+            );
+            assert_eq!(
+                f[4].parse::<f64>().unwrap().to_bits(),
+                y.to_bits(),
+                "{line}"
+            );
+        }
+    }
+
+    #[test]
+    fn json_arrays_without_objects_sit_on_one_line() {
+        let v = serde_json::json!({"a": [[1.0, 2.5], [3.0, 4.0]], "b": [{"c": ["x, ]y", "z\\\"["]}], "d": []});
+        let pretty = serde_json::to_string_pretty(&v).unwrap();
+        let s = inline_flat_arrays(&pretty);
+        assert!(s.contains("\"a\": [[1.0, 2.5], [3.0, 4.0]]"), "{s}");
+        assert!(s.contains("\"c\": [\"x, ]y\", \"z\\\\\\\"[\"]"), "{s}");
+        assert_eq!(serde_json::from_str::<serde_json::Value>(&s).unwrap(), v);
+    }
+
+    #[test]
+    fn csv_quotes_names_with_commas() {
+        assert_eq!(csv_field("a,b"), "\"a,b\"");
+        assert_eq!(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+        assert_eq!(csv_field("R1"), "R1");
+    }
+}
