@@ -1,1 +1,39 @@
-fn main() {}
+//! `catswarm`: the command line (CONTRACT.md). It parses arguments, reads and writes files and
+//! wires the core's phases together; every algorithm lives in `catswarm-core`.
+
+mod args;
+mod commands;
+mod csv;
+mod input;
+mod output;
+mod table;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+/// An input that cannot be used: the message (`FILE[:LINE]: field: problem; fix`), exit 2.
+#[derive(Debug)]
+pub struct Fatal(pub String);
+
+/// How a finished command went.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    /// Exit 0: every robot reached its goal and no violation was found.
+    Success,
+    /// Exit 1: finished, but some robot did not arrive or a violation was found.
+    Incomplete,
+}
+
+fn main() -> ExitCode {
+    // Clap prints its own usage errors and exits 2 (0 for --help and --version).
+    let cli = args::Cli::parse();
+    match commands::dispatch(cli.command) {
+        Ok(Outcome::Success) => ExitCode::SUCCESS,
+        Ok(Outcome::Incomplete) => ExitCode::from(1),
+        Err(Fatal(msg)) => {
+            eprintln!("catswarm: error: {msg}");
+            ExitCode::from(2)
+        }
+    }
+}

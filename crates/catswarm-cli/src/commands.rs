@@ -1,0 +1,103 @@
+//! The four commands: each reads its input, runs the core's phases, and writes its outputs only
+//! once everything that can fail on bad input has passed.
+
+use std::path::Path;
+use std::time::Instant;
+
+use catswarm_core::offline::{plan_all, OfflinePath};
+use catswarm_core::report::{self, PlanReport, RunReport, Timings};
+use catswarm_core::{sim, verify, Workspace};
+
+use crate::args::{Command, OutOpts, RunOpts};
+use crate::input::{self, Loaded};
+use crate::{output, table, Fatal, Outcome};
+
+pub fn dispatch(cmd: Command) -> Result<Outcome, Fatal> {
+    match cmd {
+        Command::Demo(opts) => run(input::paper(), &opts),
+        Command::Run { scenario, opts } => run(input::load(&scenario)?, &opts),
+        Command::Plan { scenario, out } => plan(input::load(&scenario)?, &out),
+        Command::Verify { scenario, dir } => check(input::load(&scenario)?, &dir),
+    }
+}
+
+/// The offline phase (timed): the prepared workspace and every robot's path.
+fn offline(loaded: &Loaded) -> Result<(Workspace, Vec<OfflinePath>, f64), Fatal> {
+    let sc = &loaded.scenario;
+    let t = Instant::now();
+    let ws = Workspace::new(&sc.world);
+    let paths = plan_all(&ws, &sc.robots, &sc.apf).map_err(|e| loaded.plan_error(&e))?;
+    Ok((ws, paths, t.elapsed().as_secs_f64()))
+}
+
+fn run(mut loaded: Loaded, opts: &RunOpts) -> Result<Outcome, Fatal> {
+    if let Some(seed) = opts.seed {
+        loaded.scenario.seed = seed;
+    }
+    let (ws, paths, offline_seconds) = offline(&loaded)?;
+    let sc = &loaded.scenario;
+
+    let t = Instant::now();
+    let run = sim::simulate(sc, &ws, &paths);
+    let online_seconds = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let verdict = verify::verify(sc, &report::trajectories(sc, &run));
+    let verify_seconds = t.elapsed().as_secs_f64();
+
+    let measured = Timings {
+        offline: offline_seconds,
+        online: online_seconds,
+        verify: verify_seconds,
+    };
+    let written = if opts.out.reproducible {
+        Timings::default()
+    } else {
+        measured
+    };
+    let rep = RunReport::new(sc, &paths, &run, &verdict, written);
+    let csv = report::trajectories_csv(sc, &run);
+    let files = output::write(
+        &opts.out.out,
+        &[("report.json", rep.to_json()), ("trajectories.csv", csv)],
+    )?;
+
+    output::print(&table::run(&rep, &measured, &files));
+    Ok(if rep.success() {
+        Outcome::Success
+    } else {
+        Outcome::Incomplete
+    })
+}
+
+fn plan(loaded: Loaded, out: &OutOpts) -> Result<Outcome, Fatal> {
+    let (_, paths, seconds) = offline(&loaded)?;
+    let written = if out.reproducible { 0.0 } else { seconds };
+    let rep = PlanReport::new(&loaded.scenario, &paths, written);
+    let files = output::write(&out.out, &[("report.json", rep.to_json())])?;
+    output::print(&table::plan(&rep, seconds, &files));
+    Ok(Outcome::Success)
+}
+
+fn check(loaded: Loaded, dir: &Path) -> Result<Outcome, Fatal> {
+    let path = dir.join("trajectories.csv");
+    let shown = path.display();
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        Fatal(format!(
+            "{shown}: cannot read: {e}; give the folder a run wrote"
+        ))
+    })?;
+    let traj = crate::csv::parse_trajectories(&loaded.scenario, &text).map_err(|e| {
+        Fatal(format!(
+            "{shown}:{e}; give the trajectories.csv a run of this scenario wrote"
+        ))
+    })?;
+    let verdict = verify::verify(&loaded.scenario, &traj);
+    output::print(&table::verdict(&verdict));
+    let ok = verdict.violations.is_empty() && verdict.reached.iter().all(|&r| r);
+    Ok(if ok {
+        Outcome::Success
+    } else {
+        Outcome::Incomplete
+    })
+}
