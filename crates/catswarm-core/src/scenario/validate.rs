@@ -293,6 +293,19 @@ fn build(
         }
         let center = point(cx, &format!("{field}.center"), line, m.center)?;
         let velocity = point(cx, &format!("{field}.velocity"), line, m.velocity)?;
+        // A block that crosses the whole workspace in one step means nothing, and a huge one
+        // would overflow its positions to infinity within a run.
+        if velocity.x.abs() > world.width || velocity.y.abs() > world.height {
+            return Err(cx.err(
+                line,
+                format!("{field}.velocity"),
+                format!(
+                    "[{:?}, {:?}] moves farther in one step than the workspace is wide ({} x {})",
+                    velocity.x, velocity.y, world.width, world.height
+                ),
+                "give a displacement per step, e.g. [1.0, 0.0]",
+            ));
+        }
         let (lo, hi) = (center - size * 0.5, center + size * 0.5);
         if !world.box_inside(lo, hi) {
             return Err(cx.err(
@@ -662,14 +675,24 @@ fn check_names(
     for (i, n) in names.enumerate() {
         if let Some(j) = seen.insert(n.as_str(), i) {
             let _ = j;
-            let (file, line) = lines
-                .get(i)
-                .cloned()
-                .unwrap_or((cx.path.to_string(), cx.name_line(n)));
+            // A moving obstacle's line is its own `[[moving_obstacles]]` header, not the first
+            // line that spells the name (which is the earlier entry's).
+            let (file, line, field) = match lines.get(i) {
+                Some((file, line)) => (file.clone(), *line, format!("name `{n}`")),
+                None => {
+                    let k = i - robots.len();
+                    let line = cx.table_line("moving_obstacles", k);
+                    (
+                        cx.path.to_string(),
+                        line,
+                        format!("moving_obstacles[{k}].name `{n}`"),
+                    )
+                }
+            };
             return Err(InputError {
                 file,
                 line,
-                field: format!("name `{n}`"),
+                field,
                 problem: "is used twice (robots and moving obstacles share one namespace)".into(),
                 fix: "give every robot and moving obstacle its own name".into(),
             });
