@@ -94,7 +94,10 @@ pub(super) fn load(src: Source<'_>, resolve: &mut Resolver<'_>) -> Result<Scenar
             cx.err(
                 line,
                 "",
-                format!("not a valid scenario: {}", e.message().trim()),
+                format!(
+                    "not a valid scenario: {}",
+                    e.message().trim().replace('\n', ", ")
+                ),
                 "see CONTRACT.md for the fields",
             )
         })?,
