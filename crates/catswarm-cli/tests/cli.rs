@@ -1,0 +1,668 @@
+//! The command line against CONTRACT.md: outputs, exit codes, and the messages for bad input.
+//! One test binary for the crate (faster to link); each test is named after what it guards.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+use serde_json::Value;
+use tempfile::TempDir;
+
+const BIN: &str = env!("CARGO_BIN_EXE_catswarm");
+
+fn paper_toml() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper.toml")
+}
+
+/// Runs `catswarm ARGS` in `cwd`.
+fn catswarm(cwd: &Path, args: &[&str]) -> Output {
+    let out = Command::new(BIN)
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("the binary runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !stderr.contains("panicked"),
+        "catswarm {args:?} panicked:\n{stderr}"
+    );
+    out
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn stdout(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+fn read_report(dir: &Path) -> Value {
+    let text = std::fs::read_to_string(dir.join("report.json")).expect("report.json is written");
+    serde_json::from_str(&text).expect("report.json is JSON")
+}
+
+/// The exit status the contract asks for, given what the report says.
+fn expected_code(report: &Value) -> i32 {
+    let s = &report["summary"];
+    if s["reached"] == s["robots"] && s["collisions"] == 0 {
+        0
+    } else {
+        1
+    }
+}
+
+/// A folder holding scenario files; every run writes into `out/` under it.
+struct Case {
+    dir: TempDir,
+}
+
+impl Case {
+    fn new() -> Case {
+        Case {
+            dir: tempfile::tempdir().expect("a temporary folder"),
+        }
+    }
+
+    fn path(&self) -> &Path {
+        self.dir.path()
+    }
+
+    fn file(&self, name: &str, text: &str) -> &Case {
+        std::fs::write(self.path().join(name), text).expect("write a test file");
+        self
+    }
+
+    fn out(&self) -> PathBuf {
+        self.path().join("out")
+    }
+
+    fn run(&self, scenario: &str) -> Output {
+        catswarm(self.path(), &["run", scenario, "--out", "out"])
+    }
+
+    /// `run SCENARIO` must exit 2, write nothing, and say each of `needles` on stderr.
+    fn refuses(&self, scenario: &str, needles: &[&str]) {
+        let out = self.run(scenario);
+        let err = stderr(&out);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "exit status for {scenario}; stderr:\n{err}"
+        );
+        assert!(
+            !self.out().exists(),
+            "{scenario}: the out folder was created for a bad input"
+        );
+        assert!(err.starts_with("catswarm: error: "), "stderr: {err}");
+        for n in needles {
+            assert!(err.contains(n), "stderr lacks `{n}`:\n{err}");
+        }
+        assert!(
+            stdout(&out).is_empty(),
+            "stdout for a bad input: {}",
+            stdout(&out)
+        );
+    }
+}
+
+const WS: &str = "[workspace]\nwidth = 10.0\nheight = 10.0\n";
+const R1: &str = "[[robots]]\nname = \"R1\"\nstart = [1.0, 1.0]\ngoal = [8.0, 8.0]\n";
+
+/// An open 4 x 4 MovingAI map and a `.scen` with one agent.
+const OPEN_MAP: &str = "type octile\nheight 4\nwidth 4\nmap\n....\n....\n....\n....\n";
+const ONE_AGENT_SCEN: &str = "version 1\n0\topen.map\t4\t4\t0\t0\t3\t3\t4.24264069\n";
+
+// ---- the outputs -------------------------------------------------------------------------------
+
+#[test]
+fn demo_writes_the_contract_report_and_trajectories() {
+    let case = Case::new();
+    let out = catswarm(case.path(), &["demo", "--out", "out"]);
+    let report = read_report(&case.out());
+    assert_eq!(
+        out.status.code(),
+        Some(expected_code(&report)),
+        "{}",
+        stderr(&out)
+    );
+
+    assert_eq!(report["format"], "catswarm-report/1");
+    assert_eq!(report["scenario"], "paper-12");
+    assert_eq!(report["seed"], 1);
+    let s = &report["summary"];
+    for k in [
+        "robots",
+        "reached",
+        "collisions",
+        "steps",
+        "sum_of_costs",
+        "deadlocks_resolved",
+    ] {
+        assert!(s[k].is_u64(), "summary.{k} = {}", s[k]);
+    }
+    for k in ["offline_seconds", "online_seconds"] {
+        assert!(
+            s[k].as_f64().is_some_and(|v| v >= 0.0),
+            "summary.{k} = {}",
+            s[k]
+        );
+    }
+    assert!(s["makespan"].is_u64() || s["makespan"].is_null());
+    assert_eq!(s["robots"], 12);
+    assert_eq!(s["verifier"], "catswarm-verify");
+    let violations = report["violations"].as_array().expect("violations[]");
+    assert_eq!(s["collisions"].as_u64(), Some(violations.len() as u64));
+
+    let robots = report["robots"].as_array().expect("robots[]");
+    assert_eq!(robots.len(), 12);
+    let r1 = &robots[0];
+    assert_eq!(r1["name"], "R1");
+    assert_eq!(r1["start"], serde_json::json!([4.0, 12.5]));
+    assert_eq!(r1["goal"], serde_json::json!([9.0, 24.0]));
+    for k in [
+        "offline_points",
+        "online_points",
+        "seek_steps",
+        "track_steps",
+        "wait_steps",
+    ] {
+        assert!(r1[k].is_u64(), "robots[0].{k} = {}", r1[k]);
+    }
+    for k in ["offline_length", "online_length"] {
+        assert!(r1[k].is_f64(), "robots[0].{k} = {}", r1[k]);
+    }
+    assert!(r1["reached"].is_boolean() && r1["local_minimum"].is_boolean());
+    let path = r1["offline_path"].as_array().expect("offline_path");
+    assert_eq!(path.len() as u64, r1["offline_points"].as_u64().unwrap());
+    assert_eq!(path[0], r1["start"]);
+    let reached = robots.iter().filter(|r| r["reached"] == true).count() as u64;
+    assert_eq!(s["reached"].as_u64(), Some(reached));
+    for r in robots {
+        assert_eq!(
+            r["arrival_step"].is_u64(),
+            r["reached"] == true,
+            "{}",
+            r["name"]
+        );
+    }
+
+    let csv =
+        std::fs::read_to_string(case.out().join("trajectories.csv")).expect("trajectories.csv");
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("step,agent,kind,x,y,mode"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let steps = s["steps"].as_u64().unwrap() as usize;
+    assert_eq!(
+        rows.len(),
+        (steps + 1) * (12 + 2),
+        "(steps + 1) x (robots + blocks) rows"
+    );
+    assert_eq!(rows[0], ["0", "R1", "robot", "4", "12.5", "start"]);
+    assert_eq!(rows[12][..3], ["0", "M1", "obstacle"]);
+    assert_eq!(rows[13][5], "moving");
+    let modes = [
+        "start", "path", "seek", "track", "wait", "arrived", "moving",
+    ];
+    assert!(rows.iter().all(|r| r.len() == 6 && modes.contains(&r[5])));
+    let last = &rows[(steps + 1) * 14 - 14];
+    assert_eq!(last[0], steps.to_string());
+
+    let table = stdout(&out);
+    assert!(
+        table.contains("R12") && table.contains("[27.5,11]"),
+        "{table}"
+    );
+    assert!(
+        table.contains("Total elapsed time (offline phase)"),
+        "{table}"
+    );
+    assert!(
+        table.contains(&format!("verifier: {} violation", violations.len())),
+        "{table}"
+    );
+    assert!(
+        table.contains(&format!("{reached}/12 robots reached their goals")),
+        "{table}"
+    );
+}
+
+#[test]
+fn out_defaults_to_catswarm_out() {
+    let case = Case::new();
+    catswarm(case.path(), &["demo"]);
+    assert!(case.path().join("catswarm-out/report.json").is_file());
+    assert!(case.path().join("catswarm-out/trajectories.csv").is_file());
+}
+
+#[test]
+fn run_of_the_shipped_paper_file_equals_the_built_in_demo() {
+    let case = Case::new();
+    let paper = paper_toml();
+    catswarm(case.path(), &["demo", "--out", "a", "--reproducible"]);
+    catswarm(
+        case.path(),
+        &[
+            "run",
+            paper.to_str().unwrap(),
+            "--out",
+            "b",
+            "--reproducible",
+        ],
+    );
+    for f in ["report.json", "trajectories.csv"] {
+        let a = std::fs::read(case.path().join("a").join(f)).unwrap();
+        let b = std::fs::read(case.path().join("b").join(f)).unwrap();
+        assert!(
+            a == b,
+            "{f} differs between demo and run scenarios/paper.toml"
+        );
+    }
+}
+
+#[test]
+fn reproducible_runs_write_byte_identical_files() {
+    let case = Case::new();
+    catswarm(case.path(), &["demo", "--out", "a", "--reproducible"]);
+    catswarm(case.path(), &["demo", "--out", "b", "--reproducible"]);
+    for f in ["report.json", "trajectories.csv"] {
+        let a = std::fs::read(case.path().join("a").join(f)).unwrap();
+        let b = std::fs::read(case.path().join("b").join(f)).unwrap();
+        assert!(a == b, "{f} differs between two reproducible runs");
+    }
+    let s = &read_report(&case.path().join("a"))["summary"];
+    for k in ["offline_seconds", "online_seconds", "verify_seconds"] {
+        assert_eq!(s[k].as_f64(), Some(0.0), "summary.{k}");
+    }
+}
+
+#[test]
+fn seed_overrides_the_scenarios_seed() {
+    let case = Case::new();
+    catswarm(case.path(), &["demo", "--out", "a"]);
+    catswarm(case.path(), &["demo", "--out", "b", "--seed", "42"]);
+    assert_eq!(read_report(&case.path().join("a"))["seed"], 1);
+    assert_eq!(read_report(&case.path().join("b"))["seed"], 42);
+}
+
+#[test]
+fn plan_writes_the_offline_report_only() {
+    let case = Case::new();
+    let paper = paper_toml();
+    let out = catswarm(
+        case.path(),
+        &["plan", paper.to_str().unwrap(), "--out", "out"],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let report = read_report(&case.out());
+    assert_eq!(report["format"], "catswarm-report/1");
+    assert!(report["summary"]["offline_seconds"].is_f64());
+    assert!(report["summary"].get("online_seconds").is_none());
+    assert!(report.get("violations").is_none());
+    let r = &report["robots"][11];
+    assert_eq!(r["name"], "R12");
+    assert!(
+        r["offline_points"].is_u64()
+            && r["offline_path"].is_array()
+            && r["local_minimum"].is_boolean()
+    );
+    assert!(r.get("online_points").is_none() && r.get("reached").is_none());
+    assert!(!case.out().join("trajectories.csv").exists());
+    let table = stdout(&out);
+    assert!(
+        table.contains("A*") && table.contains("[27.5,11]"),
+        "{table}"
+    );
+    assert!(
+        table.contains("Total elapsed time (offline phase)"),
+        "{table}"
+    );
+}
+
+#[test]
+fn a_json_scenario_with_the_same_fields_runs() {
+    let case = Case::new();
+    case.file(
+        "s.json",
+        r#"{
+  "name": "json-two",
+  "seed": 7,
+  "workspace": { "width": 10.0, "height": 10.0, "boundary": "rect" },
+  "obstacles": [ { "circle": { "center": [5.0, 5.0], "radius": 1.0 } } ],
+  "robots": [
+    { "name": "R1", "start": [1.0, 1.0], "goal": [8.0, 8.0] },
+    { "name": "R2", "start": [1.0, 8.0], "goal": [8.0, 1.0] }
+  ],
+  "csa": { "mixture_ratio": 0.5 }
+}
+"#,
+    );
+    let out = case.run("s.json");
+    let report = read_report(&case.out());
+    assert_eq!(
+        out.status.code(),
+        Some(expected_code(&report)),
+        "{}",
+        stderr(&out)
+    );
+    assert_eq!(report["scenario"], "json-two");
+    assert_eq!(report["seed"], 7);
+    assert_eq!(report["robots"][1]["goal"], serde_json::json!([8.0, 1.0]));
+}
+
+#[test]
+fn a_map_and_scen_are_read_relative_to_the_scenario_file() {
+    let case = Case::new();
+    std::fs::create_dir(case.path().join("maps")).unwrap();
+    case.file("maps/open.map", OPEN_MAP).file("maps/open.scen", ONE_AGENT_SCEN).file(
+        "maps/s.toml",
+        "[workspace]\nmap = \"open.map\"\n[robots_from_scen]\nfile = \"open.scen\"\ncount = 1\n",
+    );
+    let out = case.run("maps/s.toml");
+    let report = read_report(&case.out());
+    assert_eq!(
+        out.status.code(),
+        Some(expected_code(&report)),
+        "{}",
+        stderr(&out)
+    );
+    assert_eq!(
+        report["scenario"], "s",
+        "the default name is the file's stem"
+    );
+    assert_eq!(report["robots"][0]["name"], "a0");
+    assert_eq!(report["robots"][0]["goal"], serde_json::json!([3.0, 3.0]));
+}
+
+#[test]
+fn a_closed_stdout_pipe_is_not_an_error() {
+    let case = Case::new();
+    let mut child = Command::new(BIN)
+        .args(["demo", "--out", "out"])
+        .current_dir(case.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = stderr(&out);
+    assert!(!err.contains("panicked") && !err.contains("error"), "{err}");
+    assert_eq!(
+        out.status.code(),
+        Some(expected_code(&read_report(&case.out())))
+    );
+}
+
+// ---- verify ------------------------------------------------------------------------------------
+
+#[test]
+fn verify_on_a_demos_output_exits_as_the_report_says() {
+    let case = Case::new();
+    let paper = paper_toml();
+    let paper = paper.to_str().unwrap();
+    catswarm(case.path(), &["demo", "--out", "out"]);
+    let report = read_report(&case.out());
+    let out = catswarm(case.path(), &["verify", paper, "out"]);
+    assert_eq!(
+        out.status.code(),
+        Some(expected_code(&report)),
+        "{}",
+        stderr(&out)
+    );
+    let text = stdout(&out);
+    let s = &report["summary"];
+    let want = format!("verifier: {} violation", s["collisions"]);
+    assert!(text.contains(&want), "{text}");
+    assert!(
+        text.contains(&format!("{}/12 robots reached their goals", s["reached"])),
+        "{text}"
+    );
+    assert_eq!(
+        text.lines().count() as u64,
+        s["collisions"].as_u64().unwrap() + 1,
+        "{text}"
+    );
+}
+
+#[test]
+fn verify_finds_a_robot_moved_off_its_goal() {
+    let case = Case::new();
+    let paper = paper_toml();
+    catswarm(case.path(), &["demo", "--out", "out"]);
+    let csv_path = case.out().join("trajectories.csv");
+    let csv = std::fs::read_to_string(&csv_path).unwrap();
+    // Move R1's last row one hundredth away from its goal.
+    let mut lines: Vec<String> = csv.lines().map(String::from).collect();
+    let i = lines
+        .iter()
+        .rposition(|l| l.split(',').nth(1) == Some("R1"))
+        .unwrap();
+    let f: Vec<&str> = lines[i].split(',').collect();
+    let x: f64 = f[3].parse().unwrap();
+    lines[i] = format!("{},{},{},{},{},{}", f[0], f[1], f[2], x + 0.01, f[4], f[5]);
+    std::fs::write(&csv_path, lines.join("\n") + "\n").unwrap();
+    let out = catswarm(case.path(), &["verify", paper.to_str().unwrap(), "out"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
+    assert!(
+        stdout(&out).contains("11/12 robots reached"),
+        "{}",
+        stdout(&out)
+    );
+}
+
+#[test]
+fn verify_refuses_an_unreadable_or_malformed_trajectories_file() {
+    let case = Case::new();
+    let paper = paper_toml();
+    let paper = paper.to_str().unwrap();
+    let out = catswarm(case.path(), &["verify", paper, "nowhere"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("trajectories.csv"),
+        "{}",
+        stderr(&out)
+    );
+
+    std::fs::create_dir(case.out()).unwrap();
+    let bad = "step,agent,kind,x,y,mode\n0,R1,robot,4,12.5,start\n0,R2,robot,nan,12.5,start\n";
+    case.file("out/trajectories.csv", bad);
+    let out = catswarm(case.path(), &["verify", paper, "out"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = stderr(&out);
+    assert!(
+        err.contains("trajectories.csv:3:") && err.contains("not a finite number"),
+        "{err}"
+    );
+}
+
+// ---- bad input: exit 2, nothing written, the message names file, line and field ---------------
+
+#[test]
+fn malformed_toml_names_the_line() {
+    let case = Case::new();
+    let r1 = R1.replace("[1.0, 1.0]", "[1.0 1.0]");
+    case.file("bad.toml", &format!("{WS}{r1}"));
+    case.refuses("bad.toml", &["bad.toml:6:", "invalid array"]);
+    assert_eq!(
+        stderr(&case.run("bad.toml")).lines().count(),
+        1,
+        "one line on stderr"
+    );
+    case.file("bad2.toml", "[workspace]\nwidth = 10.0\nheight = = 10.0\n");
+    case.refuses("bad2.toml", &["bad2.toml:3:"]);
+}
+
+#[test]
+fn an_unknown_field_is_named_with_its_line() {
+    let case = Case::new();
+    case.file("s.toml", &format!("{WS}{R1}colour = \"red\"\n"));
+    case.refuses("s.toml", &["s.toml:8:", "unknown field `colour`"]);
+}
+
+#[test]
+fn a_nan_radius_is_refused() {
+    let case = Case::new();
+    case.file(
+        "s.toml",
+        &format!("{WS}[[obstacles]]\ncircle = {{ center = [5.0, 5.0], radius = nan }}\n{R1}"),
+    );
+    case.refuses(
+        "s.toml",
+        &["s.toml:4:", "obstacles[0].circle.radius", "NaN"],
+    );
+}
+
+#[test]
+fn a_negative_radius_is_refused() {
+    let case = Case::new();
+    case.file(
+        "s.toml",
+        &format!("{WS}[[obstacles]]\ncircle = {{ center = [5.0, 5.0], radius = -1.0 }}\n{R1}"),
+    );
+    case.refuses("s.toml", &["s.toml:4:", "obstacles[0].circle.radius", "-1"]);
+}
+
+#[test]
+fn a_mixture_ratio_above_one_is_refused() {
+    let case = Case::new();
+    case.file("s.toml", &format!("{WS}{R1}[csa]\nmixture_ratio = 1.5\n"));
+    case.refuses("s.toml", &["s.toml:9:", "csa.mixture_ratio", "1.5"]);
+}
+
+#[test]
+fn a_start_inside_an_obstacle_is_refused() {
+    let case = Case::new();
+    case.file(
+        "s.toml",
+        &format!("{WS}[[obstacles]]\nrect = {{ min = [0.5, 0.5], max = [2.0, 2.0] }}\n{R1}"),
+    );
+    case.refuses("s.toml", &["s.toml:6:", "R1.start", "static obstacle"]);
+}
+
+#[test]
+fn two_starts_closer_than_the_separation_are_refused() {
+    let case = Case::new();
+    let r2 = "[[robots]]\nname = \"R2\"\nstart = [1.5, 1.0]\ngoal = [3.0, 8.0]\n";
+    case.file("s.toml", &format!("{WS}{R1}{r2}"));
+    case.refuses(
+        "s.toml",
+        &["s.toml:8:", "R2.start", "R1", "robot_separation"],
+    );
+}
+
+#[test]
+fn duplicate_names_are_refused() {
+    let case = Case::new();
+    let again = "[[robots]]\nname = \"R1\"\nstart = [5.0, 1.0]\ngoal = [3.0, 8.0]\n";
+    case.file("s.toml", &format!("{WS}{R1}{again}"));
+    case.refuses("s.toml", &["s.toml:8:", "R1", "used twice"]);
+    let block = "[[moving_obstacles]]\nname = \"R1\"\ncenter = [5.0, 5.0]\nvelocity = [1.0, 0.0]\n";
+    case.file("m.toml", &format!("{WS}{R1}{block}"));
+    case.refuses(
+        "m.toml",
+        &["m.toml:8:", "moving_obstacles[0]", "R1", "used twice"],
+    );
+}
+
+#[test]
+fn a_missing_map_file_is_named() {
+    let case = Case::new();
+    case.file("s.toml", &format!("[workspace]\nmap = \"nope.map\"\n{R1}"));
+    case.refuses("s.toml", &["s.toml:2:", "workspace.map", "nope.map"]);
+}
+
+#[test]
+fn a_truncated_map_is_named_with_its_line() {
+    let case = Case::new();
+    case.file(
+        "cut.map",
+        "type octile\nheight 4\nwidth 4\nmap\n....\n....\n",
+    );
+    case.file("s.toml", &format!("[workspace]\nmap = \"cut.map\"\n{R1}"));
+    case.refuses("s.toml", &["cut.map:7:", "truncated"]);
+}
+
+#[test]
+fn a_scen_with_fewer_agents_than_asked_is_refused() {
+    let case = Case::new();
+    case.file("open.map", OPEN_MAP)
+        .file("open.scen", ONE_AGENT_SCEN);
+    case.file(
+        "s.toml",
+        "[workspace]\nmap = \"open.map\"\n[robots_from_scen]\nfile = \"open.scen\"\ncount = 3\n",
+    );
+    case.refuses(
+        "s.toml",
+        &["s.toml:3:", "robots_from_scen.count", "3 agents", "has 1"],
+    );
+}
+
+#[test]
+fn a_moving_obstacle_inside_a_static_one_is_refused() {
+    let case = Case::new();
+    let block = "[[moving_obstacles]]\nname = \"M1\"\ncenter = [5.5, 5.5]\nvelocity = [1.0, 0.0]\n";
+    case.file(
+        "s.toml",
+        &format!("{WS}[[obstacles]]\nrect = {{ min = [4.0, 4.0], max = [7.0, 7.0] }}\n{block}{R1}"),
+    );
+    case.refuses(
+        "s.toml",
+        &["s.toml:6:", "moving_obstacles[0] (M1)", "static obstacle"],
+    );
+}
+
+#[test]
+fn a_planning_grid_too_large_is_refused() {
+    let case = Case::new();
+    case.file(
+        "s.toml",
+        &format!("[workspace]\nwidth = 100000.0\nheight = 100000.0\nresolution = 0.01\n{R1}"),
+    );
+    case.refuses("s.toml", &["s.toml:4:", "workspace.resolution", "nodes"]);
+}
+
+#[test]
+fn a_bad_json_scenario_names_its_line() {
+    let case = Case::new();
+    case.file(
+        "s.json",
+        "{\n  \"workspace\": { \"width\": 10.0, \"height\": 10.0 },\n  \"robots\": [ 1 ]\n}\n",
+    );
+    case.refuses("s.json", &["s.json:3:"]);
+}
+
+#[test]
+fn a_missing_scenario_file_is_named() {
+    let case = Case::new();
+    case.refuses("absent.toml", &["absent.toml", "cannot read"]);
+}
+
+#[test]
+fn plan_writes_nothing_for_a_bad_input() {
+    let case = Case::new();
+    case.file("s.toml", &format!("{WS}{R1}[csa]\nmixture_ratio = 1.5\n"));
+    let out = catswarm(case.path(), &["plan", "s.toml", "--out", "out"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!case.out().exists());
+    assert!(
+        stderr(&out).contains("csa.mixture_ratio"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    let case = Case::new();
+    for args in [
+        &["launch"][..],
+        &["run"],
+        &["demo", "--seed", "minus-one"],
+        &["verify", "s.toml"],
+    ] {
+        let out = catswarm(case.path(), args);
+        assert_eq!(out.status.code(), Some(2), "catswarm {args:?}");
+        assert!(!stderr(&out).is_empty());
+    }
+    assert_eq!(catswarm(case.path(), &["--help"]).status.code(), Some(0));
+}
