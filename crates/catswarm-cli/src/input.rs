@@ -73,3 +73,26 @@ impl Loaded {
         ))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_unreachable_goal_names_the_file_line_and_robot() {
+        let e = PlanError {
+            robot: "R3".into(),
+            reason: "no path reaches the goal".into(),
+        };
+        let Fatal(msg) = paper().plan_error(&e);
+        let line = PAPER_TOML
+            .lines()
+            .position(|l| l.contains("\"R3\""))
+            .unwrap()
+            + 1;
+        assert!(
+            msg.starts_with(&format!("scenarios/paper.toml:{line}: robot R3: no path")),
+            "{msg}"
+        );
+    }
+}
