@@ -612,6 +612,18 @@ fn a_moving_obstacle_inside_a_static_one_is_refused() {
 }
 
 #[test]
+fn a_block_faster_than_the_workspace_is_refused() {
+    let case = Case::new();
+    let block =
+        "[[moving_obstacles]]\nname = \"M1\"\ncenter = [5.0, 5.0]\nvelocity = [1e308, 0.0]\n";
+    case.file("s.toml", &format!("{WS}{R1}{block}"));
+    case.refuses(
+        "s.toml",
+        &["s.toml:8:", "moving_obstacles[0] (M1).velocity", "1e308"],
+    );
+}
+
+#[test]
 fn a_planning_grid_too_large_is_refused() {
     let case = Case::new();
     case.file(

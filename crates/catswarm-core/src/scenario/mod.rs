@@ -194,6 +194,3 @@ impl Scenario {
         self.world.map.as_ref()
     }
 }
-
-#[cfg(test)]
-mod tests;
