@@ -49,6 +49,7 @@ fn run(mut loaded: Loaded, opts: &RunOpts) -> Result<Outcome, Fatal> {
         offline: offline_seconds,
         online: online_seconds,
         verify: verify_seconds,
+        seek: run.seek_seconds,
     };
     let written = if opts.out.reproducible {
         Timings::default()

@@ -106,6 +106,7 @@ pub fn run(rep: &RunReport, t: &Timings, files: &[PathBuf]) -> String {
         t.offline
     );
     let _ = writeln!(out, "Total elapsed time (online phase) = {:.4} s", t.online);
+    let _ = writeln!(out, "Elapsed time of the seek-mode work = {:.4} s", t.seek);
     let _ = writeln!(
         out,
         "seek-mode decisions: {}, deadlocks resolved: {}",

@@ -32,6 +32,8 @@ pub struct Timings {
     pub offline: f64,
     pub online: f64,
     pub verify: f64,
+    /// The part of `online` spent in decisions that ended in a seek move.
+    pub seek: f64,
 }
 
 /// `report.json` of `catswarm run` and `catswarm demo`.
@@ -63,6 +65,8 @@ pub struct RunSummary {
     pub offline_seconds: f64,
     pub online_seconds: f64,
     pub verify_seconds: f64,
+    /// Time spent in seek-mode decisions (the paper reports 1.3082 s for its MATLAB).
+    pub seek_seconds: f64,
     pub deadlocks_resolved: usize,
     /// Seek-mode decisions made over the run (the paper times this work).
     pub seek_decisions: usize,
@@ -219,6 +223,7 @@ impl RunReport {
                 offline_seconds: t.offline,
                 online_seconds: t.online,
                 verify_seconds: t.verify,
+                seek_seconds: t.seek,
                 deadlocks_resolved: run.deadlocks_resolved,
                 seek_decisions: run.seek_decisions,
                 local_minima: robots.iter().filter(|r| r.local_minimum).count(),

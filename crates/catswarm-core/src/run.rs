@@ -81,4 +81,6 @@ pub struct Run {
     pub deadlocks_resolved: usize,
     /// Seek-mode decisions made (for the paper's seek-mode timing).
     pub seek_decisions: usize,
+    /// Time spent in the decisions that ended in a seek move (the paper reports 1.3082 s).
+    pub seek_seconds: f64,
 }

@@ -26,7 +26,7 @@ use crate::workspace::Workspace;
 /// separation apart) are allowed, and rounding can never make a violation.
 pub(crate) const MARGIN: f64 = -1e-9;
 /// Steps a robot foresees a block keeping its velocity.
-const LOOKAHEAD: usize = 2;
+const LOOKAHEAD: usize = 8;
 
 /// One robot's state during the run.
 #[derive(Debug, Clone)]
@@ -104,10 +104,11 @@ impl StepView<'_> {
     /// than the separation to a committed move or an undecided robot, never closer than the
     /// clearance to a block's motion.
     pub fn safe(&self, i: usize, from: Point, to: Point, scratch: &mut Vec<usize>) -> bool {
-        if from != to && !self.ws.segment_free(from, to) {
+        if from != to && (from.distance(to) > self.reach + 1e-9 || !self.ws.segment_free(from, to))
+        {
             return false;
         }
-        self.hash.near(from, self.sep + self.reach, scratch);
+        self.hash.near(from, self.sep + 2.0 * self.reach, scratch);
         for &j in scratch.iter() {
             if j == i {
                 continue;
@@ -131,25 +132,33 @@ impl StepView<'_> {
         })
     }
 
-    /// How much a block threatens position `p` over the next few steps if the robot then stood
-    /// still: 0 when none comes within the clearance.
+    /// How much the blocks threaten position `p` if the robot then stood still: a block threatens
+    /// the lane it sweeps ahead of itself (its width plus the clearance, along its velocity), the
+    /// more the sooner it gets there, for [`LOOKAHEAD`] steps ahead. 0 outside every lane. Only
+    /// leaving the lane helps, so a dodge steps sideways instead of running ahead of the block
+    /// into a wall.
     pub fn danger(&self, p: Point) -> f64 {
-        let mut worst = 0.0f64;
+        let mut total = 0.0;
         for k in 0..self.blocks_next.len() {
             let v = self.blocks.velocities[k];
-            for s in 1..=LOOKAHEAD {
-                let c = self.blocks_next[k] + v * s as f64;
-                let d = crate::geometry::point_rect_distance(
-                    p,
-                    c - self.blocks.half[k],
-                    c + self.blocks.half[k],
-                );
-                if d < self.clear + self.reach {
-                    worst = worst.max((LOOKAHEAD + 1 - s) as f64);
+            let speed = v.length();
+            if speed == 0.0 {
+                continue;
+            }
+            let (u, h) = (v / speed, self.blocks.half[k]);
+            let n = u.perp();
+            let rel = p - self.blocks_next[k];
+            let side = h.x * n.x.abs() + h.y * n.y.abs() + self.clear;
+            let front = h.x * u.x.abs() + h.y * u.y.abs() + self.clear;
+            let along = rel.dot(u);
+            if rel.dot(n).abs() < side - 1e-9 && along > -front {
+                let steps = (along - front).max(0.0) / speed;
+                if steps <= LOOKAHEAD as f64 {
+                    total += 1.0 + LOOKAHEAD as f64 - steps;
                 }
             }
         }
-        worst
+        total
     }
 
     /// Whether a block is in the short or medium class of robot `p`'s surroundings: measured as
@@ -286,6 +295,7 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
                 blocks: &blocks,
                 reach: hop,
             };
+            let clock = std::time::Instant::now();
             let (next, mode, replan) = decide(
                 i,
                 &bots,
@@ -300,6 +310,7 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
             );
             if mode == Mode::Seek {
                 run.seek_decisions += 1;
+                run.seek_seconds += clock.elapsed().as_secs_f64();
             }
             committed[i] = Some(next);
             modes[i] = mode;

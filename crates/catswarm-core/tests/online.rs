@@ -1,0 +1,272 @@
+//! The online phase end to end: scenarios the paper's method must get through, each checked by
+//! the independent verifier.
+
+use catswarm_core::offline::plan_all;
+use catswarm_core::run::{Mode, Run};
+use catswarm_core::scenario::{Format, Scenario, Source};
+use catswarm_core::sim::simulate;
+use catswarm_core::verify::{verify, Trajectories, Verdict};
+use catswarm_core::{Point, Workspace};
+
+fn scenario(text: &str) -> Scenario {
+    let src = Source {
+        path: "test.toml",
+        stem: "test",
+        text,
+        format: Format::Toml,
+    };
+    Scenario::load(src, &mut |_| Err("no files in this test".into()))
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn run(sc: &Scenario) -> (Run, Verdict) {
+    let ws = Workspace::new(&sc.world);
+    let paths = plan_all(&ws, &sc.robots, &sc.apf).unwrap_or_else(|e| panic!("{e}"));
+    let run = simulate(sc, &ws, &paths);
+    let t = Trajectories {
+        robots: run.robots.iter().map(|r| r.positions.clone()).collect(),
+        blocks: run.blocks.clone(),
+    };
+    let verdict = verify(sc, &t);
+    (run, verdict)
+}
+
+fn assert_success(sc: &Scenario, run: &Run, v: &Verdict) {
+    assert!(
+        v.violations.is_empty(),
+        "{}: violations {:?}",
+        sc.name,
+        v.violations
+    );
+    let missing: Vec<&str> = sc
+        .robots
+        .iter()
+        .zip(&v.reached)
+        .filter(|(_, r)| !**r)
+        .map(|(r, _)| r.name.as_str())
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "{}: not at their goals after {} steps: {missing:?}",
+        sc.name,
+        run.steps
+    );
+}
+
+#[test]
+fn paper_demo_reaches_every_goal_without_violation() {
+    let sc = Scenario::paper();
+    let (run, v) = run(&sc);
+    assert_success(&sc, &run, &v);
+    assert_eq!(run.robots.len(), 12);
+    assert!(
+        run.robots.iter().any(|r| r.seek_steps > 0),
+        "the demo should exercise seek mode"
+    );
+}
+
+#[test]
+fn head_on_robots_pass_each_other() {
+    let sc = scenario(
+        r#"
+[workspace]
+width = 10.0
+height = 10.0
+[[robots]]
+name = "east"
+start = [1.0, 5.0]
+goal = [9.0, 5.0]
+[[robots]]
+name = "west"
+start = [9.0, 5.0]
+goal = [1.0, 5.0]
+"#,
+    );
+    let (run, v) = run(&sc);
+    assert_success(&sc, &run, &v);
+}
+
+#[test]
+fn crossing_robots_do_not_collide() {
+    let sc = scenario(
+        r#"
+[workspace]
+width = 10.0
+height = 10.0
+[[robots]]
+name = "a"
+start = [1.0, 5.0]
+goal = [9.0, 5.0]
+[[robots]]
+name = "b"
+start = [5.0, 1.0]
+goal = [5.0, 9.0]
+[[robots]]
+name = "c"
+start = [1.0, 1.0]
+goal = [9.0, 9.0]
+[[robots]]
+name = "d"
+start = [9.0, 1.0]
+goal = [1.0, 9.0]
+"#,
+    );
+    let (run, v) = run(&sc);
+    assert_success(&sc, &run, &v);
+}
+
+#[test]
+fn antipodal_swap_on_a_circle() {
+    let mut text =
+        String::from("[workspace]\nwidth = 20.0\nheight = 20.0\nboundary = \"circle\"\n");
+    let n = 12;
+    for k in 0..n {
+        let a = std::f64::consts::TAU * k as f64 / n as f64;
+        let (x, y) = (10.0 + 8.0 * a.cos(), 10.0 + 8.0 * a.sin());
+        let (gx, gy) = (20.0 - x, 20.0 - y);
+        text += &format!("[[robots]]\nname = \"r{k}\"\nstart = [{x}, {y}]\ngoal = [{gx}, {gy}]\n");
+    }
+    let sc = scenario(&text);
+    let (run, v) = run(&sc);
+    assert_success(&sc, &run, &v);
+}
+
+/// The single-lane corridor with one bay: the two robots meet head-on, so one of them must back
+/// into the bay and let the other pass (the deadlock the paper says cannot happen).
+#[test]
+fn corridor_with_one_bay_resolves_head_on_deadlock() {
+    let sc = scenario(
+        r#"
+[workspace]
+width = 21.0
+height = 5.0
+spherical = false
+[[obstacles]]
+rect = { min = [0.0, 0.0], max = [21.0, 1.5] }
+[[obstacles]]
+rect = { min = [0.0, 2.5], max = [9.5, 5.0] }
+[[obstacles]]
+rect = { min = [11.5, 2.5], max = [21.0, 5.0] }
+[[robots]]
+name = "east"
+start = [1.0, 2.0]
+goal = [20.0, 2.0]
+[[robots]]
+name = "west"
+start = [20.0, 2.0]
+goal = [1.0, 2.0]
+[sim]
+max_steps = 400
+"#,
+    );
+    let (run, v) = run(&sc);
+    assert_success(&sc, &run, &v);
+    assert!(
+        run.deadlocks_resolved >= 1,
+        "the meeting should have been detected as a deadlock"
+    );
+    let bay = |p: &Point| p.y > 2.5;
+    assert!(
+        run.robots.iter().any(|r| r.positions.iter().any(bay)),
+        "one robot should have used the bay"
+    );
+}
+
+/// A robot already on its goal steps aside from a block heading for it and comes back.
+#[test]
+fn robot_at_goal_dodges_a_block_and_returns() {
+    let sc = scenario(
+        r#"
+[workspace]
+width = 12.0
+height = 12.0
+[[moving_obstacles]]
+name = "M"
+center = [5.0, 10.5]
+size = [1.0, 1.0]
+velocity = [0.0, -1.0]
+[[robots]]
+name = "parked"
+start = [5.0, 5.0]
+goal = [5.0, 5.0]
+[[robots]]
+name = "traveller"
+start = [1.0, 1.0]
+goal = [11.0, 11.0]
+[sim]
+max_steps = 300
+"#,
+    );
+    let (run, v) = run(&sc);
+    assert_success(&sc, &run, &v);
+    let parked = &run.robots[0];
+    let goal = Point::new(5.0, 5.0);
+    assert!(
+        parked.positions.iter().any(|p| p.distance(goal) > 0.5),
+        "the parked robot should have stepped aside"
+    );
+    assert!(parked.positions.last().unwrap().distance(goal) < 1e-9);
+    // The block really passed over the goal while the robot was away.
+    let over_goal = run.blocks[0].iter().any(|c| c.distance(goal) < 0.6);
+    assert!(over_goal, "the block should sweep the goal");
+}
+
+#[test]
+fn paths_swept_by_blocks_stay_clear() {
+    let sc = scenario(
+        r#"
+seed = 7
+[workspace]
+width = 16.0
+height = 16.0
+[[moving_obstacles]]
+name = "V"
+center = [8.0, 2.0]
+velocity = [0.0, 1.0]
+[[moving_obstacles]]
+name = "H"
+center = [2.0, 8.5]
+velocity = [1.0, 0.0]
+[[moving_obstacles]]
+name = "D"
+center = [12.5, 12.5]
+velocity = [-1.0, -1.0]
+[[robots]]
+name = "a"
+start = [1.0, 4.0]
+goal = [15.0, 12.0]
+[[robots]]
+name = "b"
+start = [15.0, 4.0]
+goal = [1.0, 12.0]
+[[robots]]
+name = "c"
+start = [4.0, 15.0]
+goal = [12.0, 1.0]
+[[robots]]
+name = "d"
+start = [12.0, 15.0]
+goal = [4.0, 1.0]
+[sim]
+max_steps = 500
+"#,
+    );
+    let (run, v) = run(&sc);
+    assert_success(&sc, &run, &v);
+}
+
+#[test]
+fn same_seed_gives_the_same_run_and_another_seed_may_not() {
+    let sc = Scenario::paper();
+    let (a, _) = run(&sc);
+    let (b, _) = run(&sc);
+    assert_eq!(a.robots, b.robots);
+    assert_eq!(a.blocks, b.blocks);
+    let modes = |r: &Run| {
+        r.robots
+            .iter()
+            .map(|t| t.modes.clone())
+            .collect::<Vec<Vec<Mode>>>()
+    };
+    assert_eq!(modes(&a), modes(&b));
+}
