@@ -63,17 +63,26 @@ impl GridMap {
             return Err(err(4, "expected the line `map`"));
         }
         if width.checked_mul(height).is_none_or(|n| n > 1 << 26) {
-            return Err(err(2, format!("a {width} x {height} map is too large (at most 2^26 cells)")));
+            return Err(err(
+                2,
+                format!("a {width} x {height} map is too large (at most 2^26 cells)"),
+            ));
         }
         let mut cells = Grid::new(width, height, true);
         for row in 0..height {
             let ln = 5 + row;
             let l = lines.get(4 + row).ok_or_else(|| {
-                err(ln, format!("the map is truncated: {height} rows announced, {row} found"))
+                err(
+                    ln,
+                    format!("the map is truncated: {height} rows announced, {row} found"),
+                )
             })?;
             let l = l.as_bytes();
             if l.len() < width {
-                return Err(err(ln, format!("row {row} has {} cells, the header says {width}", l.len())));
+                return Err(err(
+                    ln,
+                    format!("row {row} has {} cells, the header says {width}", l.len()),
+                ));
             }
             for (col, &ch) in l[..width].iter().enumerate() {
                 let blocked = match ch {
@@ -138,7 +147,10 @@ pub fn parse_scen(text: &str) -> Result<Vec<ScenEntry>, FormatError> {
         }
         let f: Vec<&str> = l.split('\t').collect();
         if f.len() < 9 {
-            return Err(err(i + 1, format!("expected 9 tab-separated fields, found {}", f.len())));
+            return Err(err(
+                i + 1,
+                format!("expected 9 tab-separated fields, found {}", f.len()),
+            ));
         }
         let num = |k: usize, what: &str| -> Result<usize, FormatError> {
             f[k].trim()

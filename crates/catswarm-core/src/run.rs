@@ -55,7 +55,11 @@ impl RobotTrack {
 
     /// Points of the path actually driven: one per step that moved (waiting adds none), plus the start.
     pub fn driven_points(&self) -> usize {
-        1 + self.positions.windows(2).filter(|w| w[0].distance(w[1]) > 1e-12).count()
+        1 + self
+            .positions
+            .windows(2)
+            .filter(|w| w[0].distance(w[1]) > 1e-12)
+            .count()
     }
 
     /// Length of the path actually driven.

@@ -7,7 +7,16 @@ use crate::grid::Grid;
 use crate::scenario::{Boundary, World};
 
 /// The 8 grid directions, counter-clockwise from east. Odd indices are diagonals.
-pub const DIRS: [(i64, i64); 8] = [(1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1)];
+pub const DIRS: [(i64, i64); 8] = [
+    (1, 0),
+    (1, 1),
+    (0, 1),
+    (-1, 1),
+    (-1, 0),
+    (-1, -1),
+    (0, -1),
+    (1, -1),
+];
 
 /// A node of the planning grid, as a flat index `j * nx + i`.
 pub type Node = usize;
@@ -36,12 +45,22 @@ impl ShapeIndex {
                 }
             }
         }
-        ShapeIndex { cell, nx, ny, buckets }
+        ShapeIndex {
+            cell,
+            nx,
+            ny,
+            buckets,
+        }
     }
 
     fn range(cell: f64, nx: usize, ny: usize, b: Aabb) -> (usize, usize, usize, usize) {
         let c = |v: f64, n: usize| ((v / cell).floor().max(0.0) as usize).min(n - 1);
-        (c(b.min.x, nx), c(b.min.y, ny), c(b.max.x, nx), c(b.max.y, ny))
+        (
+            c(b.min.x, nx),
+            c(b.min.y, ny),
+            c(b.max.x, nx),
+            c(b.max.y, ny),
+        )
     }
 
     /// Calls `f` once for each shape whose box may meet `b`.
@@ -193,7 +212,14 @@ impl Workspace {
         (0..8).filter(move |d| mask & (1 << d) != 0).map(move |d| {
             let (dx, dy) = DIRS[d];
             let m = (n as i64 + dx + dy * nx) as usize;
-            (m, if d % 2 == 1 { res * std::f64::consts::SQRT_2 } else { res })
+            (
+                m,
+                if d % 2 == 1 {
+                    res * std::f64::consts::SQRT_2
+                } else {
+                    res
+                },
+            )
         })
     }
 
@@ -207,7 +233,10 @@ impl Workspace {
             return false;
         }
         let b = Aabb { min: p, max: p };
-        if self.index.query(b, seen, |k| self.planning[k].distance(p) <= 1e-9) {
+        if self
+            .index
+            .query(b, seen, |k| self.planning[k].distance(p) <= 1e-9)
+        {
             return false;
         }
         if self.world.map.is_some() && self.world.segment_touches_blocked_cell(p, p) {
@@ -227,8 +256,14 @@ impl Workspace {
         if !self.world.inside(a) || !self.world.inside(b) {
             return false;
         }
-        let bb = Aabb { min: a.min(b), max: a.max(b) };
-        if self.index.query(bb, seen, |k| self.planning[k].segment_enters(a, b)) {
+        let bb = Aabb {
+            min: a.min(b),
+            max: a.max(b),
+        };
+        if self
+            .index
+            .query(bb, seen, |k| self.planning[k].segment_enters(a, b))
+        {
             return false;
         }
         !self.world.segment_hits_static(a, b)
@@ -266,7 +301,10 @@ impl Workspace {
                     (p.y, Point::new(p.x, 0.0)),
                     (h - p.y, Point::new(p.x, h)),
                 ];
-                let (d, c) = cands.into_iter().min_by(|a, b| a.0.total_cmp(&b.0)).expect("four sides");
+                let (d, c) = cands
+                    .into_iter()
+                    .min_by(|a, b| a.0.total_cmp(&b.0))
+                    .expect("four sides");
                 if d <= range {
                     f(d.max(0.0), c);
                 }

@@ -51,6 +51,9 @@ fn circumcircle(a: Point, b: Point, c: Point) -> (Point, f64) {
     let ux = (cy * (bx * bx + by * by) - by * (cx * cx + cy * cy)) / d;
     let uy = (bx * (cx * cx + cy * cy) - cx * (bx * bx + by * by)) / d;
     let center = Point::new(a.x + ux, a.y + uy);
-    let r = center.distance(a).max(center.distance(b)).max(center.distance(c));
+    let r = center
+        .distance(a)
+        .max(center.distance(b))
+        .max(center.distance(c));
     (center, r)
 }

@@ -37,10 +37,16 @@ impl Aabb {
     pub fn around(points: impl IntoIterator<Item = Point>) -> Option<Aabb> {
         let mut it = points.into_iter();
         let first = it.next()?;
-        Some(it.fold(Aabb { min: first, max: first }, |b, p| Aabb {
-            min: b.min.min(p),
-            max: b.max.max(p),
-        }))
+        Some(it.fold(
+            Aabb {
+                min: first,
+                max: first,
+            },
+            |b, p| Aabb {
+                min: b.min.min(p),
+                max: b.max.max(p),
+            },
+        ))
     }
 
     /// This box grown by `margin` on every side.
@@ -119,7 +125,9 @@ impl Shape {
     pub fn segment_enters(&self, a: Point, b: Point) -> bool {
         const EPS: f64 = 1e-7;
         match self {
-            Shape::Circle { center, radius } => segment_circle_distance(a, b, *center, *radius) < -EPS,
+            Shape::Circle { center, radius } => {
+                segment_circle_distance(a, b, *center, *radius) < -EPS
+            }
             Shape::Rect { min, max } => {
                 let lo = *min + Point::splat(1e-6);
                 let hi = *max - Point::splat(1e-6);

@@ -13,12 +13,7 @@ pub fn segment_rect_distance(a: Point, b: Point, min: Point, max: Point) -> f64 
     if inside(a) || inside(b) {
         return 0.0;
     }
-    let c = [
-        min,
-        Point::new(max.x, min.y),
-        max,
-        Point::new(min.x, max.y),
-    ];
+    let c = [min, Point::new(max.x, min.y), max, Point::new(min.x, max.y)];
     (0..4)
         .map(|i| segment_segment_distance(a, b, c[i], c[(i + 1) % 4]))
         .fold(f64::INFINITY, f64::min)

@@ -34,7 +34,12 @@ fn orient(p: Point, q: Point, r: Point) -> f64 {
 /// Distance between segments `a`–`b` and `c`–`d` (0 when they cross).
 #[inline]
 pub fn segment_segment_distance(a: Point, b: Point, c: Point, d: Point) -> f64 {
-    let (o1, o2, o3, o4) = (orient(a, b, c), orient(a, b, d), orient(c, d, a), orient(c, d, b));
+    let (o1, o2, o3, o4) = (
+        orient(a, b, c),
+        orient(a, b, d),
+        orient(c, d, a),
+        orient(c, d, b),
+    );
     if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
         return 0.0;
     }

@@ -6,7 +6,10 @@ fn p(x: f64, y: f64) -> Point {
 
 #[test]
 fn crossing_segments_have_zero_distance() {
-    assert_eq!(segment_segment_distance(p(0., 0.), p(2., 2.), p(0., 2.), p(2., 0.)), 0.0);
+    assert_eq!(
+        segment_segment_distance(p(0., 0.), p(2., 2.), p(0., 2.), p(2., 0.)),
+        0.0
+    );
     let d = segment_segment_distance(p(0., 0.), p(2., 0.), p(0., 1.), p(2., 1.));
     assert!((d - 1.0).abs() < 1e-12);
 }
@@ -23,7 +26,10 @@ fn swap_is_caught_by_closest_approach() {
 
 #[test]
 fn rect_distance_and_segment_entry() {
-    let r = Shape::Rect { min: p(1., 1.), max: p(3., 2.) };
+    let r = Shape::Rect {
+        min: p(1., 1.),
+        max: p(3., 2.),
+    };
     assert!((r.distance(p(0., 1.5)) - 1.0).abs() < 1e-12);
     assert_eq!(r.distance(p(2., 1.5)), 0.0);
     assert!(r.segment_enters(p(0., 1.5), p(4., 1.5)));
@@ -41,7 +47,16 @@ fn polygon_entry_is_exact_for_thin_cuts() {
     // Along an edge is allowed.
     assert!(!segment_enters_polygon(p(0., 0.), p(4., 0.), &tri));
     // A chord between two vertices runs through the interior of a non-convex polygon's notch.
-    let u = vec![p(0., 0.), p(3., 0.), p(3., 3.), p(2., 3.), p(2., 1.), p(1., 1.), p(1., 3.), p(0., 3.)];
+    let u = vec![
+        p(0., 0.),
+        p(3., 0.),
+        p(3., 3.),
+        p(2., 3.),
+        p(2., 1.),
+        p(1., 1.),
+        p(1., 3.),
+        p(0., 3.),
+    ];
     assert!(!segment_enters_polygon(p(1., 3.), p(2., 3.), &u));
     assert!(segment_enters_polygon(p(0.5, 2.), p(2.5, 2.), &u));
 }
@@ -59,7 +74,10 @@ fn enclosing_circle_contains_every_vertex_and_is_tight() {
 
 #[test]
 fn circle_closest_point_gives_eq7_direction() {
-    let c = Shape::Circle { center: p(0., 0.), radius: 1.0 };
+    let c = Shape::Circle {
+        center: p(0., 0.),
+        radius: 1.0,
+    };
     let q = p(3., 4.);
     let cp = c.closest_point(q);
     assert!((cp - p(0.6, 0.8)).length() < 1e-12);

@@ -182,8 +182,11 @@ impl Scenario {
             text: PAPER_TOML,
             format: Format::Toml,
         };
-        Scenario::load(src, &mut |_| Err("the paper scenario names no files".into()))
-            .expect("the built-in paper scenario is valid")
+        Scenario::load(
+            src,
+            &mut |_| Err("the paper scenario names no files".into()),
+        )
+        .expect("the built-in paper scenario is valid")
     }
 
     /// The map, if the scenario is on one.

@@ -4,7 +4,9 @@
 
 use std::sync::Arc;
 
-use crate::geometry::{point_in_polygon, segment_rect_distance, segment_segment_distance, Point, Shape};
+use crate::geometry::{
+    point_in_polygon, segment_rect_distance, segment_segment_distance, Point, Shape,
+};
 use crate::mapf::GridMap;
 
 /// The workspace boundary.
@@ -62,7 +64,8 @@ impl World {
     /// The contract's `robot-static-obstacle` rule: the motion `a`–`b` enters a shape as written,
     /// or touches a blocked map cell's closed square.
     pub fn segment_hits_static(&self, a: Point, b: Point) -> bool {
-        self.obstacles.iter().any(|s| s.segment_enters(a, b)) || self.segment_touches_blocked_cell(a, b)
+        self.obstacles.iter().any(|s| s.segment_enters(a, b))
+            || self.segment_touches_blocked_cell(a, b)
     }
 
     /// Whether segment `a`–`b` touches the closed unit square of a blocked map cell.
@@ -74,7 +77,9 @@ impl World {
             for cy in (lo.y - 0.5).floor() as i64..=(hi.y + 0.5).ceil() as i64 {
                 if map.is_blocked(cx, cy) {
                     let c = Point::new(cx as f64, cy as f64);
-                    if segment_rect_distance(a, b, c - Point::splat(0.5), c + Point::splat(0.5)) <= 1e-9 {
+                    if segment_rect_distance(a, b, c - Point::splat(0.5), c + Point::splat(0.5))
+                        <= 1e-9
+                    {
                         return true;
                     }
                 }
@@ -112,7 +117,10 @@ impl World {
 
     /// Whether the open box `(min, max)` overlaps a static obstacle as written or a blocked cell.
     pub fn box_hits_static(&self, min: Point, max: Point) -> bool {
-        let shapes = self.obstacles.iter().any(|s| box_overlaps_shape(min, max, s));
+        let shapes = self
+            .obstacles
+            .iter()
+            .any(|s| box_overlaps_shape(min, max, s));
         shapes || self.box_hits_blocked_cell(min, max)
     }
 
@@ -121,7 +129,8 @@ impl World {
         for cx in (min.x - 0.5).floor() as i64..=(max.x + 0.5).ceil() as i64 {
             for cy in (min.y - 0.5).floor() as i64..=(max.y + 0.5).ceil() as i64 {
                 let (x, y) = (cx as f64, cy as f64);
-                let overlap = x - 0.5 < max.x && x + 0.5 > min.x && y - 0.5 < max.y && y + 0.5 > min.y;
+                let overlap =
+                    x - 0.5 < max.x && x + 0.5 > min.x && y - 0.5 < max.y && y + 0.5 > min.y;
                 if overlap && map.is_blocked(cx, cy) {
                     return true;
                 }
@@ -135,7 +144,10 @@ impl World {
         let corners = [min, Point::new(max.x, min.y), max, Point::new(min.x, max.y)];
         match self.boundary {
             Boundary::Map => {
-                min.x >= -0.5 && min.y >= -0.5 && max.x <= self.width - 0.5 && max.y <= self.height - 0.5
+                min.x >= -0.5
+                    && min.y >= -0.5
+                    && max.x <= self.width - 0.5
+                    && max.y <= self.height - 0.5
             }
             _ => corners.iter().all(|&c| self.inside(c)),
         }
@@ -151,7 +163,10 @@ pub(crate) fn box_overlaps_shape(min: Point, max: Point, s: &Shape) -> bool {
         Shape::Rect { min: a, max: b } => a.x < max.x && b.x > min.x && a.y < max.y && b.y > min.y,
         Shape::Polygon(v) => {
             let c = (min + max) * 0.5;
-            if point_in_polygon(c, v) || v.iter().any(|p| p.x > min.x && p.x < max.x && p.y > min.y && p.y < max.y) {
+            if point_in_polygon(c, v)
+                || v.iter()
+                    .any(|p| p.x > min.x && p.x < max.x && p.y > min.y && p.y < max.y)
+            {
                 return true;
             }
             let corners = [min, Point::new(max.x, min.y), max, Point::new(min.x, max.y)];
@@ -159,7 +174,12 @@ pub(crate) fn box_overlaps_shape(min: Point, max: Point, s: &Shape) -> bool {
                 let (a, b) = (v[i], v[(i + 1) % v.len()]);
                 (0..4).any(|k| {
                     segment_segment_distance(a, b, corners[k], corners[(k + 1) % 4]) == 0.0
-                        && segment_rect_distance(a, b, min + Point::splat(1e-9), max - Point::splat(1e-9)) == 0.0
+                        && segment_rect_distance(
+                            a,
+                            b,
+                            min + Point::splat(1e-9),
+                            max - Point::splat(1e-9),
+                        ) == 0.0
                 })
             })
         }
