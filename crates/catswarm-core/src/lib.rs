@@ -9,8 +9,15 @@
 //! | [`mapf`] | — | MovingAI `.map` and `.scen` text formats |
 //! | [`geometry`] | — | points, shapes, each distance test once |
 //! | [`workspace`] | Alg. 1 step 1 | the prepared (spherical) workspace and planning grid |
+//! | [`apf`] | Alg. 1 steps 2, 5; eq. 1–8 | potential field, force, gradient descent with local-minimum detection |
+//! | [`astar`] | Alg. 1 step 7 | A* on the planning grid; the distance field (seek-mode fitness, eq. 12) |
+//! | [`bspline`] | Alg. 1 step 7 | clamped uniform cubic B-spline |
+//! | [`offline`] | Alg. 1 | the offline phase: APF, A* completion from SS, smoothing, resampling |
 #![forbid(unsafe_code)]
 
+pub mod apf;
+pub mod astar;
+pub mod bspline;
 pub mod geometry;
 pub mod grid;
 pub mod mapf;
