@@ -1,0 +1,5 @@
+mod apf;
+mod astar;
+mod bspline;
+mod common;
+mod offline;

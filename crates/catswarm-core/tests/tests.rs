@@ -1,0 +1,3 @@
+//! The core crate's integration tests: one binary (faster to link on 2 cores), one module per phase.
+
+mod suite;
