@@ -355,8 +355,9 @@ fn resample(ws: &Workspace, poly: &[Point]) -> Vec<Point> {
     let mut out = vec![dense[0]];
     let (mut cur, mut s, mut seg) = (dense[0], 0.0f64, 0usize);
     while total - s > 1e-12 {
-        // The point `res` further along (or the end).
-        let target = s + res;
+        // The point `res` further along (or the end); a hair less, so that rounding never
+        // makes a chord on a straight stretch longer than `res`.
+        let target = s + res * (1.0 - 1e-12);
         let (cand, cand_s, cand_seg) = if target >= total {
             (last, total, dense.len() - 1)
         } else {
@@ -367,7 +368,7 @@ fn resample(ws: &Workspace, poly: &[Point]) -> Vec<Point> {
             let t = (target - cum[k]) / (cum[k + 1] - cum[k]);
             (dense[k].lerp(dense[k + 1], t), target, k)
         };
-        if cur.distance(cand) <= res && ws.segment_free(cur, cand) {
+        if cur.distance(cand) <= res * (1.0 + 1e-12) && ws.segment_free(cur, cand) {
             out.push(cand);
             (cur, s, seg) = (cand, cand_s, cand_seg);
         } else {
