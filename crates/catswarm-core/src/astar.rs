@@ -13,7 +13,7 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use crate::grid::Grid;
-use crate::workspace::{Node, Workspace};
+use crate::workspace::{Node, Workspace, DIRS};
 
 /// The octile distance between two nodes, in world units: the length of the shortest
 /// 8-connected path on an empty grid. A* uses it as its heuristic (admissible and consistent).
@@ -149,11 +149,21 @@ impl Search {
             return None;
         }
         let gen2 = 2 * self.generation;
+        let (nx, res) = (ws.nx, ws.resolution);
+        let (tx, ty) = ws.node_coords(to);
+        let diag = res * std::f64::consts::SQRT_2;
+        // The octile heuristic from grid coordinates (no division in the inner loop).
+        let h = |x: usize, y: usize| {
+            let (dx, dy) = (x.abs_diff(tx) as f64, y.abs_diff(ty) as f64);
+            let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
+            res * (hi + (std::f64::consts::SQRT_2 - 1.0) * lo)
+        };
         self.g[from] = 0.0;
         self.parent[from] = NO_PARENT;
         self.stamp[from] = gen2;
+        let (fx, fy) = ws.node_coords(from);
         self.heap.push(Open {
-            f: octile(ws, from, to),
+            f: h(fx, fy),
             g: 0.0,
             node: from as u32,
         });
@@ -166,18 +176,21 @@ impl Search {
             if n == to {
                 return self.path_to(to);
             }
-            for (m, w) in ws.neighbors(n) {
-                let ng = g + w;
-                if ng < self.cost(m) {
-                    if self.closed(m) {
-                        // Cannot happen with a consistent heuristic; kept for safety.
-                        continue;
-                    }
+            let (x, y) = (n % nx, n / nx);
+            for (d, &(dx, dy)) in DIRS.iter().enumerate() {
+                if !ws.edge_free(n, d) {
+                    continue;
+                }
+                // A free move stays on the grid, so the coordinates are in range.
+                let (mx, my) = ((x as i64 + dx) as usize, (y as i64 + dy) as usize);
+                let m = my * nx + mx;
+                let ng = g + if d % 2 == 1 { diag } else { res };
+                if ng < self.cost(m) && !self.closed(m) {
                     self.g[m] = ng;
                     self.parent[m] = node;
                     self.stamp[m] = gen2;
                     self.heap.push(Open {
-                        f: ng + octile(ws, m, to),
+                        f: ng + h(mx, my),
                         g: ng,
                         node: m as u32,
                     });
