@@ -105,6 +105,17 @@ fn paper_robots_in_open_space_follow_the_apf_alone() {
 }
 
 #[test]
+fn robot_already_on_its_goal_gets_a_one_point_path() {
+    let sc = load_toml(
+        "[workspace]\nwidth = 6.0\nheight = 6.0\n[[robots]]\nname = \"still\"\nstart = [2.5, 2.5]\ngoal = [2.5, 2.5]\n",
+    );
+    let ws = Workspace::new(&sc.world);
+    let p = offline::plan_robot(&ws, &sc.robots[0], &sc.apf).unwrap();
+    assert_eq!(p.points, vec![Point::new(2.5, 2.5)]);
+    assert_eq!((p.apf_points, p.local_minimum, p.length), (1, false, 0.0));
+}
+
+#[test]
 fn plan_all_is_deterministic_and_equals_planning_robots_one_by_one() {
     let sc = map_scenario("room-32-32-4.map", "room-32-32-4-random-1.scen", 80);
     let ws = Workspace::new(&sc.world);
