@@ -9,9 +9,23 @@
 //! | [`mapf`] | — | MovingAI `.map` and `.scen` text formats |
 //! | [`geometry`] | — | points, shapes, each distance test once |
 //! | [`workspace`] | Alg. 1 step 1 | the prepared (spherical) workspace and planning grid |
+//! | [`apf`] | Alg. 1 steps 2, 5; eq. 1–8 | potential field, force, gradient descent with local-minimum detection |
+//! | [`astar`] | Alg. 1 step 7 | A* on the planning grid; the distance field (seek-mode fitness, eq. 12) |
+//! | [`bspline`] | Alg. 1 step 7 | clamped uniform cubic B-spline |
+//! | [`offline`] | Alg. 1 | the offline phase: APF, A* completion from SS, smoothing, resampling |
+//! | [`obstacles`] | III.2.A | moving blocks that turn at walls, obstacles and each other |
+//! | [`detect`] | Alg. 2–3, eq. 9 | distance classes through a spatial hash |
+//! | [`csa`] | Alg. 4, eq. 10–15 | mixture ratio, seek copies, tie-break |
+//! | [`navigate`] | eq. 12, step 6.6 | distance-to-goal fields: seek fitness and replanning |
+//! | [`sim`] | Alg. 4, eq. 16–17 | the step-by-step online phase, safe by construction |
+//! | [`deadlock`] | beyond the paper | stall detection, back-off with priority inheritance |
+//! | [`verify`] | — | the independent verifier of the contract's rules |
 //! | [`report`] | Table 1 | `report.json` and `trajectories.csv` as data (the CLI writes them) |
 #![forbid(unsafe_code)]
 
+pub mod apf;
+pub mod astar;
+pub mod bspline;
 pub mod geometry;
 pub mod grid;
 pub mod mapf;

@@ -1,3 +1,5 @@
-//! The core crate's integration tests: one binary, one module per subject (faster to link).
+//! The core crate's integration tests: one binary (faster to link on 2 cores), one module per
+//! subject.
 
 mod online;
+mod suite;
