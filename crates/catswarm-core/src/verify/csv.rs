@@ -1,0 +1,243 @@
+//! Reading `trajectories.csv` (header `step,agent,kind,x,y,mode`) back into [`Trajectories`], for
+//! `catswarm verify SCENARIO DIR`. The text comes from the caller: the library does no I/O.
+
+use std::collections::HashMap;
+
+use super::Trajectories;
+use crate::geometry::Point;
+use crate::scenario::Scenario;
+
+/// Why a trajectories file cannot be used, with the 1-based line where there is one.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}{message}", line.map(|l| format!("line {l}: ")).unwrap_or_default())]
+pub struct CsvError {
+    pub line: Option<usize>,
+    pub message: String,
+}
+
+fn at(line: usize, message: impl Into<String>) -> CsvError {
+    CsvError {
+        line: Some(line),
+        message: message.into(),
+    }
+}
+
+const COLUMNS: [&str; 6] = ["step", "agent", "kind", "x", "y", "mode"];
+const ROBOT_MODES: [&str; 6] = ["start", "path", "seek", "track", "wait", "arrived"];
+
+/// Splits one CSV record: commas, with `"…"` quoting and `""` for a quote inside quotes.
+fn fields(line: &str) -> Result<Vec<String>, &'static str> {
+    let mut out = Vec::new();
+    let mut cur = String::new();
+    let mut chars = line.chars().peekable();
+    let mut quoted = false;
+    while let Some(c) = chars.next() {
+        match (quoted, c) {
+            (true, '"') if chars.peek() == Some(&'"') => {
+                chars.next();
+                cur.push('"');
+            }
+            (true, '"') => quoted = false,
+            (false, '"') if cur.trim().is_empty() => {
+                cur.clear();
+                quoted = true;
+            }
+            (false, ',') => out.push(std::mem::take(&mut cur)),
+            (_, c) => cur.push(c),
+        }
+    }
+    if quoted {
+        return Err("a quoted field is not closed");
+    }
+    out.push(cur);
+    Ok(out)
+}
+
+/// One agent's rows: `(step, position, line)`.
+type Rows = Vec<(usize, Point, usize)>;
+
+/// Parses `trajectories.csv` against the scenario: every scenario robot and moving block must
+/// have exactly one row for every step `0..=T` (`T` the largest step in the file), no other agent
+/// may appear, `kind` must say what the agent is, `x` and `y` must be finite and `mode` one of the
+/// contract's. Columns may come in any order; extra columns are ignored.
+///
+/// # Example
+/// ```
+/// use catswarm_core::scenario::{Format, Scenario, Source};
+/// use catswarm_core::verify::parse_csv;
+/// let text = "[workspace]\nwidth = 10.0\nheight = 10.0\n[[robots]]\nname = \"R1\"\nstart = [1.0, 1.0]\ngoal = [2.0, 1.0]\n";
+/// let src = Source { path: "s.toml", stem: "s", text, format: Format::Toml };
+/// let sc = Scenario::load(src, &mut |_| Err("no files".into())).unwrap();
+/// let t = parse_csv(&sc, "step,agent,kind,x,y,mode\n0,R1,robot,1,1,start\n1,R1,robot,2,1,path\n").unwrap();
+/// assert_eq!(t.robots[0].len(), 2);
+/// let e = parse_csv(&sc, "step,agent,kind,x,y,mode\n0,R1,robot,1,1,start\n1,R1,robot,NaN,1,path\n").unwrap_err();
+/// assert_eq!(e.line, Some(3));
+/// ```
+pub fn parse_csv(sc: &Scenario, text: &str) -> Result<Trajectories, CsvError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut lines = text
+        .lines()
+        .map(|l| l.strip_suffix('\r').unwrap_or(l))
+        .enumerate();
+    let header = match lines.next() {
+        Some((_, h)) if !h.trim().is_empty() => h,
+        _ => {
+            return Err(at(
+                1,
+                format!(
+                    "the file is empty; expected the header `{}`",
+                    COLUMNS.join(",")
+                ),
+            ))
+        }
+    };
+    let names = fields(header).map_err(|e| at(1, e))?;
+    let mut col = [0usize; 6];
+    for (k, want) in COLUMNS.iter().enumerate() {
+        col[k] = names
+            .iter()
+            .position(|n| n.trim() == *want)
+            .ok_or_else(|| {
+                at(
+                    1,
+                    format!(
+                        "the header lacks the column `{want}` (expected `{}`)",
+                        COLUMNS.join(",")
+                    ),
+                )
+            })?;
+    }
+    let width = col.iter().max().map_or(0, |m| m + 1);
+
+    // Agent name -> (is a robot, index in scenario order).
+    let mut agents: HashMap<&str, (bool, usize)> = HashMap::new();
+    for (i, r) in sc.robots.iter().enumerate() {
+        agents.insert(&r.name, (true, i));
+    }
+    for (i, m) in sc.moving.iter().enumerate() {
+        agents.insert(&m.name, (false, i));
+    }
+    let mut robots: Vec<Rows> = vec![Vec::new(); sc.robots.len()];
+    let mut blocks: Vec<Rows> = vec![Vec::new(); sc.moving.len()];
+
+    for (i, raw) in lines {
+        let ln = i + 1;
+        if raw.trim().is_empty() {
+            continue;
+        }
+        let f = fields(raw).map_err(|e| at(ln, e))?;
+        if f.len() < width {
+            return Err(at(
+                ln,
+                format!("{} fields, the header has {}", f.len(), names.len()),
+            ));
+        }
+        let get = |k: usize| f[col[k]].trim();
+        let step = get(0);
+        let step: usize = step.parse().map_err(|_| {
+            at(
+                ln,
+                format!("step `{step}` is not a whole number of 0 or more"),
+            )
+        })?;
+        let name = get(1);
+        let &(is_robot, idx) = agents.get(name).ok_or_else(|| {
+            at(
+                ln,
+                format!("agent `{name}` is neither a robot nor a moving obstacle of the scenario"),
+            )
+        })?;
+        let (what, kind_word) = if is_robot {
+            ("a robot", "robot")
+        } else {
+            ("a moving obstacle", "obstacle")
+        };
+        let kind = get(2);
+        if kind != kind_word {
+            return Err(at(
+                ln,
+                format!("kind `{kind}`: `{name}` is {what}, so its kind is `{kind_word}`"),
+            ));
+        }
+        let coord = |k: usize, axis: &str| -> Result<f64, CsvError> {
+            let s = get(k);
+            match s.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(at(
+                    ln,
+                    format!("{axis} `{s}` of `{name}` at step {step} is not a finite number"),
+                )),
+            }
+        };
+        let p = Point::new(coord(3, "x")?, coord(4, "y")?);
+        let mode = get(5);
+        let mode_ok = if is_robot {
+            ROBOT_MODES.contains(&mode)
+        } else {
+            mode == "moving"
+        };
+        if !mode_ok {
+            let allowed = if is_robot {
+                ROBOT_MODES.join(", ")
+            } else {
+                "moving".to_string()
+            };
+            return Err(at(
+                ln,
+                format!("mode `{mode}` of `{name}` is not one of {allowed}"),
+            ));
+        }
+        let rows = if is_robot {
+            &mut robots[idx]
+        } else {
+            &mut blocks[idx]
+        };
+        rows.push((step, p, ln));
+    }
+
+    let last = robots.iter().chain(&blocks).flatten().map(|r| r.0).max();
+    let Some(last) = last else {
+        return Err(CsvError {
+            line: None,
+            message: "the file has a header but no rows".into(),
+        });
+    };
+    let robot_names = sc.robots.iter().map(|r| ("robot", r.name.as_str()));
+    let block_names = sc
+        .moving
+        .iter()
+        .map(|m| ("moving obstacle", m.name.as_str()));
+    let mut tracks = robots.into_iter().chain(blocks).zip(robot_names.chain(block_names)).map(|(mut rows, (what, name))| {
+        rows.sort_by_key(|r| (r.0, r.2));
+        let missing = |step: usize| CsvError {
+            line: None,
+            message: if rows.is_empty() {
+                format!("{what} `{name}` of the scenario has no rows")
+            } else {
+                format!("{what} `{name}` has no row for step {step} (the file has steps 0 to {last})")
+            },
+        };
+        let mut out = Vec::with_capacity(rows.len());
+        for (k, w) in rows.iter().enumerate() {
+            if k > 0 && rows[k - 1].0 == w.0 {
+                return Err(at(w.2, format!("a second row for `{name}` at step {} (the first is on line {})", w.0, rows[k - 1].2)));
+            }
+            if w.0 != out.len() {
+                return Err(missing(out.len()));
+            }
+            out.push(w.1);
+        }
+        if out.len() != last + 1 {
+            return Err(missing(out.len()));
+        }
+        Ok(out)
+    });
+    let mut t = Trajectories::default();
+    for _ in 0..sc.robots.len() {
+        t.robots.push(tracks.next().expect("one track per robot")?);
+    }
+    for track in tracks {
+        t.blocks.push(track?);
+    }
+    Ok(t)
+}
