@@ -1,6 +1,7 @@
 //! Reading `trajectories.csv` (header `step,agent,kind,x,y,mode`) back into [`Trajectories`], for
 //! `catswarm verify SCENARIO DIR`. The text comes from the caller: the library does no I/O.
 
+use std::borrow::Cow;
 use std::collections::HashMap;
 
 use super::Trajectories;
@@ -25,8 +26,12 @@ fn at(line: usize, message: impl Into<String>) -> CsvError {
 const COLUMNS: [&str; 6] = ["step", "agent", "kind", "x", "y", "mode"];
 const ROBOT_MODES: [&str; 6] = ["start", "path", "seek", "track", "wait", "arrived"];
 
-/// Splits one CSV record: commas, with `"…"` quoting and `""` for a quote inside quotes.
-fn fields(line: &str) -> Result<Vec<String>, &'static str> {
+/// Splits one CSV record: commas, with `"…"` quoting and `""` for a quote inside quotes. A record
+/// without quotes (what catswarm writes) is split without copying.
+fn fields(line: &str) -> Result<Vec<Cow<'_, str>>, &'static str> {
+    if !line.contains('"') {
+        return Ok(line.split(',').map(Cow::Borrowed).collect());
+    }
     let mut out = Vec::new();
     let mut cur = String::new();
     let mut chars = line.chars().peekable();
@@ -42,14 +47,14 @@ fn fields(line: &str) -> Result<Vec<String>, &'static str> {
                 cur.clear();
                 quoted = true;
             }
-            (false, ',') => out.push(std::mem::take(&mut cur)),
+            (false, ',') => out.push(Cow::Owned(std::mem::take(&mut cur))),
             (_, c) => cur.push(c),
         }
     }
     if quoted {
         return Err("a quoted field is not closed");
     }
-    out.push(cur);
+    out.push(Cow::Owned(cur));
     Ok(out)
 }
 
@@ -134,13 +139,14 @@ pub fn parse_csv(sc: &Scenario, text: &str) -> Result<Trajectories, CsvError> {
         }
         let get = |k: usize| f[col[k]].trim();
         let step = get(0);
+        // The name as written: a scenario name may start or end with a space.
+        let name: &str = &f[col[1]];
         let step: usize = step.parse().map_err(|_| {
             at(
                 ln,
                 format!("step `{step}` is not a whole number of 0 or more"),
             )
         })?;
-        let name = get(1);
         let &(is_robot, idx) = agents.get(name).ok_or_else(|| {
             at(
                 ln,
@@ -202,42 +208,44 @@ pub fn parse_csv(sc: &Scenario, text: &str) -> Result<Trajectories, CsvError> {
             message: "the file has a header but no rows".into(),
         });
     };
-    let robot_names = sc.robots.iter().map(|r| ("robot", r.name.as_str()));
-    let block_names = sc
-        .moving
-        .iter()
-        .map(|m| ("moving obstacle", m.name.as_str()));
-    let mut tracks = robots.into_iter().chain(blocks).zip(robot_names.chain(block_names)).map(|(mut rows, (what, name))| {
-        rows.sort_by_key(|r| (r.0, r.2));
-        let missing = |step: usize| CsvError {
-            line: None,
-            message: if rows.is_empty() {
-                format!("{what} `{name}` of the scenario has no rows")
-            } else {
-                format!("{what} `{name}` has no row for step {step} (the file has steps 0 to {last})")
-            },
-        };
-        let mut out = Vec::with_capacity(rows.len());
-        for (k, w) in rows.iter().enumerate() {
-            if k > 0 && rows[k - 1].0 == w.0 {
-                return Err(at(w.2, format!("a second row for `{name}` at step {} (the first is on line {})", w.0, rows[k - 1].2)));
-            }
-            if w.0 != out.len() {
-                return Err(missing(out.len()));
-            }
-            out.push(w.1);
+    let robots = robots.into_iter().zip(&sc.robots);
+    let robots = robots.map(|(rows, r)| one_track(rows, "robot", &r.name, last));
+    let blocks = blocks.into_iter().zip(&sc.moving);
+    let blocks = blocks.map(|(rows, m)| one_track(rows, "moving obstacle", &m.name, last));
+    let t = Trajectories {
+        robots: robots.collect::<Result<_, _>>()?,
+        blocks: blocks.collect::<Result<_, _>>()?,
+    };
+    Ok(t)
+}
+
+/// One agent's positions at steps `0..=last`, from its rows in any order.
+fn one_track(mut rows: Rows, what: &str, name: &str, last: usize) -> Result<Vec<Point>, CsvError> {
+    rows.sort_by_key(|r| (r.0, r.2));
+    let missing = |step: usize| CsvError {
+        line: None,
+        message: if rows.is_empty() {
+            format!("{what} `{name}` of the scenario has no rows")
+        } else {
+            format!("{what} `{name}` has no row for step {step} (the file has steps 0 to {last})")
+        },
+    };
+    let mut out = Vec::with_capacity(rows.len());
+    for (k, &(step, p, line)) in rows.iter().enumerate() {
+        if k > 0 && rows[k - 1].0 == step {
+            let first = rows[k - 1].2;
+            return Err(at(
+                line,
+                format!("a second row for `{name}` at step {step} (the first is on line {first})"),
+            ));
         }
-        if out.len() != last + 1 {
+        if step != out.len() {
             return Err(missing(out.len()));
         }
-        Ok(out)
-    });
-    let mut t = Trajectories::default();
-    for _ in 0..sc.robots.len() {
-        t.robots.push(tracks.next().expect("one track per robot")?);
+        out.push(p);
     }
-    for track in tracks {
-        t.blocks.push(track?);
+    if out.len() != last + 1 {
+        return Err(missing(out.len()));
     }
-    Ok(t)
+    Ok(out)
 }
