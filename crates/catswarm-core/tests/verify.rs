@@ -415,6 +415,28 @@ pub fn case_polygon_sliver() -> Case {
     }
 }
 
+/// A jumps 18 units in one step, straight through B: a speed violation, and a robot-robot one
+/// that check.py's hash (sized for legal moves) cannot see; the verifier's hash keeps such movers
+/// apart and compares them with everyone.
+pub fn case_teleport_through() -> Case {
+    let mut toml = String::from("name = \"teleport\"\n[workspace]\nwidth = 20.0\nheight = 20.0\n");
+    toml.push_str(&robot("A", (1.0, 10.0), (19.0, 10.0)));
+    toml.push_str(&robot("B", (10.0, 10.0), (10.0, 10.0)));
+    Case {
+        name: "teleport-through",
+        toml,
+        map: None,
+        traj: Trajectories {
+            robots: vec![
+                track(&[(1.0, 10.0), (19.0, 10.0)], 2),
+                track(&[(10.0, 10.0)], 2),
+            ],
+            blocks: vec![],
+        },
+        expect: vec![(RobotRobot, 1, vec!["A", "B"]), (Speed, 1, vec!["A"])],
+    }
+}
+
 /// Every case on which check.py and this verifier must agree.
 pub fn agreeing_cases() -> Vec<Case> {
     vec![
@@ -522,6 +544,11 @@ fn diagonal_cutting_a_blocked_cells_corner_is_caught() {
 #[test]
 fn swap_and_crossing_between_whole_steps_are_caught() {
     case_swap_and_crossing().check();
+}
+
+#[test]
+fn a_robot_jumping_through_another_is_caught() {
+    case_teleport_through().check();
 }
 
 #[test]

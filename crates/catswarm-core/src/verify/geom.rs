@@ -210,6 +210,47 @@ mod tests {
         assert!(!seg_enters_poly(p(2.0, 2.0), p(2.0, 2.0), &tri, 1e-6));
     }
 
+    /// Dense sampling (check.py's method with 4,001 points instead of 33) never finds a deep
+    /// point that the exact test misses, on random star-shaped (so simple, often non-convex)
+    /// polygons and random moves.
+    #[test]
+    fn polygon_entry_finds_whatever_sampling_finds() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let (mut hits, mut both) = (0, 0);
+        for _ in 0..2000 {
+            let n = rng.gen_range(3..9);
+            let mut angles: Vec<f64> = (0..n)
+                .map(|_| rng.gen_range(0.0..std::f64::consts::TAU))
+                .collect();
+            angles.sort_by(f64::total_cmp);
+            let poly: Vec<Point> = angles
+                .iter()
+                .map(|a| {
+                    let r = rng.gen_range(0.2..2.0);
+                    p(r * a.cos(), r * a.sin())
+                })
+                .collect();
+            let a = p(rng.gen_range(-2.5..2.5), rng.gen_range(-2.5..2.5));
+            let b = a + p(rng.gen_range(-1.5..1.5), rng.gen_range(-1.5..1.5));
+            let exact = seg_enters_poly(a, b, &poly, 1e-6);
+            let n = poly.len();
+            let sampled = (0..=4000).any(|k| {
+                let q = a + (b - a) * (k as f64 / 4000.0);
+                point_in_poly(q, &poly)
+                    && (0..n).all(|i| seg_point_dist(poly[i], poly[(i + 1) % n], q) > 1e-6)
+            });
+            assert!(
+                exact || !sampled,
+                "sampling finds an entry the exact test misses: {a} {b} {poly:?}"
+            );
+            hits += exact as usize;
+            both += (exact && sampled) as usize;
+        }
+        // The random moves do enter polygons, and sampling nearly always agrees.
+        assert!(hits > 300 && both * 100 >= hits * 99, "{hits} {both}");
+    }
+
     #[test]
     fn closest_approach_of_a_swap_is_zero() {
         assert_eq!(

@@ -11,7 +11,7 @@ use std::process::Command;
 use catswarm_core::verify::verify;
 
 use super::csv::write_csv;
-use super::{agreeing_cases, case_polygon_sliver, Case, MAP_NAME};
+use super::{agreeing_cases, case_polygon_sliver, case_teleport_through, Case, MAP_NAME};
 
 fn checker() -> Option<PathBuf> {
     let shared = std::env::var_os("CATSWARM_SHARED")
@@ -114,7 +114,7 @@ fn check_py_counts_what_the_verifier_counts() {
     }
 }
 
-/// The one known disagreement: check.py samples 33 points along a move, and a move that skims a
+/// Known disagreement 1: check.py samples 33 points along a move, and a move that skims a
 /// polygon's corner between two samples passes its test. The verifier's test is exact.
 #[test]
 fn check_py_misses_a_polygon_skimmed_between_samples() {
@@ -122,4 +122,16 @@ fn check_py_misses_a_polygon_skimmed_between_samples() {
     let c = case_polygon_sliver();
     assert_eq!(ours(&c).0, 1);
     assert_eq!(run_checker(&checker, &c).0, 0);
+}
+
+/// Known disagreement 2: check.py's robot-robot hash assumes legal moves, so a robot that jumps
+/// through another in one step is only a speed violation there.
+#[test]
+fn check_py_misses_a_robot_jumping_through_another() {
+    let Some(checker) = checker() else { return };
+    let c = case_teleport_through();
+    let (_, kinds) = run_checker(&checker, &c);
+    assert_eq!(kinds.get("speed"), Some(&1));
+    assert_eq!(kinds.get("robot-robot"), None);
+    assert_eq!(ours(&c).1.get("robot-robot"), Some(&1));
 }
