@@ -5,18 +5,17 @@
 //! passes.
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use catswarm_core::verify::verify;
+use catswarm_core::scenario::{Format, Scenario, Source, PAPER_TOML};
+use catswarm_core::verify::{verify, Trajectories, Verdict};
 
 use super::csv::write_csv;
 use super::{agreeing_cases, case_polygon_sliver, case_teleport_through, Case, MAP_NAME};
 
 fn checker() -> Option<PathBuf> {
-    let shared = std::env::var_os("CATSWARM_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared"));
+    let shared = shared();
     let path = shared.join("tools/check.py");
     if !path.is_file() {
         println!(
@@ -32,20 +31,42 @@ fn checker() -> Option<PathBuf> {
     Some(path)
 }
 
+/// The shared folder: `CATSWARM_SHARED`, or `shared/` beside the repository.
+fn shared() -> PathBuf {
+    std::env::var_os("CATSWARM_SHARED")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared"))
+}
+
 /// check.py's verdict on a case: the violation count and the count per kind, from its last line
 /// `... violations N [kind=count,...] ...`.
-fn run_checker(checker: &PathBuf, c: &Case) -> (usize, BTreeMap<String, usize>) {
-    let sc = c.scenario();
-    let v = verify(&sc, &c.traj);
-    let dir =
-        std::env::temp_dir().join(format!("catswarm-verify-{}-{}", std::process::id(), c.name));
+fn run_checker(checker: &Path, c: &Case) -> (usize, BTreeMap<String, usize>) {
+    let files: Vec<(String, String)> = c
+        .map
+        .iter()
+        .map(|m| (MAP_NAME.to_string(), m.to_string()))
+        .collect();
+    run_checker_on(checker, c.name, &c.toml, &files, &c.scenario(), &c.traj)
+}
+
+/// check.py on a scenario's text (with the files it names), its loaded form and trajectories.
+fn run_checker_on(
+    checker: &Path,
+    name: &str,
+    toml: &str,
+    files: &[(String, String)],
+    sc: &Scenario,
+    traj: &Trajectories,
+) -> (usize, BTreeMap<String, usize>) {
+    let v = verify(sc, traj);
+    let dir = std::env::temp_dir().join(format!("catswarm-verify-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let scen = dir.join("scenario.toml");
-    std::fs::write(&scen, &c.toml).unwrap();
-    if let Some(map) = c.map {
-        std::fs::write(dir.join(MAP_NAME), map).unwrap();
+    std::fs::write(&scen, toml).unwrap();
+    for (file, text) in files {
+        std::fs::write(dir.join(file), text).unwrap();
     }
-    std::fs::write(dir.join("trajectories.csv"), write_csv(&sc, &c.traj)).unwrap();
+    std::fs::write(dir.join("trajectories.csv"), write_csv(sc, traj)).unwrap();
     let reached = v.reached.iter().filter(|r| **r).count();
     let report = format!(
         "{{\"summary\": {{\"collisions\": {}, \"reached\": {reached}}}}}",
@@ -64,8 +85,7 @@ fn run_checker(checker: &PathBuf, c: &Case) -> (usize, BTreeMap<String, usize>) 
     let last = stdout.lines().last().unwrap_or_default();
     let after = last.split("violations ").nth(1).unwrap_or_else(|| {
         panic!(
-            "case {}: unexpected check.py output: {stdout}{}",
-            c.name,
+            "case {name}: unexpected check.py output: {stdout}{}",
             String::from_utf8_lossy(&out.stderr)
         )
     });
@@ -79,8 +99,8 @@ fn run_checker(checker: &PathBuf, c: &Case) -> (usize, BTreeMap<String, usize>) 
         .split(',')
         .filter(|k| *k != "none")
         .map(|k| {
-            let (name, count) = k.split_once('=').expect("kind=count");
-            (name.to_string(), count.parse().expect("a count"))
+            let (kind, count) = k.split_once('=').expect("kind=count");
+            (kind.to_string(), count.parse().expect("a count"))
         })
         .collect();
     let their_reached = last
@@ -90,19 +110,21 @@ fn run_checker(checker: &PathBuf, c: &Case) -> (usize, BTreeMap<String, usize>) 
     assert_eq!(
         their_reached,
         Some(reached.to_string().as_str()),
-        "case {}: reached differs: {last}",
-        c.name
+        "case {name}: reached differs: {last}"
     );
     (n.parse().expect("a violation count"), by_kind)
 }
 
-fn ours(c: &Case) -> (usize, BTreeMap<String, usize>) {
-    let v = verify(&c.scenario(), &c.traj);
+fn count_by_kind(v: &Verdict) -> (usize, BTreeMap<String, usize>) {
     let mut by_kind = BTreeMap::new();
     for x in &v.violations {
         *by_kind.entry(x.kind.as_str().to_string()).or_insert(0) += 1;
     }
     (v.violations.len(), by_kind)
+}
+
+fn ours(c: &Case) -> (usize, BTreeMap<String, usize>) {
+    count_by_kind(&verify(&c.scenario(), &c.traj))
 }
 
 #[test]
@@ -134,4 +156,107 @@ fn check_py_misses_a_robot_jumping_through_another() {
     assert_eq!(kinds.get("speed"), Some(&1));
     assert_eq!(kinds.get("robot-robot"), None);
     assert_eq!(ours(&c).1.get("robot-robot"), Some(&1));
+}
+
+/// A planner that ignores everything: each robot heads straight for its goal, one unit a step,
+/// while each block keeps its velocity. Plenty of every kind of violation, on real geometry.
+fn straight_to_goal(sc: &Scenario, steps: usize) -> Trajectories {
+    let robots = sc
+        .robots
+        .iter()
+        .map(|r| {
+            let mut t = vec![r.start];
+            for _ in 0..steps {
+                let p = *t.last().unwrap();
+                let d = r.goal - p;
+                t.push(if d.length() <= 1.0 {
+                    r.goal
+                } else {
+                    p + d / d.length()
+                });
+            }
+            t
+        })
+        .collect();
+    let blocks = sc
+        .moving
+        .iter()
+        .map(|m| {
+            (0..=steps)
+                .map(|k| m.center + m.velocity * k as f64)
+                .collect()
+        })
+        .collect();
+    Trajectories { robots, blocks }
+}
+
+#[test]
+fn check_py_agrees_on_the_paper_scenario_driven_straight() {
+    let Some(checker) = checker() else { return };
+    let sc = Scenario::paper();
+    let traj = straight_to_goal(&sc, 40);
+    let ours = count_by_kind(&verify(&sc, &traj));
+    assert!(
+        ours.1.len() >= 2,
+        "the straight run should break several rules: {ours:?}"
+    );
+    let theirs = run_checker_on(&checker, "paper-straight", PAPER_TOML, &[], &sc, &traj);
+    println!("paper, straight to goal: {ours:?}");
+    assert_eq!(theirs, ours);
+}
+
+#[test]
+fn check_py_agrees_on_a_movingai_map_driven_straight() {
+    let Some(checker) = checker() else { return };
+    let data = shared().join("data/mapf");
+    let (map, scen) = ("random-32-32-10.map", "random-32-32-10-random-1.scen");
+    let (Ok(map_text), Ok(scen_text)) = (
+        std::fs::read_to_string(data.join(map)),
+        std::fs::read_to_string(data.join(scen)),
+    ) else {
+        println!("skipped: no {map} / {scen} in {}", data.display());
+        return;
+    };
+    let toml = format!(
+        "name = \"random-straight\"\n[workspace]\nmap = \"{map}\"\n\
+         [robots_from_scen]\nfile = \"{scen}\"\ncount = 100\n"
+    );
+    let src = Source {
+        path: "random.toml",
+        stem: "random",
+        text: &toml,
+        format: Format::Toml,
+    };
+    let sc = Scenario::load(src, &mut |f| match f {
+        f if f == map => Ok((f.to_string(), map_text.clone())),
+        f if f == scen => Ok((f.to_string(), scen_text.clone())),
+        _ => Err(format!("no file {f}")),
+    })
+    .expect("the benchmark scenario loads");
+    let traj = straight_to_goal(&sc, 50);
+    let ours = count_by_kind(&verify(&sc, &traj));
+    assert!(
+        ours.1.contains_key("robot-static-obstacle") && ours.1.contains_key("robot-robot"),
+        "{ours:?}"
+    );
+    let files = [
+        (map.to_string(), map_text.clone()),
+        (scen.to_string(), scen_text.clone()),
+    ];
+    let theirs = run_checker_on(&checker, "map-straight", &toml, &files, &sc, &traj);
+    println!("{map}, straight to goal: {ours:?}");
+    assert_eq!(theirs, ours);
+    // The same run snapped to whole cells, as a grid planner moves: agreement there too.
+    let snapped = Trajectories {
+        robots: traj
+            .robots
+            .iter()
+            .map(|t| t.iter().map(|p| p.round()).collect())
+            .collect(),
+        blocks: vec![],
+    };
+    let ours = count_by_kind(&verify(&sc, &snapped));
+    let theirs = run_checker_on(&checker, "map-snapped", &toml, &files, &sc, &snapped);
+    println!("{map}, snapped to cells: {ours:?}");
+    assert_eq!(theirs, ours);
 }
