@@ -3,3 +3,4 @@
 
 mod online;
 mod suite;
+mod verify;
