@@ -88,9 +88,11 @@ fn check(loaded: Loaded, dir: &Path) -> Result<Outcome, Fatal> {
             "{shown}: cannot read: {e}; give the folder a run wrote"
         ))
     })?;
-    let traj = crate::csv::parse_trajectories(&loaded.scenario, &text).map_err(|e| {
+    let traj = verify::parse_csv(&loaded.scenario, &text).map_err(|e| {
+        let at = e.line.map(|l| format!(":{l}")).unwrap_or_default();
         Fatal(format!(
-            "{shown}:{e}; give the trajectories.csv a run of this scenario wrote"
+            "{shown}{at}: {}; give the trajectories.csv a run of this scenario wrote",
+            e.message
         ))
     })?;
     let verdict = verify::verify(&loaded.scenario, &traj);

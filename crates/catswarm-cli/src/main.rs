@@ -3,7 +3,6 @@
 
 mod args;
 mod commands;
-mod csv;
 mod input;
 mod output;
 mod table;
