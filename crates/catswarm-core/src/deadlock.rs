@@ -66,7 +66,7 @@ pub(crate) fn resolve(
             bots[i].evade = None;
             let goal = bots[i].goal;
             let pos = bots[i].pos;
-            if let Some(route) = field(fields, ws, i, goal).and_then(|f| f.route(ws, pos)) {
+            if let Some(route) = field(fields, ws, i, goal, pos).and_then(|f| f.route(ws, pos)) {
                 bots[i].set_path(route);
                 bots[i].arrived = false;
             }
@@ -106,7 +106,8 @@ pub(crate) fn resolve(
             // Nothing to move: a fresh plan may find another way.
             if bots[a].stall >= 2 * STALL_STEPS && bots[a].evade.is_none() {
                 let (goal, pos) = (bots[a].goal, bots[a].pos);
-                if let Some(route) = field(fields, ws, a, goal).and_then(|f| f.route(ws, pos)) {
+                if let Some(route) = field(fields, ws, a, goal, pos).and_then(|f| f.route(ws, pos))
+                {
                     bots[a].set_path(route);
                 }
             }

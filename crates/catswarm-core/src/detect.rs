@@ -58,58 +58,79 @@ impl Detection {
     }
 }
 
-/// A uniform hash of points into square cells, rebuilt every step.
+/// Points bucketed into square cells over the workspace, rebuilt every step: a counting sort into
+/// one flat array (no hashing, no allocation per cell).
 #[derive(Debug, Clone)]
 pub struct SpatialHash {
     cell: f64,
-    map: std::collections::HashMap<(i64, i64), Vec<u32>>,
+    origin: Point,
+    nx: usize,
+    ny: usize,
+    /// `items[start[c]..start[c + 1]]` are the ids in cell `c`.
+    start: Vec<u32>,
+    items: Vec<u32>,
 }
 
 impl SpatialHash {
-    pub fn new(cell: f64) -> SpatialHash {
+    /// Cells of side `cell` covering `[min, max]`; points outside go to the border cells.
+    pub fn new(cell: f64, min: Point, max: Point) -> SpatialHash {
+        let nx = (((max.x - min.x) / cell).ceil() as usize).max(1);
+        let ny = (((max.y - min.y) / cell).ceil() as usize).max(1);
         SpatialHash {
             cell,
-            map: std::collections::HashMap::new(),
+            origin: min,
+            nx,
+            ny,
+            start: vec![0; nx * ny + 1],
+            items: Vec::new(),
         }
     }
 
-    fn key(&self, p: Point) -> (i64, i64) {
+    #[inline]
+    fn key(&self, p: Point) -> (usize, usize) {
+        let c = (p - self.origin) / self.cell;
         (
-            (p.x / self.cell).floor() as i64,
-            (p.y / self.cell).floor() as i64,
+            (c.x.floor().max(0.0) as usize).min(self.nx - 1),
+            (c.y.floor().max(0.0) as usize).min(self.ny - 1),
         )
     }
 
-    pub fn clear(&mut self) {
-        self.map.values_mut().for_each(Vec::clear);
-    }
-
-    pub fn insert(&mut self, p: Point, id: usize) {
-        let k = self.key(p);
-        self.map.entry(k).or_default().push(id as u32);
-    }
-
-    pub fn remove(&mut self, p: Point, id: usize) {
-        let k = self.key(p);
-        if let Some(v) = self.map.get_mut(&k) {
-            if let Some(i) = v.iter().position(|&x| x == id as u32) {
-                v.swap_remove(i);
-            }
+    /// Replaces the contents with `points`, id = index.
+    pub fn rebuild(&mut self, points: &[Point]) {
+        self.start.iter_mut().for_each(|s| *s = 0);
+        let keys: Vec<usize> = points
+            .iter()
+            .map(|&p| {
+                let (x, y) = self.key(p);
+                y * self.nx + x
+            })
+            .collect();
+        for &k in &keys {
+            self.start[k + 1] += 1;
+        }
+        for c in 0..self.nx * self.ny {
+            self.start[c + 1] += self.start[c];
+        }
+        let mut fill = self.start.clone();
+        self.items.clear();
+        self.items.resize(points.len(), 0);
+        for (id, &k) in keys.iter().enumerate() {
+            self.items[fill[k] as usize] = id as u32;
+            fill[k] += 1;
         }
     }
 
-    /// Calls `f` with every id stored within `radius` cells' reach of `p` (a superset of the ids
-    /// within `radius`), in a deterministic order.
+    /// The ids in the cells within `radius` of `p`'s cell (a superset of the ids within
+    /// `radius`), in increasing order.
     pub fn near(&self, p: Point, radius: f64, out: &mut Vec<usize>) {
         out.clear();
-        let r = (radius / self.cell).ceil() as i64;
+        let r = (radius / self.cell).ceil() as usize;
         let (kx, ky) = self.key(p);
-        for y in ky - r..=ky + r {
-            for x in kx - r..=kx + r {
-                if let Some(v) = self.map.get(&(x, y)) {
-                    out.extend(v.iter().map(|&i| i as usize));
-                }
-            }
+        for y in ky.saturating_sub(r)..=(ky + r).min(self.ny - 1) {
+            let row = y * self.nx;
+            let (a, b) = (row + kx.saturating_sub(r), row + (kx + r).min(self.nx - 1));
+            let (lo, hi) = (self.start[a] as usize, self.start[b + 1] as usize);
+            out.extend(self.items[lo..hi].iter().map(|&i| i as usize));
         }
         out.sort_unstable();
     }

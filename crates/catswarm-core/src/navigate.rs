@@ -1,34 +1,17 @@
-//! Distance-to-goal fields: one Dijkstra from a goal over the planning grid answers, for every
-//! seek-mode copy, the length of its shortest path to the goal (eq. 12) in O(1), where the paper
-//! plans a path per copy; the same field replans a robot's path after a seek move (Step 6.6).
+//! Distance-to-goal fields. Eq. 12 asks, for every seek-mode copy, the length of its shortest path
+//! to the goal; the paper plans one path per copy. We search once per robot, backwards from the
+//! goal, and keep the search: a reverse resumable A* (Silver 2005) whose heuristic points at the
+//! robot, so it settles the band around the robot's way first and answers each copy in O(1) once
+//! its node is settled; a query off the band resumes the search until that node is settled. The
+//! values are exact shortest free-path lengths on the planning grid (the heuristic is consistent).
+//! The same field replans a robot's path after a seek move (Step 6.6).
 
+use std::cell::RefCell;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use crate::geometry::Point;
 use crate::workspace::{Node, Workspace};
-
-/// Shortest free-path length from every node to one goal point.
-#[derive(Debug, Clone)]
-pub struct GoalField {
-    pub goal: Point,
-    /// Per node, in world units; `INFINITY` where the goal cannot be reached.
-    pub dist: Vec<f32>,
-}
-
-#[derive(PartialEq)]
-struct Key(f32);
-impl Eq for Key {}
-impl PartialOrd for Key {
-    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Key {
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&o.0)
-    }
-}
 
 /// Longest single move: the contract's speed limit.
 fn hop(ws: &Workspace) -> f64 {
@@ -40,8 +23,9 @@ pub fn attach(ws: &Workspace, p: Point) -> Vec<(Node, f64)> {
     let h = hop(ws);
     let (ci, cj) = ws.node_coords(ws.nearest_node(p));
     let mut out = Vec::new();
-    for j in cj.saturating_sub(2)..=(cj + 2).min(ws.ny - 1) {
-        for i in ci.saturating_sub(2)..=(ci + 2).min(ws.nx - 1) {
+    // A node two cells from the nearest one is at least 1.5 cells away: beyond one move.
+    for j in cj.saturating_sub(1)..=(cj + 1).min(ws.ny - 1) {
+        for i in ci.saturating_sub(1)..=(ci + 1).min(ws.nx - 1) {
             let n = j * ws.nx + i;
             let q = ws.node_point(n);
             let d = p.distance(q);
@@ -53,43 +37,168 @@ pub fn attach(ws: &Workspace, p: Point) -> Vec<(Node, f64)> {
     out
 }
 
-impl GoalField {
-    /// Dijkstra from the goal (seeded at the nodes that reach it in one free move).
-    /// `None` when no node reaches the goal.
-    pub fn new(ws: &Workspace, goal: Point) -> Option<GoalField> {
-        let mut dist = vec![f32::INFINITY; ws.len()];
-        let mut heap = BinaryHeap::new();
-        for (n, d) in attach(ws, goal) {
-            dist[n] = d as f32;
-            heap.push(Reverse((Key(d as f32), n)));
-        }
-        if heap.is_empty() {
-            return None;
-        }
-        while let Some(Reverse((Key(d), n))) = heap.pop() {
-            if d > dist[n] {
+/// The resumable search: tentative lengths, settled nodes, the open list keyed by `g + h`
+/// (an `f32` and a node packed in a `u64`, so the heap compares plain integers).
+#[derive(Debug, Clone)]
+struct Search {
+    g: Vec<f32>,
+    settled: Vec<bool>,
+    open: BinaryHeap<Reverse<u64>>,
+    /// Heuristic target in grid coordinates, `None` for a plain Dijkstra.
+    toward: Option<(f64, f64)>,
+}
+
+impl Search {
+    #[inline]
+    fn h(&self, ws: &Workspace, n: Node) -> f32 {
+        let Some((tx, ty)) = self.toward else {
+            return 0.0;
+        };
+        let (i, j) = ws.node_coords(n);
+        let (dx, dy) = ((i as f64 - tx).abs(), (j as f64 - ty).abs());
+        let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
+        // Octile distance, shrunk a hair so f32 rounding cannot make it inconsistent.
+        (((hi - lo) + lo * std::f64::consts::SQRT_2) * ws.resolution * (1.0 - 1e-5)) as f32
+    }
+
+    #[inline]
+    fn push(&mut self, ws: &Workspace, n: Node, g: f32) {
+        let f = g + self.h(ws, n);
+        self.open
+            .push(Reverse(((f.to_bits() as u64) << 32) | n as u64));
+    }
+
+    /// Settles nodes until `n` is settled (or nothing is left); returns its length.
+    fn settle(&mut self, ws: &Workspace, n: Node) -> f32 {
+        while !self.settled[n] {
+            let Some(Reverse(key)) = self.open.pop() else {
+                break;
+            };
+            let m = (key & 0xffff_ffff) as usize;
+            if self.settled[m] {
                 continue;
             }
-            for (m, c) in ws.neighbors(n) {
-                let nd = d + c as f32;
-                if nd < dist[m] {
-                    dist[m] = nd;
-                    heap.push(Reverse((Key(nd), m)));
+            self.settled[m] = true;
+            let gm = self.g[m];
+            for (k, c) in ws.neighbors(m) {
+                let gk = gm + c as f32;
+                if !self.settled[k] && gk < self.g[k] {
+                    self.g[k] = gk;
+                    self.push(ws, k, gk);
                 }
             }
         }
-        Some(GoalField { goal, dist })
+        if self.settled[n] {
+            self.g[n]
+        } else {
+            f32::INFINITY
+        }
+    }
+}
+
+/// Shortest free-path length from the grid's nodes to one goal point, computed as asked.
+#[derive(Debug, Clone)]
+pub struct GoalField {
+    pub goal: Point,
+    search: RefCell<Search>,
+    /// Cached next steps of the shortest paths found so far.
+    next: RefCell<std::collections::HashMap<u32, Option<Step>, NodeHash>>,
+}
+
+/// Node ids are small distinct integers: one multiply hashes them well enough, far cheaper than
+/// SipHash on this hot path (no untrusted keys here).
+#[derive(Debug, Clone, Default)]
+struct NodeHasher(u64);
+
+impl std::hash::Hasher for NodeHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0.rotate_left(8) ^ b as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        }
+    }
+    fn write_u32(&mut self, n: u32) {
+        self.0 = (n as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
+}
+
+type NodeHash = std::hash::BuildHasherDefault<NodeHasher>;
+
+/// The next step of a shortest path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Step {
+    Goal,
+    Node(Node),
+}
+
+impl GoalField {
+    /// A field searched from the goal outwards evenly (a lazy Dijkstra). `None` when no node
+    /// reaches the goal in one free move.
+    pub fn new(ws: &Workspace, goal: Point) -> Option<GoalField> {
+        Self::build(ws, goal, None)
+    }
+
+    /// A field whose search heads for `from` first (where the robot is): cheap for the queries a
+    /// robot near its way makes.
+    pub fn toward(ws: &Workspace, goal: Point, from: Point) -> Option<GoalField> {
+        Self::build(
+            ws,
+            goal,
+            Some((from.x / ws.resolution, from.y / ws.resolution)),
+        )
+    }
+
+    fn build(ws: &Workspace, goal: Point, toward: Option<(f64, f64)>) -> Option<GoalField> {
+        let mut s = Search {
+            g: vec![f32::INFINITY; ws.len()],
+            settled: vec![false; ws.len()],
+            open: BinaryHeap::new(),
+            toward,
+        };
+        let seeds = attach(ws, goal);
+        if seeds.is_empty() {
+            return None;
+        }
+        for (n, d) in seeds {
+            if (d as f32) < s.g[n] {
+                s.g[n] = d as f32;
+                s.push(ws, n, d as f32);
+            }
+        }
+        Some(GoalField {
+            goal,
+            search: RefCell::new(s),
+            next: RefCell::new(std::collections::HashMap::default()),
+        })
+    }
+
+    /// How many nodes the search has settled so far (its cost).
+    pub fn settled(&self) -> usize {
+        self.search.borrow().settled.iter().filter(|&&s| s).count()
+    }
+
+    /// Shortest free-path length from node `n` to the goal; `INFINITY` if unreachable.
+    pub fn dist(&self, ws: &Workspace, n: Node) -> f64 {
+        self.search.borrow_mut().settle(ws, n) as f64
     }
 
     /// Shortest free-path length from `p` to the goal (eq. 12's path length), through the nodes
     /// one move from `p`; `INFINITY` when none reaches it.
     pub fn value_at(&self, ws: &Workspace, p: Point) -> f64 {
+        if let Some(n) = ws.node_at(p) {
+            // On a node (every position of a robot on a map) its own length is the answer.
+            if ws.free.data[n] {
+                return self.dist(ws, n);
+            }
+        }
         if p.distance(self.goal) <= hop(ws) && ws.segment_free(p, self.goal) {
             return p.distance(self.goal);
         }
         attach(ws, p)
             .into_iter()
-            .map(|(n, d)| d + self.dist[n] as f64)
+            .map(|(n, d)| d + self.dist(ws, n))
             .fold(f64::INFINITY, f64::min)
     }
 
@@ -97,36 +206,55 @@ impl GoalField {
     /// replanning). Starts with `p`, ends exactly at the goal; `None` if unreachable.
     pub fn route(&self, ws: &Workspace, p: Point) -> Option<Vec<Point>> {
         let mut out = vec![p];
-        if p.distance(self.goal) <= hop(ws) && ws.segment_free(p, self.goal) {
+        if ws.node_at(p).is_none()
+            && p.distance(self.goal) <= hop(ws)
+            && ws.segment_free(p, self.goal)
+        {
             out.push(self.goal);
             return Some(out);
         }
         let (mut n, _) = attach(ws, p)
             .into_iter()
-            .map(|(n, d)| (n, d + self.dist[n] as f64))
+            .map(|(n, d)| (n, d + self.dist(ws, n)))
             .filter(|x| x.1.is_finite())
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))?;
         loop {
-            let q = ws.node_point(n);
-            out.push(q);
-            let here = self.dist[n] as f64;
-            if q.distance(self.goal) <= hop(ws)
-                && (q.distance(self.goal) - here).abs() < 1e-4
-                && ws.segment_free(q, self.goal)
-            {
-                if q.distance(self.goal) > 1e-12 {
-                    out.push(self.goal);
+            out.push(ws.node_point(n));
+            match self.successor(ws, n)? {
+                Step::Goal => {
+                    if ws.node_point(n).distance(self.goal) > 1e-12 {
+                        out.push(self.goal);
+                    }
+                    return Some(out);
                 }
-                return Some(out);
+                Step::Node(m) => n = m,
             }
-            let next = ws
-                .neighbors(n)
-                .map(|(m, c)| (m, c + self.dist[m] as f64))
-                .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))?;
-            if self.dist[next.0] as f64 >= here {
-                return None;
-            }
-            n = next.0;
         }
+    }
+
+    /// Where the shortest path from node `n` goes next: the goal itself, or a neighbour. Cached,
+    /// so replanning along a known way costs one lookup a node.
+    fn successor(&self, ws: &Workspace, n: Node) -> Option<Step> {
+        if let Some(&c) = self.next.borrow().get(&(n as u32)) {
+            return c;
+        }
+        let here = self.dist(ws, n);
+        let q = ws.node_point(n);
+        let step = if !here.is_finite() {
+            None
+        } else if q.distance(self.goal) <= hop(ws)
+            && (q.distance(self.goal) - here).abs() < 1e-4
+            && ws.segment_free(q, self.goal)
+        {
+            Some(Step::Goal)
+        } else {
+            ws.neighbors(n)
+                .map(|(m, c)| (m, c + self.dist(ws, m)))
+                .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+                .filter(|&(m, _)| self.dist(ws, m) < here)
+                .map(|(m, _)| Step::Node(m))
+        };
+        self.next.borrow_mut().insert(n as u32, step);
+        step
     }
 }

@@ -218,7 +218,11 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
         })
         .collect();
     let mut block_tracks: Vec<Vec<Point>> = blocks.centers.iter().map(|&c| vec![c]).collect();
-    let mut hash = SpatialHash::new((sep + 2.0 * hop).max(ws.resolution));
+    let mut hash = SpatialHash::new(
+        (sep + 2.0 * hop).max(ws.resolution),
+        Point::splat(-1.0),
+        Point::new(sc.world.width, sc.world.height) + Point::splat(1.0),
+    );
     let mut run = Run::default();
     let mut scratch = Vec::new();
     let mut objects = Vec::new();
@@ -237,11 +241,8 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
             .collect();
         let flags = csa::assign_flags(&remaining, sc.csa.mixture_ratio, &mut rng);
 
-        hash.clear();
-        for (i, b) in bots.iter().enumerate() {
-            hash.insert(b.pos, i);
-        }
         let pos: Vec<Point> = bots.iter().map(|b| b.pos).collect();
+        hash.rebuild(&pos);
         run.deadlocks_resolved += deadlock::resolve(&mut bots, ws, &hash, sep, t, &mut fields);
 
         let mut committed: Vec<Option<Point>> = vec![None; n];
@@ -322,7 +323,7 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
                 .is_some_and(|p| p.distance(next) <= 1e-12);
             b.pos = next;
             if replan && b.evade.is_none() {
-                let f = field(&mut fields, ws, i, b.goal);
+                let f = field(&mut fields, ws, i, b.goal, b.pos);
                 if let Some(route) = f.and_then(|f| f.route(ws, next)) {
                     b.set_path(route);
                     b.arrived = false;
@@ -343,7 +344,7 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
                     b.set_path(p);
                 } else {
                     b.evade = None;
-                    let f = field(&mut fields, ws, i, b.goal);
+                    let f = field(&mut fields, ws, i, b.goal, b.pos);
                     if let Some(route) = f.and_then(|f| f.route(ws, next)) {
                         b.set_path(route);
                         b.arrived = false;
@@ -387,20 +388,35 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
         }
         run.steps = t;
     }
+    if std::env::var_os("CATSWARM_DEBUG_FIELDS").is_some() {
+        let made: Vec<usize> = fields
+            .iter()
+            .flatten()
+            .flatten()
+            .map(|f| f.settled())
+            .collect();
+        eprintln!(
+            "fields made {} settled total {} free nodes {}",
+            made.len(),
+            made.iter().sum::<usize>(),
+            ws.free.data.iter().filter(|&&f| f).count()
+        );
+    }
     run.robots = tracks;
     run.blocks = block_tracks;
     run
 }
 
-/// The robot's distance-to-goal field, computed on first use.
+/// The robot's distance-to-goal field, made on first use with its search aimed at `from`.
 pub(crate) fn field<'f>(
     fields: &'f mut [Option<Option<GoalField>>],
     ws: &Workspace,
     i: usize,
     goal: Point,
+    from: Point,
 ) -> Option<&'f GoalField> {
     fields[i]
-        .get_or_insert_with(|| GoalField::new(ws, goal))
+        .get_or_insert_with(|| GoalField::toward(ws, goal, from))
         .as_ref()
 }
 
@@ -481,7 +497,7 @@ fn seek(
     let copies = csa::seek_copies(here, ws.resolution, &sc.csa, sc.sim.moves, rng);
     let target = b.evade.as_ref().map_or(b.goal, |e| e.refuge);
     let f = if b.evade.is_none() {
-        field(fields, ws, i, b.goal)
+        field(fields, ws, i, b.goal, b.pos)
     } else {
         None
     };

@@ -249,7 +249,27 @@ impl Workspace {
     /// Whether the straight move `a`–`b` is free: both ends inside the (convex) boundary, no
     /// planning obstacle entered, no blocked cell touched.
     pub fn segment_free(&self, a: Point, b: Point) -> bool {
+        // Between two neighbouring grid nodes (every move of a robot on a map, most moves
+        // elsewhere) the answer was computed once, exactly, when the workspace was prepared.
+        if let (Some(n), Some(m)) = (self.node_at(a), self.node_at(b)) {
+            if n == m {
+                return self.free.data[n];
+            }
+            let (i, j) = self.node_coords(n);
+            let (k, l) = self.node_coords(m);
+            let (dx, dy) = (k as i64 - i as i64, l as i64 - j as i64);
+            if let Some(d) = DIRS.iter().position(|&v| v == (dx, dy)) {
+                return self.free.data[n] && self.edge_free(n, d);
+            }
+        }
         self.segment_free_with(a, b, &mut Vec::new())
+    }
+
+    /// The node standing exactly at `p`, if one does.
+    #[inline]
+    pub fn node_at(&self, p: Point) -> Option<Node> {
+        let n = self.nearest_node(p);
+        (self.node_point(n) == p).then_some(n)
     }
 
     fn segment_free_with(&self, a: Point, b: Point, seen: &mut Vec<u32>) -> bool {

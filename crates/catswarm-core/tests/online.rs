@@ -270,3 +270,34 @@ fn same_seed_gives_the_same_run_and_another_seed_may_not() {
     };
     assert_eq!(modes(&a), modes(&b));
 }
+
+/// The lazy, heuristic-guided distance-to-goal field must give exactly the eager Dijkstra's
+/// lengths (the oracle in `astar::distance_field`), whichever node is asked first.
+#[test]
+fn lazy_goal_field_equals_eager_dijkstra_on_maps() {
+    use catswarm_core::astar::distance_field;
+    use catswarm_core::navigate::GoalField;
+    for (map, scen) in [
+        ("maze-32-32-2.map", "maze-32-32-2-random-1.scen"),
+        ("room-32-32-4.map", "room-32-32-4-random-1.scen"),
+    ] {
+        let sc = crate::suite::common::map_scenario(map, scen, 6);
+        let ws = Workspace::new(&sc.world);
+        for r in &sc.robots {
+            let eager = distance_field(&ws, ws.nearest_node(r.goal));
+            let lazy = GoalField::toward(&ws, r.goal, r.start).expect("goal on a free cell");
+            // Ask in an order unrelated to the search's: far corner first, then every node.
+            for n in (0..ws.len()).rev() {
+                let (a, b) = (eager.data[n] as f64, lazy.dist(&ws, n));
+                assert!(
+                    a == b || (a - b).abs() < 1e-3,
+                    "{map} node {n}: eager {a} lazy {b}"
+                );
+            }
+            let route = lazy.route(&ws, r.start).expect("a route");
+            let len: f64 = route.windows(2).map(|w| w[0].distance(w[1])).sum();
+            assert!((len - eager.data[ws.nearest_node(r.start)] as f64).abs() < 1e-3);
+            assert!(route.windows(2).all(|w| ws.segment_free(w[0], w[1])));
+        }
+    }
+}

@@ -1,5 +1,5 @@
 mod apf;
 mod astar;
 mod bspline;
-mod common;
+pub mod common;
 mod offline;
