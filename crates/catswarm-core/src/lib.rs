@@ -19,6 +19,7 @@
 //! | [`navigate`] | eq. 12, step 6.6 | distance-to-goal fields: seek fitness and replanning |
 //! | [`sim`] | Alg. 4, eq. 16–17 | the step-by-step online phase, safe by construction |
 //! | [`deadlock`] | beyond the paper | stall detection, back-off with priority inheritance |
+//! | [`escape`] | beyond the paper | getting out of a block's foreseen way |
 //! | [`verify`] | — | the independent verifier of the contract's rules |
 //! | [`report`] | Table 1 | `report.json` and `trajectories.csv` as data (the CLI writes them) |
 #![forbid(unsafe_code)]
@@ -38,6 +39,7 @@ pub use workspace::Workspace;
 pub mod csa;
 pub mod deadlock;
 pub mod detect;
+pub mod escape;
 pub mod navigate;
 pub mod obstacles;
 pub mod offline;

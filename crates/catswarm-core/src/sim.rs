@@ -84,8 +84,12 @@ impl Bot {
     }
 }
 
-/// What the robots know this step: everyone's current position, the commitments so far, the
-/// blocks' current and next positions.
+/// What the robots know this step: everyone's current position, the commitments so far, and the
+/// blocks' positions now, next step (what Algorithm 2 uses) and a few steps further.
+///
+/// Blocks do not react to robots, so their rule (straight on, turning at walls, obstacles and each
+/// other, a seeded draw when both reflections are blocked, from a random stream of their own)
+/// foresees them exactly: `future[0]` is now, `future[s]` is `s` steps ahead.
 pub(crate) struct StepView<'a> {
     pub ws: &'a Workspace,
     pub sep: f64,
@@ -93,9 +97,9 @@ pub(crate) struct StepView<'a> {
     pub pos: &'a [Point],
     pub committed: &'a [Option<Point>],
     pub hash: &'a SpatialHash,
-    pub blocks_now: &'a [Point],
-    pub blocks_next: &'a [Point],
-    pub blocks: &'a Blocks,
+    pub future: &'a [Vec<Point>],
+    /// Half sizes of the blocks.
+    pub half: &'a [Point],
     pub reach: f64,
 }
 
@@ -121,41 +125,27 @@ impl StepView<'_> {
                 return false;
             }
         }
-        (0..self.blocks_now.len()).all(|k| {
-            robot_block_distance(
-                from,
-                to,
-                self.blocks_now[k],
-                self.blocks_next[k],
-                self.blocks.half[k],
-            ) >= self.clear + MARGIN
+        self.clear_of_blocks(from, to, 1)
+    }
+
+    /// Whether the move `from`→`to` over the step that ends `s` steps ahead keeps the clearance
+    /// from every block.
+    pub fn clear_of_blocks(&self, from: Point, to: Point, s: usize) -> bool {
+        let (a, b) = (&self.future[s - 1], &self.future[s]);
+        (0..a.len()).all(|k| {
+            robot_block_distance(from, to, a[k], b[k], self.half[k]) >= self.clear + MARGIN
         })
     }
 
-    /// How much the blocks threaten position `p` if the robot then stood still: a block threatens
-    /// the lane it sweeps ahead of itself (its width plus the clearance, along its velocity), the
-    /// more the sooner it gets there, for [`LOOKAHEAD`] steps ahead. 0 outside every lane. Only
-    /// leaving the lane helps, so a dodge steps sideways instead of running ahead of the block
-    /// into a wall.
+    /// How much the blocks threaten position `p` if the robot stood there from the next step
+    /// on: every foreseen step whose block would come within the clearance adds weight, the
+    /// sooner the more. 0 when no block will come near within the foresight.
     pub fn danger(&self, p: Point) -> f64 {
+        let last = self.future.len() - 1;
         let mut total = 0.0;
-        for k in 0..self.blocks_next.len() {
-            let v = self.blocks.velocities[k];
-            let speed = v.length();
-            if speed == 0.0 {
-                continue;
-            }
-            let (u, h) = (v / speed, self.blocks.half[k]);
-            let n = u.perp();
-            let rel = p - self.blocks_next[k];
-            let side = h.x * n.x.abs() + h.y * n.y.abs() + self.clear;
-            let front = h.x * u.x.abs() + h.y * u.y.abs() + self.clear;
-            let along = rel.dot(u);
-            if rel.dot(n).abs() < side - 1e-9 && along > -front {
-                let steps = (along - front).max(0.0) / speed;
-                if steps <= LOOKAHEAD as f64 {
-                    total += 1.0 + LOOKAHEAD as f64 - steps;
-                }
+        for s in 2..=last {
+            if !self.clear_of_blocks(p, p, s) {
+                total += (last + 2 - s) as f64;
             }
         }
         total
@@ -164,9 +154,9 @@ impl StepView<'_> {
     /// Whether a block is in the short or medium class of robot `p`'s surroundings: measured as
     /// the gap to the block's box less the clearance, in separation units (Algorithm 4 step 5).
     pub fn block_near(&self, p: Point, unit: f64) -> bool {
-        (0..self.blocks_now.len()).any(|k| {
-            let h = self.blocks.half[k];
-            let d = [self.blocks_now[k], self.blocks_next[k]]
+        (0..self.half.len()).any(|k| {
+            let h = self.half[k];
+            let d = [self.future[0][k], self.future[1][k]]
                 .iter()
                 .map(|c| crate::geometry::point_rect_distance(p, *c - h, *c + h))
                 .fold(f64::INFINITY, f64::min);
@@ -208,7 +198,17 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
         })
         .collect();
     let mut fields: Vec<Option<Option<GoalField>>> = vec![None; n];
+    // The blocks run ahead of the robots by the foresight, on their own random stream.
     let mut blocks = Blocks::new(&sc.moving);
+    let mut block_rng = ChaCha8Rng::seed_from_u64(sc.seed);
+    block_rng.set_stream(1);
+    let mut future: std::collections::VecDeque<Vec<Point>> = std::collections::VecDeque::new();
+    future.push_back(blocks.centers.clone());
+    for _ in 0..=LOOKAHEAD {
+        blocks.advance(&sc.world, &mut block_rng);
+        future.push_back(blocks.centers.clone());
+    }
+    let half = blocks.half.clone();
     let mut tracks: Vec<RobotTrack> = bots
         .iter()
         .map(|b| RobotTrack {
@@ -217,23 +217,19 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
             ..RobotTrack::default()
         })
         .collect();
-    let mut block_tracks: Vec<Vec<Point>> = blocks.centers.iter().map(|&c| vec![c]).collect();
+    let mut block_tracks: Vec<Vec<Point>> = future[0].iter().map(|&c| vec![c]).collect();
     let mut hash = SpatialHash::new(
         (sep + 2.0 * hop).max(ws.resolution),
         Point::splat(-1.0),
         Point::new(sc.world.width, sc.world.height) + Point::splat(1.0),
     );
     let mut run = Run::default();
-    let mut scratch = Vec::new();
-    let mut objects = Vec::new();
 
     for t in 1..=sc.sim.max_steps as usize {
         if bots.iter().all(|b| b.arrived && b.evade.is_none()) && t > 1 {
             break;
         }
-        let blocks_now = blocks.centers.clone();
-        blocks.advance(&sc.world, &mut rng);
-        let blocks_next = blocks.centers.clone();
+        let future_now: Vec<Vec<Point>> = future.iter().cloned().collect();
 
         let remaining: Vec<Option<f64>> = bots
             .iter()
@@ -245,7 +241,7 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
         hash.rebuild(&pos);
         run.deadlocks_resolved += deadlock::resolve(&mut bots, ws, &hash, sep, t, &mut fields);
 
-        let mut committed: Vec<Option<Point>> = vec![None; n];
+        let committed: Vec<Option<Point>> = vec![None; n];
         // Who decides first: robots a block threatens, then evading, then stalled robots, then the
         // rest; arrived robots last. Within a class, by rank.
         let order = {
@@ -256,16 +252,18 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
                 pos: &pos,
                 committed: &committed,
                 hash: &hash,
-                blocks_now: &blocks_now,
-                blocks_next: &blocks_next,
-                blocks: &blocks,
+                future: &future_now,
+                half: &half,
                 reach: hop,
             };
-            let mut order: Vec<(u8, u32, usize)> = bots
+            // Robots a block threatens go first, the least threatened (farthest down the lane)
+            // first, so the ones ahead make room for those behind.
+            let mut order: Vec<(u8, u64, u32, usize)> = bots
                 .iter()
                 .enumerate()
                 .map(|(i, b)| {
-                    let class = if view.danger(b.pos) > 0.0 {
+                    let danger = view.danger(b.pos);
+                    let class = if danger > 0.0 {
                         0
                     } else if b.evade.is_some() {
                         1
@@ -276,82 +274,36 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
                     } else {
                         4
                     };
-                    (class, b.rank, i)
+                    (class, (danger * 1e6) as u64, b.rank, i)
                 })
                 .collect();
             order.sort_unstable();
             order
         };
-        let mut modes = vec![Mode::Wait; n];
-        for &(_, _, i) in &order {
-            let view = StepView {
-                ws,
-                sep,
-                clear,
-                pos: &pos,
-                committed: &committed,
-                hash: &hash,
-                blocks_now: &blocks_now,
-                blocks_next: &blocks_next,
-                blocks: &blocks,
-                reach: hop,
-            };
-            let clock = std::time::Instant::now();
-            let (next, mode, replan) = decide(
-                i,
-                &bots,
-                &view,
-                &flags,
-                sc,
-                unit,
-                &mut rng,
-                &mut fields,
-                &mut scratch,
-                &mut objects,
-            );
-            if mode == Mode::Seek {
-                run.seek_decisions += 1;
-                run.seek_seconds += clock.elapsed().as_secs_f64();
-            }
-            committed[i] = Some(next);
-            modes[i] = mode;
-            let b = &mut bots[i];
-            let moved = next.distance(b.pos) > 1e-12;
-            let on_plan = b
-                .path
-                .get(b.cursor)
-                .is_some_and(|p| p.distance(next) <= 1e-12);
-            b.pos = next;
-            if replan && b.evade.is_none() {
-                let f = field(&mut fields, ws, i, b.goal, b.pos);
-                if let Some(route) = f.and_then(|f| f.route(ws, next)) {
-                    b.set_path(route);
-                    b.arrived = false;
-                }
-            } else if on_plan {
-                b.cursor += 1;
-            } else if moved {
-                // Off the plan without a replan (a dodge): rejoin the plan from here when its next
-                // point is one free move away, else give up any evasion and replan to the goal.
-                let rejoin = b
-                    .path
-                    .get(b.cursor)
-                    .copied()
-                    .filter(|&q| q.distance(next) <= hop + 1e-9 && ws.segment_free(next, q));
-                if let Some(q) = rejoin {
-                    let mut p = vec![next, q];
-                    p.extend_from_slice(&b.path[b.cursor + 1..]);
-                    b.set_path(p);
-                } else {
-                    b.evade = None;
-                    let f = field(&mut fields, ws, i, b.goal, b.pos);
-                    if let Some(route) = f.and_then(|f| f.route(ws, next)) {
-                        b.set_path(route);
-                        b.arrived = false;
-                    }
-                }
-            }
+        let mut step = Step {
+            ws,
+            sc,
+            unit,
+            hop,
+            pos: &pos,
+            hash: &hash,
+            future: &future_now,
+            half: &half,
+            flags: &flags,
+            bots: &mut bots,
+            committed,
+            busy: vec![false; n],
+            modes: vec![Mode::Wait; n],
+            fields: &mut fields,
+            rng: &mut rng,
+            scratch: Vec::new(),
+            objects: Vec::new(),
+            run: &mut run,
+        };
+        for &(_, _, _, i) in &order {
+            step.settle(i, None, 0);
         }
+        let modes = std::mem::take(&mut step.modes);
         for (i, b) in bots.iter_mut().enumerate() {
             let rem = b.remaining();
             let holding = b
@@ -383,7 +335,10 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
             tr.positions.push(b.pos);
             tr.modes.push(mode);
         }
-        for (k, c) in blocks.centers.iter().enumerate() {
+        future.pop_front();
+        blocks.advance(&sc.world, &mut block_rng);
+        future.push_back(blocks.centers.clone());
+        for (k, c) in future[0].iter().enumerate() {
             block_tracks[k].push(*c);
         }
         run.steps = t;
@@ -405,6 +360,244 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
     run.robots = tracks;
     run.blocks = block_tracks;
     run
+}
+
+/// How many robots deep one robot may push others out of its way in a step.
+const PUSH_DEPTH: usize = 3;
+/// Steps without progress after which a robot starts pushing.
+const PUSH_STALL: u32 = 2;
+
+/// One step's decisions. Robots settle one after another; a robot that cannot move may first
+/// make the robot in its way settle, asking it to vacate its place (priority inheritance, as in
+/// PIBT), to a depth of [`PUSH_DEPTH`]: beyond the paper, which lets such robots wait.
+struct Step<'a> {
+    ws: &'a Workspace,
+    sc: &'a Scenario,
+    unit: f64,
+    hop: f64,
+    pos: &'a [Point],
+    hash: &'a SpatialHash,
+    future: &'a [Vec<Point>],
+    half: &'a [Point],
+    flags: &'a [bool],
+    bots: &'a mut Vec<Bot>,
+    committed: Vec<Option<Point>>,
+    /// Robots settled or being settled (on the chain of pushes) this step.
+    busy: Vec<bool>,
+    modes: Vec<Mode>,
+    fields: &'a mut Vec<Option<Option<GoalField>>>,
+    rng: &'a mut ChaCha8Rng,
+    scratch: Vec<usize>,
+    objects: Vec<(usize, Point, Point)>,
+    run: &'a mut Run,
+}
+
+macro_rules! view {
+    ($s:expr) => {
+        StepView {
+            ws: $s.ws,
+            sep: $s.sc.sim.robot_separation,
+            clear: $s.sc.sim.obstacle_clearance,
+            pos: $s.pos,
+            committed: &$s.committed,
+            hash: $s.hash,
+            future: $s.future,
+            half: $s.half,
+            reach: $s.hop,
+        }
+    };
+}
+
+impl Step<'_> {
+    /// Decides robot `i`'s move and commits it. `requester`: the robot that asked `i` to vacate.
+    fn settle(&mut self, i: usize, requester: Option<usize>, depth: usize) {
+        if self.busy[i] {
+            return;
+        }
+        self.busy[i] = true;
+        let clock = std::time::Instant::now();
+        let here = self.bots[i].pos;
+        let (mut next, mut mode, mut replan) = match requester {
+            Some(r) => self.vacate(i, r),
+            None => {
+                let view = view!(self);
+                decide(
+                    i,
+                    self.bots,
+                    &view,
+                    self.flags,
+                    self.sc,
+                    self.unit,
+                    self.rng,
+                    self.fields,
+                    &mut self.scratch,
+                    &mut self.objects,
+                )
+            }
+        };
+        if next == here && depth < PUSH_DEPTH && self.wants_push(i, requester) {
+            if let Some(q) = self.push(i, requester, depth) {
+                (next, mode, replan) = (q, Mode::Seek, self.bots[i].evade.is_none());
+                if requester.is_none() && self.bots[i].stall >= PUSH_STALL {
+                    // A stalled robot got through by moving others: a deadlock resolved.
+                    self.run.deadlocks_resolved += 1;
+                }
+            }
+        }
+        if mode == Mode::Seek {
+            self.run.seek_decisions += 1;
+            self.run.seek_seconds += clock.elapsed().as_secs_f64();
+        }
+        self.commit(i, next, mode, replan);
+    }
+
+    fn wants_push(&self, i: usize, requester: Option<usize>) -> bool {
+        let b = &self.bots[i];
+        requester.is_some() || b.stall >= PUSH_STALL || view!(self).danger(b.pos) > 0.0
+    }
+
+    /// What robot `i` would rather be at: its field's length to the goal (or to its refuge), and
+    /// far more the more a block threatens the place.
+    fn preference(&mut self, i: usize, q: Point) -> f64 {
+        let b = &self.bots[i];
+        let (goal, pos) = (b.goal, b.pos);
+        let danger = view!(self).danger(q);
+        let base = match &self.bots[i].evade {
+            Some(e) => q.distance(e.refuge),
+            None => field(self.fields, self.ws, i, goal, pos)
+                .map_or_else(|| q.distance(goal), |f| f.value_at(self.ws, q)),
+        };
+        base + 1e3 * danger
+    }
+
+    /// The unit moves around robot `i`, best first by [`Self::preference`], that leave its place.
+    fn moves_by_preference(&mut self, i: usize) -> Vec<(Point, f64)> {
+        let here = self.bots[i].pos;
+        let res = self.ws.resolution;
+        let mut out: Vec<(Point, f64)> =
+            crate::csa::copy_directions(&crate::scenario::CsaParams::default(), self.sc.sim.moves)
+                .into_iter()
+                .map(|d| here + d * res)
+                .filter(|&q| self.ws.segment_free(here, q))
+                .map(|q| (q, 0.0))
+                .collect();
+        for c in out.iter_mut() {
+            c.1 = self.preference(i, c.0);
+        }
+        out.retain(|c| c.1.is_finite());
+        out.sort_by(|a, b| {
+            a.1.total_cmp(&b.1)
+                .then(a.0.x.total_cmp(&b.0.x))
+                .then(a.0.y.total_cmp(&b.0.y))
+        });
+        out
+    }
+
+    /// Robot `i` was asked by `requester` to leave its place: the best safe move away, else stay.
+    /// (Moves onto the requester's place fail the safety test: it has not moved yet.)
+    fn vacate(&mut self, i: usize, requester: usize) -> (Point, Mode, bool) {
+        let _ = requester;
+        let here = self.bots[i].pos;
+        for (q, _) in self.moves_by_preference(i) {
+            if view!(self).safe(i, here, q, &mut self.scratch) {
+                return (q, Mode::Seek, self.bots[i].evade.is_none());
+            }
+        }
+        (here, Mode::Wait, false)
+    }
+
+    /// Robot `i` cannot move: try its preferred moves, making the one or two undecided robots in
+    /// the way settle first (asked to vacate). The first move that becomes safe.
+    fn push(&mut self, i: usize, requester: Option<usize>, depth: usize) -> Option<Point> {
+        let here = self.bots[i].pos;
+        let sep = self.sc.sim.robot_separation;
+        let stay = self.preference(i, here);
+        let urgent = requester.is_some() || view!(self).danger(here) > 0.0;
+        for (q, pref) in self.moves_by_preference(i) {
+            if !urgent && pref >= stay {
+                break;
+            }
+            if requester.is_some_and(|r| q.distance(self.pos[r]) < sep)
+                || !view!(self).clear_of_blocks(here, q, 1)
+            {
+                continue;
+            }
+            let mut near = std::mem::take(&mut self.scratch);
+            self.hash.near(here, sep + 2.0 * self.hop, &mut near);
+            let mut blockers = Vec::new();
+            let mut fixed = false;
+            for &j in &near {
+                if j == i {
+                    continue;
+                }
+                let d = match self.committed[j] {
+                    Some(nj) => closest_approach(here, q, self.pos[j], nj),
+                    None => segment_point_distance(here, q, self.pos[j]),
+                };
+                if d < sep + MARGIN {
+                    if self.busy[j] {
+                        fixed = true;
+                    } else {
+                        blockers.push(j);
+                    }
+                }
+            }
+            self.scratch = near;
+            if fixed || blockers.len() > 2 {
+                continue;
+            }
+            for j in blockers {
+                self.settle(j, Some(i), depth + 1);
+            }
+            if view!(self).safe(i, here, q, &mut self.scratch) {
+                return Some(q);
+            }
+        }
+        None
+    }
+
+    /// Records robot `i`'s decision and updates its plan.
+    fn commit(&mut self, i: usize, next: Point, mode: Mode, replan: bool) {
+        let (ws, hop) = (self.ws, self.hop);
+        self.committed[i] = Some(next);
+        self.modes[i] = mode;
+        let b = &mut self.bots[i];
+        let moved = next.distance(b.pos) > 1e-12;
+        let on_plan = b
+            .path
+            .get(b.cursor)
+            .is_some_and(|p| p.distance(next) <= 1e-12);
+        b.pos = next;
+        if replan && b.evade.is_none() {
+            let f = field(self.fields, ws, i, b.goal, b.pos);
+            if let Some(route) = f.and_then(|f| f.route(ws, next)) {
+                b.set_path(route);
+                b.arrived = false;
+            }
+        } else if on_plan {
+            b.cursor += 1;
+        } else if moved {
+            // Off the plan without a replan (a dodge): rejoin the plan from here when its next
+            // point is one free move away, else give up any evasion and replan to the goal.
+            let rejoin = b
+                .path
+                .get(b.cursor)
+                .copied()
+                .filter(|&q| q.distance(next) <= hop + 1e-9 && ws.segment_free(next, q));
+            if let Some(q) = rejoin {
+                let mut p = vec![next, q];
+                p.extend_from_slice(&b.path[b.cursor + 1..]);
+                b.set_path(p);
+            } else {
+                b.evade = None;
+                let f = field(self.fields, ws, i, b.goal, b.pos);
+                if let Some(route) = f.and_then(|f| f.route(ws, next)) {
+                    b.set_path(route);
+                    b.arrived = false;
+                }
+            }
+        }
+    }
 }
 
 /// The robot's distance-to-goal field, made on first use with its search aimed at `from`.
@@ -438,6 +631,16 @@ fn decide(
     let b = &bots[i];
     let here = b.pos;
     let stay_ok = view.safe(i, here, here, scratch) && view.danger(here) == 0.0;
+    if !stay_ok && view.danger(here) > 0.0 {
+        // A block will come where the robot stands: escape through its foreseen positions.
+        let target = b.evade.as_ref().map_or(b.goal, |e| e.refuge);
+        if let Some(q) = crate::escape::escape(i, here, target, sc.sim.moves, view, scratch) {
+            if q == here {
+                return (here, Mode::Wait, false);
+            }
+            return (q, Mode::Seek, b.evade.is_none());
+        }
+    }
     if b.arrived && b.evade.is_none() {
         if stay_ok {
             return (here, Mode::Arrived, false);

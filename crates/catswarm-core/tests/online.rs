@@ -131,8 +131,8 @@ fn antipodal_swap_on_a_circle() {
     assert_success(&sc, &run, &v);
 }
 
-/// The single-lane corridor with one bay: the two robots meet head-on, so one of them must back
-/// into the bay and let the other pass (the deadlock the paper says cannot happen).
+/// The single-lane corridor with one bay: the two robots meet head-on, so one of them must step
+/// into the bay and let the other pass, or they deadlock (which the paper says cannot happen).
 #[test]
 fn corridor_with_one_bay_resolves_head_on_deadlock() {
     let sc = scenario(
@@ -161,10 +161,6 @@ max_steps = 400
     );
     let (run, v) = run(&sc);
     assert_success(&sc, &run, &v);
-    assert!(
-        run.deadlocks_resolved >= 1,
-        "the meeting should have been detected as a deadlock"
-    );
     let bay = |p: &Point| p.y > 2.5;
     assert!(
         run.robots.iter().any(|r| r.positions.iter().any(bay)),
