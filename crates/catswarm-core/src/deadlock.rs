@@ -14,7 +14,7 @@ use std::collections::VecDeque;
 use crate::detect::SpatialHash;
 use crate::geometry::Point;
 use crate::navigate::{attach, GoalField};
-use crate::sim::{field, Bot};
+use crate::sim::{field, Bot, ROUTE_POINTS};
 use crate::workspace::Workspace;
 
 /// Steps without progress after which a robot counts as deadlocked.
@@ -66,8 +66,10 @@ pub(crate) fn resolve(
             bots[i].evade = None;
             let goal = bots[i].goal;
             let pos = bots[i].pos;
-            if let Some(route) = field(fields, ws, i, goal, pos).and_then(|f| f.route(ws, pos)) {
-                bots[i].set_path(route);
+            if let Some(route) =
+                field(fields, ws, i, goal, pos).and_then(|f| f.route_within(ws, pos, ROUTE_POINTS))
+            {
+                bots[i].set_route(route);
                 bots[i].arrived = false;
             }
         }
@@ -106,9 +108,10 @@ pub(crate) fn resolve(
             // Nothing to move: a fresh plan may find another way.
             if bots[a].stall >= 2 * STALL_STEPS && bots[a].evade.is_none() {
                 let (goal, pos) = (bots[a].goal, bots[a].pos);
-                if let Some(route) = field(fields, ws, a, goal, pos).and_then(|f| f.route(ws, pos))
+                if let Some(route) = field(fields, ws, a, goal, pos)
+                    .and_then(|f| f.route_within(ws, pos, ROUTE_POINTS))
                 {
-                    bots[a].set_path(route);
+                    bots[a].set_route(route);
                 }
             }
             continue;

@@ -205,13 +205,25 @@ impl GoalField {
     /// The shortest path from `p` to the goal, moves of at most √2·resolution (Step 6.6's
     /// replanning). Starts with `p`, ends exactly at the goal; `None` if unreachable.
     pub fn route(&self, ws: &Workspace, p: Point) -> Option<Vec<Point>> {
+        self.route_within(ws, p, usize::MAX).map(|(r, _)| r)
+    }
+
+    /// The first `max_points` points of [`Self::route`], and the length of the rest of the way
+    /// (0 when these points reach the goal): a robot replanned after every seek move only needs
+    /// the way ahead, and the rest is extended as it goes.
+    pub fn route_within(
+        &self,
+        ws: &Workspace,
+        p: Point,
+        max_points: usize,
+    ) -> Option<(Vec<Point>, f64)> {
         let mut out = vec![p];
         if ws.node_at(p).is_none()
             && p.distance(self.goal) <= hop(ws)
             && ws.segment_free(p, self.goal)
         {
             out.push(self.goal);
-            return Some(out);
+            return Some((out, 0.0));
         }
         let (mut n, _) = attach(ws, p)
             .into_iter()
@@ -219,13 +231,17 @@ impl GoalField {
             .filter(|x| x.1.is_finite())
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))?;
         loop {
+            if out.len() >= max_points.max(2) {
+                let rest = self.dist(ws, n) + ws.node_point(n).distance(out[out.len() - 1]);
+                return Some((out, rest));
+            }
             out.push(ws.node_point(n));
             match self.successor(ws, n)? {
                 Step::Goal => {
                     if ws.node_point(n).distance(self.goal) > 1e-12 {
                         out.push(self.goal);
                     }
-                    return Some(out);
+                    return Some((out, 0.0));
                 }
                 Step::Node(m) => n = m,
             }

@@ -38,6 +38,9 @@ pub(crate) struct Bot {
     pub cursor: usize,
     /// `suffix[k]`: length of the plan from `path[k]` to its end.
     suffix: Vec<f64>,
+    /// Length of the way beyond the plan's last point, when the plan is a replanned route's
+    /// first points only (0: the plan ends at the goal, or is an evasion's way).
+    tail: f64,
     pub arrived: bool,
     /// Best remaining length since the plan was last set, and steps since it last improved.
     best: f64,
@@ -55,6 +58,7 @@ impl Bot {
         }
         self.path = path;
         self.suffix = suffix;
+        self.tail = 0.0;
         self.cursor = self
             .path
             .iter()
@@ -69,11 +73,34 @@ impl Bot {
         self.path.get(self.cursor).copied().unwrap_or(self.pos)
     }
 
+    /// A replanned route: its first points and the length of the rest.
+    pub fn set_route(&mut self, (path, tail): (Vec<Point>, f64)) {
+        self.set_path(path);
+        self.tail = tail;
+        self.best = self.remaining();
+    }
+
     /// Remaining length of the plan from the current position.
     pub fn remaining(&self) -> f64 {
-        match self.path.get(self.cursor) {
-            Some(p) => self.pos.distance(*p) + self.suffix[self.cursor],
-            None => 0.0,
+        self.tail
+            + match self.path.get(self.cursor) {
+                Some(p) => self.pos.distance(*p) + self.suffix[self.cursor],
+                None => 0.0,
+            }
+    }
+
+    /// Extends a partial route before the robot runs out of it.
+    fn extend_route(&mut self, ws: &Workspace, f: &GoalField) {
+        if self.tail <= 0.0 || self.cursor + ROUTE_POINTS / 4 < self.path.len() {
+            return;
+        }
+        let last = *self.path.last().unwrap_or(&self.pos);
+        if let Some((more, tail)) = f.route_within(ws, last, ROUTE_POINTS) {
+            let (cursor, best, stall) = (self.cursor, self.best, self.stall);
+            let mut path = std::mem::take(&mut self.path);
+            path.extend_from_slice(&more[1..]);
+            self.set_path(path);
+            (self.cursor, self.best, self.stall, self.tail) = (cursor, best, stall, tail);
         }
     }
 
@@ -100,6 +127,8 @@ pub(crate) struct StepView<'a> {
     pub future: &'a [Vec<Point>],
     /// Half sizes of the blocks.
     pub half: &'a [Point],
+    /// Per block, the box around its centres over the foresight (a quick "nowhere near").
+    pub sweep: &'a [(Point, Point)],
     pub reach: f64,
 }
 
@@ -132,8 +161,13 @@ impl StepView<'_> {
     /// from every block.
     pub fn clear_of_blocks(&self, from: Point, to: Point, s: usize) -> bool {
         let (a, b) = (&self.future[s - 1], &self.future[s]);
+        let (lo, hi) = (from.min(to), from.max(to));
         (0..a.len()).all(|k| {
-            robot_block_distance(from, to, a[k], b[k], self.half[k]) >= self.clear + MARGIN
+            // The boxes around the two motions apart by the clearance on some axis: clear.
+            let reach = self.half[k] + Point::splat(self.clear + 1e-6);
+            let (blo, bhi) = (a[k].min(b[k]) - reach, a[k].max(b[k]) + reach);
+            let apart = lo.x > bhi.x || hi.x < blo.x || lo.y > bhi.y || hi.y < blo.y;
+            apart || robot_block_distance(from, to, a[k], b[k], self.half[k]) >= self.clear + MARGIN
         })
     }
 
@@ -142,6 +176,14 @@ impl StepView<'_> {
     /// sooner the more. 0 when no block will come near within the foresight.
     pub fn danger(&self, p: Point) -> f64 {
         let last = self.future.len() - 1;
+        let near = (0..self.half.len()).any(|k| {
+            let r = self.half[k] + Point::splat(self.clear + 1e-6);
+            let (lo, hi) = self.sweep[k];
+            p.x >= lo.x - r.x && p.x <= hi.x + r.x && p.y >= lo.y - r.y && p.y <= hi.y + r.y
+        });
+        if !near {
+            return 0.0;
+        }
         let mut total = 0.0;
         for s in 2..=last {
             if !self.clear_of_blocks(p, p, s) {
@@ -187,6 +229,7 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
                 path: Vec::new(),
                 cursor: 0,
                 suffix: Vec::new(),
+                tail: 0.0,
                 arrived: r.start.distance(r.goal) <= 1e-9,
                 best: 0.0,
                 stall: 0,
@@ -229,7 +272,24 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
         if bots.iter().all(|b| b.arrived && b.evade.is_none()) && t > 1 {
             break;
         }
+        for (i, b) in bots.iter_mut().enumerate() {
+            if b.tail > 0.0 {
+                let (goal, pos) = (b.goal, b.pos);
+                if let Some(f) = field(&mut fields, ws, i, goal, pos) {
+                    b.extend_route(ws, f);
+                }
+            }
+        }
         let future_now: Vec<Vec<Point>> = future.iter().cloned().collect();
+        let sweep: Vec<(Point, Point)> = (0..half.len())
+            .map(|k| {
+                let it = future_now.iter().map(|f| f[k]);
+                (
+                    it.clone().fold(Point::INFINITY, Point::min),
+                    it.fold(Point::NEG_INFINITY, Point::max),
+                )
+            })
+            .collect();
 
         let remaining: Vec<Option<f64>> = bots
             .iter()
@@ -254,6 +314,7 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
                 hash: &hash,
                 future: &future_now,
                 half: &half,
+                sweep: &sweep,
                 reach: hop,
             };
             // Robots a block threatens go first, the least threatened (farthest down the lane)
@@ -289,6 +350,7 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
             hash: &hash,
             future: &future_now,
             half: &half,
+            sweep: &sweep,
             flags: &flags,
             bots: &mut bots,
             committed,
@@ -362,6 +424,13 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
     run
 }
 
+/// Eq. 13 sums the distances between every pair of a copy's path points, O(N²): we score the
+/// first points of each path only, where tied copies differ (their ways soon merge).
+const TIE_BREAK_POINTS: usize = 48;
+
+/// How many points of a replanned route a robot holds at a time (Step 6.6 replans often).
+pub(crate) const ROUTE_POINTS: usize = 48;
+
 /// How many robots deep one robot may push others out of its way in a step.
 const PUSH_DEPTH: usize = 3;
 /// Steps without progress after which a robot starts pushing.
@@ -379,6 +448,7 @@ struct Step<'a> {
     hash: &'a SpatialHash,
     future: &'a [Vec<Point>],
     half: &'a [Point],
+    sweep: &'a [(Point, Point)],
     flags: &'a [bool],
     bots: &'a mut Vec<Bot>,
     committed: Vec<Option<Point>>,
@@ -403,6 +473,7 @@ macro_rules! view {
             hash: $s.hash,
             future: $s.future,
             half: $s.half,
+            sweep: $s.sweep,
             reach: $s.hop,
         }
     };
@@ -570,8 +641,8 @@ impl Step<'_> {
         b.pos = next;
         if replan && b.evade.is_none() {
             let f = field(self.fields, ws, i, b.goal, b.pos);
-            if let Some(route) = f.and_then(|f| f.route(ws, next)) {
-                b.set_path(route);
+            if let Some(route) = f.and_then(|f| f.route_within(ws, next, ROUTE_POINTS)) {
+                b.set_route(route);
                 b.arrived = false;
             }
         } else if on_plan {
@@ -591,8 +662,8 @@ impl Step<'_> {
             } else {
                 b.evade = None;
                 let f = field(self.fields, ws, i, b.goal, b.pos);
-                if let Some(route) = f.and_then(|f| f.route(ws, next)) {
-                    b.set_path(route);
+                if let Some(route) = f.and_then(|f| f.route_within(ws, next, ROUTE_POINTS)) {
+                    b.set_route(route);
                     b.arrived = false;
                 }
             }
@@ -746,7 +817,7 @@ fn seek(
     } else {
         // Eq. 13: among equal path lengths, the smallest D / L of the copy's path.
         let score = |p: Point| {
-            f.and_then(|f| f.route(ws, p))
+            f.and_then(|f| f.route_within(ws, p, TIE_BREAK_POINTS).map(|(r, _)| r))
                 .map_or(f64::INFINITY, |r| csa::tie_break_score(&r))
         };
         let mut best = (ties[0], score(ties[0]));
