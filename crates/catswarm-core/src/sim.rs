@@ -48,6 +48,15 @@ pub(crate) struct Bot {
     pub evade: Option<Evade>,
     /// Fixed priority drawn from the seed; lower decides first among equals and wins deadlocks.
     pub rank: u32,
+    /// Steps since the robot was last on its goal: the longer, the more it may push (PIBT).
+    pub age: u32,
+}
+
+impl Bot {
+    /// Push priority: age first, then rank (a lower rank wins). Higher is stronger.
+    fn priority(&self) -> u64 {
+        ((self.age as u64) << 32) | (u32::MAX - self.rank) as u64
+    }
 }
 
 impl Bot {
@@ -235,6 +244,7 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
                 stall: 0,
                 evade: None,
                 rank,
+                age: 0,
             };
             b.set_path(p.points.clone());
             b
@@ -363,7 +373,7 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
             run: &mut run,
         };
         for &(_, _, _, i) in &order {
-            step.settle(i, None, 0);
+            step.settle(i, None, 0, 0);
         }
         let modes = std::mem::take(&mut step.modes);
         for (i, b) in bots.iter_mut().enumerate() {
@@ -382,6 +392,11 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
                 b.arrived = true;
                 b.stall = 0;
             }
+            b.age = if b.pos.distance(b.goal) <= 1e-9 {
+                0
+            } else {
+                b.age + 1
+            };
             let mode = if b.arrived && modes[i] == Mode::Wait {
                 Mode::Arrived
             } else {
@@ -481,7 +496,8 @@ macro_rules! view {
 
 impl Step<'_> {
     /// Decides robot `i`'s move and commits it. `requester`: the robot that asked `i` to vacate.
-    fn settle(&mut self, i: usize, requester: Option<usize>, depth: usize) {
+    /// `inherited`: the push priority of the chain that asked, 0 when none.
+    fn settle(&mut self, i: usize, requester: Option<usize>, depth: usize, inherited: u64) {
         if self.busy[i] {
             return;
         }
@@ -507,7 +523,8 @@ impl Step<'_> {
             }
         };
         if next == here && depth < PUSH_DEPTH && self.wants_push(i, requester) {
-            if let Some(q) = self.push(i, requester, depth) {
+            let priority = inherited.max(self.bots[i].priority());
+            if let Some(q) = self.push(i, requester, depth, priority) {
                 (next, mode, replan) = (q, Mode::Seek, self.bots[i].evade.is_none());
                 if requester.is_none() && self.bots[i].stall >= PUSH_STALL {
                     // A stalled robot got through by moving others: a deadlock resolved.
@@ -579,7 +596,15 @@ impl Step<'_> {
 
     /// Robot `i` cannot move: try its preferred moves, making the one or two undecided robots in
     /// the way settle first (asked to vacate). The first move that becomes safe.
-    fn push(&mut self, i: usize, requester: Option<usize>, depth: usize) -> Option<Point> {
+    /// Only robots of lower priority than `priority` are pushed, so two robots cannot push each
+    /// other back and forth: the one longer away from its goal goes first.
+    fn push(
+        &mut self,
+        i: usize,
+        requester: Option<usize>,
+        depth: usize,
+        priority: u64,
+    ) -> Option<Point> {
         let here = self.bots[i].pos;
         let sep = self.sc.sim.robot_separation;
         let stay = self.preference(i, here);
@@ -606,7 +631,10 @@ impl Step<'_> {
                     None => segment_point_distance(here, q, self.pos[j]),
                 };
                 if d < sep + MARGIN {
-                    if self.busy[j] {
+                    if self.busy[j]
+                        || self.bots[j].priority() >= priority
+                        || self.bots[j].evade.is_some()
+                    {
                         fixed = true;
                     } else {
                         blockers.push(j);
@@ -618,7 +646,7 @@ impl Step<'_> {
                 continue;
             }
             for j in blockers {
-                self.settle(j, Some(i), depth + 1);
+                self.settle(j, Some(i), depth + 1, priority);
             }
             if view!(self).safe(i, here, q, &mut self.scratch) {
                 return Some(q);
