@@ -21,6 +21,8 @@ use crate::workspace::Workspace;
 pub const STALL_STEPS: u32 = 6;
 /// How far along the stalled robot's path the refuge must stay clear of.
 const PATH_HORIZON: usize = 48;
+/// At most this many other robots in the window for a joint replan of two.
+const CROWD: usize = 12;
 /// How many nodes the search for a refuge may visit.
 const SEARCH_LIMIT: usize = 4096;
 
@@ -76,7 +78,7 @@ pub(crate) fn resolve(
     }
     let mut resolved = 0;
     let mut order: Vec<usize> = (0..bots.len())
-        .filter(|&i| !bots[i].arrived && bots[i].stall >= STALL_STEPS)
+        .filter(|&i| !bots[i].arrived && bots[i].stall >= STALL_STEPS && bots[i].script.is_empty())
         .collect();
     order.sort_by_key(|&i| (priority(&bots[i]), i));
     let mut near = Vec::new();
@@ -129,6 +131,19 @@ pub(crate) fn resolve(
         {
             continue;
         }
+        if !bots[b].script.is_empty() {
+            continue;
+        }
+        // A goal near the pair (one robot may have to get past the other to it, or out of its
+        // way): the pair's joint replan first; else a back-off first, and the joint replan when
+        // there is no way out for one robot alone.
+        let mid = (bots[a].pos + bots[b].pos) * 0.5;
+        let window = crate::joint::WINDOW as f64 * ws.resolution;
+        let near_goal = |k: usize| (bots[k].goal - mid).abs().max_element() <= window;
+        let goal_in_way = near_goal(a) || near_goal(b);
+        if goal_in_way && self_plan(ws, hash, bots, (a, b), sep, fields, &mut resolved) {
+            continue;
+        }
         if let Some(way) = refuge(ws, hash, bots, mover, served, sep) {
             let p = priority(&bots[served]);
             let refuge = *way.last().expect("a way has points");
@@ -143,9 +158,76 @@ pub(crate) fn resolve(
             bots[mover].arrived = false;
             bots[a].stall = 0;
             resolved += 1;
+            continue;
+        }
+        if !goal_in_way {
+            self_plan(ws, hash, bots, (a, b), sep, fields, &mut resolved);
         }
     }
     resolved
+}
+
+/// Gives robots `a` and `b` the scripts of their joint replan, if the window holds one.
+fn self_plan(
+    ws: &Workspace,
+    hash: &SpatialHash,
+    bots: &mut [Bot],
+    (a, b): (usize, usize),
+    sep: f64,
+    fields: &mut [Option<Option<GoalField>>],
+    resolved: &mut usize,
+) -> bool {
+    let Some((sa, sb)) = pair_plan(ws, hash, bots, (a, b), sep, fields) else {
+        return false;
+    };
+    bots[a].script = sa.into();
+    bots[b].script = sb.into();
+    bots[a].partner = b;
+    bots[b].partner = a;
+    for k in [a, b] {
+        bots[k].evade = None;
+        bots[k].stall = 0;
+        bots[k].arrived = false;
+    }
+    *resolved += 1;
+    true
+}
+
+/// The joint replan of robots `a` and `b` (see `joint`), with the robots around them kept clear of.
+fn pair_plan(
+    ws: &Workspace,
+    hash: &SpatialHash,
+    bots: &[Bot],
+    (a, b): (usize, usize),
+    sep: f64,
+    fields: &mut [Option<Option<GoalField>>],
+) -> Option<(Vec<Point>, Vec<Point>)> {
+    let (pa, pb) = (bots[a].pos, bots[b].pos);
+    let mut near = Vec::new();
+    let reach = (crate::joint::WINDOW as f64 + 2.0) * ws.resolution;
+    hash.near((pa + pb) * 0.5, reach, &mut near);
+    let others: Vec<Point> = near
+        .iter()
+        .filter(|&&j| j != a && j != b)
+        .map(|&j| bots[j].pos)
+        .collect();
+    // In a crowd a plan for two is out of date at once, and it holds up the others: leave crowds
+    // to the pushes and back-offs.
+    if others.len() > CROWD {
+        return None;
+    }
+    field(fields, ws, a, bots[a].goal, pa)?;
+    field(fields, ws, b, bots[b].goal, pb)?;
+    let fa = fields[a].as_ref().and_then(|f| f.as_ref())?;
+    let fb = fields[b].as_ref().and_then(|f| f.as_ref())?;
+    crate::joint::plan_pair(
+        ws,
+        (pa, pb),
+        &|n| fa.dist(ws, n),
+        &|n| fb.dist(ws, n),
+        &others,
+        sep,
+    )
 }
 
 /// A way for `mover` to a free node off `served`'s path: breadth-first over the grid, never

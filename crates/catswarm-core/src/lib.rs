@@ -20,6 +20,7 @@
 //! | [`sim`] | Alg. 4, eq. 16–17 | the step-by-step online phase, safe by construction |
 //! | [`deadlock`] | beyond the paper | stall detection, back-off with priority inheritance |
 //! | [`escape`] | beyond the paper | getting out of a block's foreseen way |
+//! | [`joint`] | beyond the paper | a short joint replan of two robots in each other's way |
 //! | [`verify`] | — | the independent verifier of the contract's rules |
 //! | [`report`] | Table 1 | `report.json` and `trajectories.csv` as data (the CLI writes them) |
 #![forbid(unsafe_code)]
@@ -40,6 +41,7 @@ pub mod csa;
 pub mod deadlock;
 pub mod detect;
 pub mod escape;
+pub mod joint;
 pub mod navigate;
 pub mod obstacles;
 pub mod offline;

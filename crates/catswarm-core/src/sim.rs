@@ -50,6 +50,10 @@ pub(crate) struct Bot {
     pub rank: u32,
     /// Steps since the robot was last on its goal: the longer, the more it may push (PIBT).
     pub age: u32,
+    /// A joint replan's positions for the coming steps, first first (see `joint`), and the
+    /// partner who follows the other half in lockstep.
+    pub script: std::collections::VecDeque<Point>,
+    pub partner: usize,
 }
 
 impl Bot {
@@ -146,13 +150,25 @@ impl StepView<'_> {
     /// than the separation to a committed move or an undecided robot, never closer than the
     /// clearance to a block's motion.
     pub fn safe(&self, i: usize, from: Point, to: Point, scratch: &mut Vec<usize>) -> bool {
+        self.safe_except(i, usize::MAX, from, to, scratch)
+    }
+
+    /// [`Self::safe`], leaving robot `except` out (a partner whose move is checked with ours).
+    pub fn safe_except(
+        &self,
+        i: usize,
+        except: usize,
+        from: Point,
+        to: Point,
+        scratch: &mut Vec<usize>,
+    ) -> bool {
         if from != to && (from.distance(to) > self.reach + 1e-9 || !self.ws.segment_free(from, to))
         {
             return false;
         }
         self.hash.near(from, self.sep + 2.0 * self.reach, scratch);
         for &j in scratch.iter() {
-            if j == i {
+            if j == i || j == except {
                 continue;
             }
             let d = match self.committed[j] {
@@ -245,6 +261,8 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
                 evade: None,
                 rank,
                 age: 0,
+                script: std::collections::VecDeque::new(),
+                partner: usize::MAX,
             };
             b.set_path(p.points.clone());
             b
@@ -279,7 +297,11 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
     let mut run = Run::default();
 
     for t in 1..=sc.sim.max_steps as usize {
-        if bots.iter().all(|b| b.arrived && b.evade.is_none()) && t > 1 {
+        if bots
+            .iter()
+            .all(|b| b.arrived && b.evade.is_none() && b.script.is_empty())
+            && t > 1
+        {
             break;
         }
         for (i, b) in bots.iter_mut().enumerate() {
@@ -382,7 +404,9 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
                 .evade
                 .as_ref()
                 .is_some_and(|e| b.pos.distance(e.refuge) <= 1e-9);
-            if rem < b.best - 1e-9 || holding {
+            if !b.script.is_empty() {
+                // A scripted pair keeps its own count of steps waited (see `settle_pair`).
+            } else if rem < b.best - 1e-9 || holding {
                 b.best = rem.min(b.best);
                 b.stall = 0;
             } else if !b.arrived {
@@ -502,6 +526,9 @@ impl Step<'_> {
             return;
         }
         self.busy[i] = true;
+        if !self.bots[i].script.is_empty() && requester.is_none() && self.settle_pair(i) {
+            return;
+        }
         let clock = std::time::Instant::now();
         let here = self.bots[i].pos;
         let (mut next, mut mode, mut replan) = match requester {
@@ -539,9 +566,70 @@ impl Step<'_> {
         self.commit(i, next, mode, replan);
     }
 
+    /// A scripted pair moves in lockstep: both take their next scripted positions together
+    /// (checked as a pair, and each against everyone else), or both wait. A pair that cannot go on
+    /// (a block comes, or it has waited 8 steps) drops its scripts and decides as usual.
+    fn settle_pair(&mut self, i: usize) -> bool {
+        let p = self.bots[i].partner;
+        if p >= self.bots.len()
+            || self.busy[p] && self.committed[p].is_none()
+            || self.bots[p].script.is_empty()
+        {
+            self.bots[i].script.clear();
+            return false;
+        }
+        if self.committed[p].is_some() {
+            return false;
+        }
+        self.busy[p] = true;
+        let (a0, p0) = (self.bots[i].pos, self.bots[p].pos);
+        let (a1, p1) = (self.bots[i].script[0], self.bots[p].script[0]);
+        let sep = self.sc.sim.robot_separation;
+        let (go, stay) = {
+            let v = view!(self);
+            let mut sc = std::mem::take(&mut self.scratch);
+            let go = closest_approach(a0, a1, p0, p1) >= sep + MARGIN
+                && v.danger(a1) == 0.0
+                && v.danger(p1) == 0.0
+                && v.safe_except(i, p, a0, a1, &mut sc)
+                && v.safe_except(p, i, p0, p1, &mut sc);
+            let stay = v.safe(i, a0, a0, &mut sc) && v.safe(p, p0, p0, &mut sc);
+            self.scratch = sc;
+            (go, stay)
+        };
+        let waited = self.bots[i].stall.max(self.bots[p].stall);
+        if go || stay && waited < 8 {
+            for (k, to) in [(i, if go { a1 } else { a0 }), (p, if go { p1 } else { p0 })] {
+                let b = &mut self.bots[k];
+                let mode = if to == b.pos { Mode::Wait } else { Mode::Track };
+                self.committed[k] = Some(to);
+                self.modes[k] = mode;
+                b.pos = to;
+                b.stall = if go { 0 } else { waited + 1 };
+                if go {
+                    b.script.pop_front();
+                    if b.script.is_empty() {
+                        let (goal, ws) = (b.goal, self.ws);
+                        let f = field(self.fields, ws, k, goal, to);
+                        if let Some(route) = f.and_then(|f| f.route_within(ws, to, ROUTE_POINTS)) {
+                            self.bots[k].set_route(route);
+                        }
+                        self.bots[k].arrived = false;
+                    }
+                }
+            }
+            return true;
+        }
+        self.bots[i].script.clear();
+        self.bots[p].script.clear();
+        self.busy[p] = false;
+        false
+    }
+
     fn wants_push(&self, i: usize, requester: Option<usize>) -> bool {
         let b = &self.bots[i];
-        requester.is_some() || b.stall >= PUSH_STALL || view!(self).danger(b.pos) > 0.0
+        b.script.is_empty()
+            && (requester.is_some() || b.stall >= PUSH_STALL || view!(self).danger(b.pos) > 0.0)
     }
 
     /// What robot `i` would rather be at: its field's length to the goal (or to its refuge), and
@@ -631,9 +719,11 @@ impl Step<'_> {
                     None => segment_point_distance(here, q, self.pos[j]),
                 };
                 if d < sep + MARGIN {
+                    let bj = &self.bots[j];
                     if self.busy[j]
-                        || self.bots[j].priority() >= priority
-                        || self.bots[j].evade.is_some()
+                        || bj.priority() >= priority
+                        || bj.evade.is_some()
+                        || !bj.script.is_empty()
                     {
                         fixed = true;
                     } else {
@@ -661,6 +751,8 @@ impl Step<'_> {
         self.committed[i] = Some(next);
         self.modes[i] = mode;
         let b = &mut self.bots[i];
+        // Decided outside its pair (which dropped its script): no script any more.
+        b.script.clear();
         let moved = next.distance(b.pos) > 1e-12;
         let on_plan = b
             .path

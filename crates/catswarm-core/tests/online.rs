@@ -297,3 +297,37 @@ fn lazy_goal_field_equals_eager_dijkstra_on_maps() {
         }
     }
 }
+
+/// A robot parked on its goal in the middle of a dead-end corridor, and another whose goal is the
+/// corridor's end: the parked robot must leave the corridor entirely, let the other in and come
+/// back. No single robot's plan does that; the pair's joint replan does.
+#[test]
+fn goal_in_a_dead_end_corridor_is_reached_past_a_parked_robot() {
+    let sc = scenario(
+        r#"
+[workspace]
+width = 14.0
+height = 7.0
+spherical = false
+[[obstacles]]
+rect = { min = [5.5, 0.0], max = [14.0, 2.5] }
+[[obstacles]]
+rect = { min = [5.5, 3.5], max = [14.0, 7.0] }
+[[robots]]
+name = "parked"
+start = [9.0, 3.0]
+goal = [9.0, 3.0]
+[[robots]]
+name = "deep"
+start = [1.0, 3.0]
+goal = [13.0, 3.0]
+[sim]
+max_steps = 400
+"#,
+    );
+    let (run, v) = run(&sc);
+    assert_success(&sc, &run, &v);
+    // The parked robot really left the corridor (x < 5.5) to make way.
+    assert!(run.robots[0].positions.iter().any(|p| p.x < 5.5));
+    assert!(run.deadlocks_resolved >= 1);
+}

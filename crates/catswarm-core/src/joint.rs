@@ -1,0 +1,109 @@
+//! A short joint replan of two robots in each other's way, beyond the paper: a breadth-first
+//! search over the pair's positions together, in a small window of the grid, for the fewest steps
+//! that bring each robot to the best place the window offers on its way (its goal, if inside).
+//! It finds the manoeuvres that no single robot's plan can: a robot parked on its goal in a
+//! dead-end corridor leaves it entirely, lets the other in, and comes back.
+
+use std::collections::HashMap;
+
+use crate::geometry::{closest_approach, Point};
+use crate::workspace::{Node, Workspace};
+
+/// How far (in cells, each way) the window reaches from the pair's midpoint.
+pub const WINDOW: i64 = 6;
+
+/// Scripts for the two robots: their positions at each following step (equal lengths), or
+/// `None` when the window holds no joint way. `dist_a` / `dist_b` give each robot's length to its
+/// goal from a node; `others` are robots standing in the window, kept clear of.
+pub(crate) fn plan_pair(
+    ws: &Workspace,
+    (pa, pb): (Point, Point),
+    dist_a: &dyn Fn(Node) -> f64,
+    dist_b: &dyn Fn(Node) -> f64,
+    others: &[Point],
+    sep: f64,
+) -> Option<(Vec<Point>, Vec<Point>)> {
+    let (na, nb) = (ws.node_at(pa)?, ws.node_at(pb)?);
+    let (ia, ja) = ws.node_coords(na);
+    let (ib, jb) = ws.node_coords(nb);
+    let (ci, cj) = ((ia + ib) as i64 / 2, (ja + jb) as i64 / 2);
+    let clear = |n: Node| {
+        let q = ws.node_point(n);
+        others.iter().all(|o| o.distance(q) >= sep - 1e-9)
+    };
+    // The window's free nodes, numbered.
+    let mut nodes: Vec<Node> = Vec::new();
+    let mut local: HashMap<Node, usize> = HashMap::new();
+    for j in (cj - WINDOW).max(0)..=(cj + WINDOW).min(ws.ny as i64 - 1) {
+        for i in (ci - WINDOW).max(0)..=(ci + WINDOW).min(ws.nx as i64 - 1) {
+            let n = j as usize * ws.nx + i as usize;
+            if ws.free.data[n] && (clear(n) || n == na || n == nb) {
+                local.insert(n, nodes.len());
+                nodes.push(n);
+            }
+        }
+    }
+    let (sa, sb) = (*local.get(&na)?, *local.get(&nb)?);
+    let best = |d: &dyn Fn(Node) -> f64| {
+        (0..nodes.len())
+            .filter(|&k| d(nodes[k]).is_finite())
+            .min_by(|&x, &y| d(nodes[x]).total_cmp(&d(nodes[y])).then(x.cmp(&y)))
+    };
+    let (ta, tb) = (best(dist_a)?, best(dist_b)?);
+    if ta == tb {
+        return None;
+    }
+    let moves: Vec<Vec<usize>> = nodes
+        .iter()
+        .map(|&n| {
+            let mut m = vec![local[&n]];
+            m.extend(ws.neighbors(n).filter_map(|(k, _)| local.get(&k).copied()));
+            m
+        })
+        .collect();
+    let w = nodes.len();
+    let key = |x: usize, y: usize| x * w + y;
+    let mut parent: HashMap<usize, usize> = HashMap::new();
+    parent.insert(key(sa, sb), usize::MAX);
+    let mut frontier = vec![(sa, sb)];
+    while !frontier.is_empty() {
+        let mut next = Vec::new();
+        for &(x, y) in &frontier {
+            if (x, y) == (ta, tb) {
+                let mut way = vec![(x, y)];
+                let mut k = key(x, y);
+                while let Some(&p) = parent.get(&k) {
+                    if p == usize::MAX {
+                        break;
+                    }
+                    way.push((p / w, p % w));
+                    k = p;
+                }
+                way.pop();
+                way.reverse();
+                let pt = |i: usize| ws.node_point(nodes[i]);
+                return Some((
+                    way.iter().map(|s| pt(s.0)).collect(),
+                    way.iter().map(|s| pt(s.1)).collect(),
+                ));
+            }
+            let (px, py) = (ws.node_point(nodes[x]), ws.node_point(nodes[y]));
+            for &x2 in &moves[x] {
+                for &y2 in &moves[y] {
+                    let k = key(x2, y2);
+                    if x2 == y2 || parent.contains_key(&k) {
+                        continue;
+                    }
+                    let (qx, qy) = (ws.node_point(nodes[x2]), ws.node_point(nodes[y2]));
+                    if closest_approach(px, qx, py, qy) < sep - 1e-9 {
+                        continue;
+                    }
+                    parent.insert(k, key(x, y));
+                    next.push((x2, y2));
+                }
+            }
+        }
+        frontier = next;
+    }
+    None
+}
