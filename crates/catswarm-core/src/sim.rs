@@ -177,6 +177,16 @@ impl StepView<'_> {
 
 /// Runs the online phase on the offline paths (one per robot, scenario order).
 pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
+    simulate_with(sc, ws, paths, &mut |_| {})
+}
+
+/// [`simulate`], calling `progress(t)` after each step `t` (for a progress bar).
+pub fn simulate_with(
+    sc: &Scenario,
+    ws: &Workspace,
+    paths: &[OfflinePath],
+    progress: &mut dyn FnMut(usize),
+) -> Run {
     let mut rng = ChaCha8Rng::seed_from_u64(sc.seed);
     let n = sc.robots.len();
     let sep = sc.sim.robot_separation;
@@ -386,6 +396,7 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
             block_tracks[k].push(*c);
         }
         run.steps = t;
+        progress(t);
     }
     run.robots = tracks;
     run.blocks = block_tracks;
