@@ -51,6 +51,13 @@ pub struct RunOpts {
     /// Override the scenario's seed
     #[arg(long, value_name = "N")]
     pub seed: Option<u64>,
+    /// Do not write the figures (paths.svg, field.svg, replay.gif, replay.html)
+    #[arg(long)]
+    pub no_figures: bool,
+    /// The robot whose goal field.svg and replay.html show the potential field for
+    /// (default: the first robot)
+    #[arg(long, value_name = "NAME")]
+    pub field_robot: Option<String>,
 }
 
 #[derive(Debug, Args)]

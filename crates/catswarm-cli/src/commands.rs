@@ -7,10 +7,12 @@ use std::time::Instant;
 use catswarm_core::offline::{plan_all, OfflinePath};
 use catswarm_core::report::{self, PlanReport, RunReport, Timings};
 use catswarm_core::{sim, verify, Workspace};
+use catswarm_viz::Scene;
 
 use crate::args::{Command, OutOpts, RunOpts};
 use crate::input::{self, Loaded};
-use crate::{output, table, Fatal, Outcome};
+use crate::progress::Progress;
+use crate::{figures, output, table, Fatal, Outcome};
 
 pub fn dispatch(cmd: Command) -> Result<Outcome, Fatal> {
     match cmd {
@@ -30,15 +32,37 @@ fn offline(loaded: &Loaded) -> Result<(Workspace, Vec<OfflinePath>, f64), Fatal>
     Ok((ws, paths, t.elapsed().as_secs_f64()))
 }
 
+/// The robot `--field-robot` names (the first robot by default), checked before any work.
+fn field_robot(loaded: &Loaded, opts: &RunOpts) -> Result<usize, Fatal> {
+    let Some(name) = &opts.field_robot else {
+        return Ok(0);
+    };
+    catswarm_viz::robot_index(&loaded.scenario, name).ok_or_else(|| {
+        let robots = &loaded.scenario.robots;
+        let mut names: Vec<&str> = robots.iter().take(8).map(|r| r.name.as_str()).collect();
+        if robots.len() > names.len() {
+            names.push("...");
+        }
+        Fatal(format!(
+            "{}: --field-robot: the scenario has no robot named `{name}`; name one of {}",
+            loaded.path,
+            names.join(", ")
+        ))
+    })
+}
+
 fn run(mut loaded: Loaded, opts: &RunOpts) -> Result<Outcome, Fatal> {
     if let Some(seed) = opts.seed {
         loaded.scenario.seed = seed;
     }
+    let field_robot = field_robot(&loaded, opts)?;
     let (ws, paths, offline_seconds) = offline(&loaded)?;
     let sc = &loaded.scenario;
 
     let t = Instant::now();
-    let run = sim::simulate(sc, &ws, &paths);
+    let mut bar = Progress::new("online phase", u64::from(sc.sim.max_steps));
+    let run = sim::simulate_with(sc, &ws, &paths, &mut |step| bar.set(step as u64));
+    bar.finish();
     let online_seconds = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
@@ -58,10 +82,21 @@ fn run(mut loaded: Loaded, opts: &RunOpts) -> Result<Outcome, Fatal> {
     };
     let rep = RunReport::new(sc, &paths, &run, &verdict, written);
     let csv = report::trajectories_csv(sc, &run);
-    let files = output::write(
-        &opts.out.out,
-        &[("report.json", rep.to_json()), ("trajectories.csv", csv)],
-    )?;
+    let mut outputs = vec![
+        ("report.json", rep.to_json().into_bytes()),
+        ("trajectories.csv", csv.into_bytes()),
+    ];
+    if !opts.no_figures {
+        let scene = Scene {
+            scenario: sc,
+            workspace: &ws,
+            paths: &paths,
+            run: &run,
+            verdict: &verdict,
+        };
+        outputs.extend(figures::render(&scene, field_robot));
+    }
+    let files = output::write(&opts.out.out, &outputs)?;
 
     output::print(&table::run(&rep, &measured, &files));
     Ok(if rep.success() {
@@ -75,7 +110,7 @@ fn plan(loaded: Loaded, out: &OutOpts) -> Result<Outcome, Fatal> {
     let (_, paths, seconds) = offline(&loaded)?;
     let written = if out.reproducible { 0.0 } else { seconds };
     let rep = PlanReport::new(&loaded.scenario, &paths, written);
-    let files = output::write(&out.out, &[("report.json", rep.to_json())])?;
+    let files = output::write(&out.out, &[("report.json", rep.to_json().into_bytes())])?;
     output::print(&table::plan(&rep, seconds, &files));
     Ok(Outcome::Success)
 }

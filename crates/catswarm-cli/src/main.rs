@@ -3,8 +3,10 @@
 
 mod args;
 mod commands;
+mod figures;
 mod input;
 mod output;
+mod progress;
 mod table;
 
 use std::process::ExitCode;

@@ -7,7 +7,7 @@ use crate::Fatal;
 
 /// Creates `dir` and writes each `(name, contents)` into it, each through a temporary file
 /// renamed into place, so a reader never sees half a file. Returns the paths written.
-pub fn write(dir: &Path, files: &[(&str, String)]) -> Result<Vec<PathBuf>, Fatal> {
+pub fn write(dir: &Path, files: &[(&str, Vec<u8>)]) -> Result<Vec<PathBuf>, Fatal> {
     let fail = |p: &Path, e: std::io::Error| {
         Fatal(format!(
             "{}: cannot write: {e}; choose another --out folder",

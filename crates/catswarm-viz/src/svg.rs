@@ -1,0 +1,69 @@
+//! A few helpers to write SVG text.
+
+use std::fmt::Write;
+
+/// A number for SVG: at most two decimals, no trailing zeros.
+pub fn n(x: f64) -> String {
+    let mut s = format!("{:.2}", x);
+    if s.contains('.') {
+        while s.ends_with('0') {
+            s.pop();
+        }
+        if s.ends_with('.') {
+            s.pop();
+        }
+    }
+    if s == "-0" {
+        s = "0".into();
+    }
+    s
+}
+
+/// Text escaped for XML content and attribute values.
+pub fn esc(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '&' => out.push_str("&amp;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            c if (c as u32) < 0x20 && c != '\n' && c != '\t' => {}
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// A polyline's `d` attribute from pixel points.
+pub fn path_d(points: impl IntoIterator<Item = (f64, f64)>) -> String {
+    let mut d = String::new();
+    for (k, (x, y)) in points.into_iter().enumerate() {
+        let _ = write!(d, "{}{} {}", if k == 0 { "M" } else { "L" }, n(x), n(y));
+    }
+    d
+}
+
+/// The document's opening tag, white background included.
+pub fn open(width: f64, height: f64, title: &str) -> String {
+    format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" \
+         font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n<title>{t}</title>\n\
+         <rect id=\"background\" x=\"0\" y=\"0\" width=\"{w}\" height=\"{h}\" fill=\"#ffffff\"/>\n",
+        w = n(width),
+        h = n(height),
+        t = esc(title)
+    )
+}
+
+/// `<text>` at `(x, y)`.
+pub fn text(x: f64, y: f64, size: f64, anchor: &str, fill: &str, s: &str) -> String {
+    format!(
+        "<text x=\"{}\" y=\"{}\" font-size=\"{}\" text-anchor=\"{anchor}\" fill=\"{fill}\">{}</text>\n",
+        n(x),
+        n(y),
+        n(size),
+        esc(s)
+    )
+}
