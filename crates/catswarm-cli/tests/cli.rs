@@ -234,6 +234,85 @@ fn out_defaults_to_catswarm_out() {
     assert!(case.path().join("catswarm-out/trajectories.csv").is_file());
 }
 
+const FIGURES: [&str; 4] = ["paths.svg", "field.svg", "replay.gif", "replay.html"];
+
+#[test]
+fn demo_writes_the_four_figures_beside_the_report() {
+    let case = Case::new();
+    let out = catswarm(case.path(), &["demo", "--out", "out"]);
+    let table = stdout(&out);
+    for f in FIGURES {
+        let p = case.out().join(f);
+        assert!(p.is_file(), "{f} is written");
+        assert!(
+            std::fs::metadata(&p).unwrap().len() > 1000,
+            "{f} is not empty"
+        );
+        assert!(table.contains(f), "stdout names {f}:\n{table}");
+    }
+    let svg = std::fs::read_to_string(case.out().join("field.svg")).unwrap();
+    assert!(
+        svg.contains("for the goal of R1"),
+        "the first robot's field by default"
+    );
+    assert!(
+        std::fs::metadata(case.out().join("replay.gif"))
+            .unwrap()
+            .len()
+            < 2 << 20
+    );
+    // Not a terminal: no progress bar on stderr.
+    assert!(stderr(&out).is_empty(), "stderr: {}", stderr(&out));
+}
+
+#[test]
+fn no_figures_writes_only_the_report_and_trajectories() {
+    let case = Case::new();
+    catswarm(case.path(), &["demo", "--out", "out", "--no-figures"]);
+    let mut names: Vec<String> = std::fs::read_dir(case.out())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["report.json", "trajectories.csv"]);
+}
+
+#[test]
+fn field_robot_chooses_whose_goal_the_field_shows() {
+    let case = Case::new();
+    catswarm(
+        case.path(),
+        &["demo", "--out", "out", "--field-robot", "R7"],
+    );
+    let svg = std::fs::read_to_string(case.out().join("field.svg")).unwrap();
+    assert!(svg.contains("for the goal of R7"));
+    let html = std::fs::read_to_string(case.out().join("replay.html")).unwrap();
+    assert!(html.contains("\"robot\":\"R7\""));
+}
+
+#[test]
+fn an_unknown_field_robot_is_refused_before_anything_is_written() {
+    let case = Case::new();
+    let out = catswarm(
+        case.path(),
+        &["demo", "--out", "out", "--field-robot", "R99"],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!case.out().exists(), "nothing is written");
+    let err = stderr(&out);
+    assert!(
+        err.starts_with("catswarm: error: ")
+            && err.contains("--field-robot")
+            && err.contains("R99"),
+        "{err}"
+    );
+    assert!(
+        err.contains("R1, R2"),
+        "the message names robots to choose from: {err}"
+    );
+    assert!(stdout(&out).is_empty());
+}
+
 #[test]
 fn run_of_the_shipped_paper_file_equals_the_built_in_demo() {
     let case = Case::new();
@@ -264,7 +343,10 @@ fn reproducible_runs_write_byte_identical_files() {
     let case = Case::new();
     catswarm(case.path(), &["demo", "--out", "a", "--reproducible"]);
     catswarm(case.path(), &["demo", "--out", "b", "--reproducible"]);
-    for f in ["report.json", "trajectories.csv"] {
+    for f in ["report.json", "trajectories.csv"]
+        .into_iter()
+        .chain(FIGURES)
+    {
         let a = std::fs::read(case.path().join("a").join(f)).unwrap();
         let b = std::fs::read(case.path().join("b").join(f)).unwrap();
         assert!(a == b, "{f} differs between two reproducible runs");
