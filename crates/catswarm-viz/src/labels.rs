@@ -10,13 +10,23 @@ fn overlaps(a: Box2, b: Box2) -> bool {
 }
 
 /// Placed labels, the markers they must not cover and the path points they should avoid.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct Labels {
+    area: Box2,
     hard: Vec<Box2>,
     soft: Vec<(f64, f64)>,
 }
 
 impl Labels {
+    /// Labels that must stay inside the pixel box `area`.
+    pub fn within(area: Box2) -> Labels {
+        Labels {
+            area,
+            hard: Vec::new(),
+            soft: Vec::new(),
+        }
+    }
+
     /// A marker no label may cover: a square of half-size `r` around `(x, y)`.
     pub fn marker(&mut self, (x, y): (f64, f64), r: f64) {
         self.hard.push((x - r, y - r, x + r, y + r));
@@ -55,7 +65,9 @@ impl Labels {
                     .min(w / 2.0 + h / 2.0);
             let (cx, cy) = (at.0 + ux * t, at.1 + uy * t);
             let b = (cx - w / 2.0, cy - h / 2.0, cx + w / 2.0, cy + h / 2.0);
-            let hard = self.hard.iter().filter(|&&o| overlaps(o, b)).count();
+            let a = self.area;
+            let outside = b.0 < a.0 || b.1 < a.1 || b.2 > a.2 || b.3 > a.3;
+            let hard = self.hard.iter().filter(|&&o| overlaps(o, b)).count() + outside as usize;
             let soft = self
                 .soft
                 .iter()

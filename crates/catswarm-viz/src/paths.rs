@@ -79,7 +79,7 @@ fn blocks(scene: &Scene<'_>, view: &View) -> String {
             let _ = writeln!(
                 s,
                 "<path class=\"block-track\" fill=\"none\" stroke=\"{col}\" stroke-opacity=\"0.5\" stroke-width=\"1\" stroke-dasharray=\"1 2\" d=\"{}\"/>",
-                path_d(track.iter().map(|p| view.pt(*p)))
+                path_d(track.iter().map(|p| view.pt(*p)), view.scale)
             );
         }
         let c = track.first().copied().unwrap_or(b.center);
@@ -140,7 +140,7 @@ fn robots(scene: &Scene<'_>, view: &View) -> String {
                 s,
                 "<path class=\"apf\" fill=\"none\" stroke=\"{col}\" stroke-opacity=\"0.55\" stroke-width=\"{}\" stroke-linejoin=\"round\" d=\"{}\"/>",
                 n(width * 2.0),
-                path_d(apf.iter().map(|q| view.pt(*q)))
+                path_d(apf.iter().map(|q| view.pt(*q)), view.scale)
             );
             if split < p.points.len() {
                 let rest = &p.points[split - 1..];
@@ -150,7 +150,7 @@ fn robots(scene: &Scene<'_>, view: &View) -> String {
                     n(width * 2.0),
                     n(width * 3.0),
                     n(width * 2.5),
-                    path_d(rest.iter().map(|q| view.pt(*q)))
+                    path_d(rest.iter().map(|q| view.pt(*q)), view.scale)
                 );
             }
         }
@@ -160,7 +160,7 @@ fn robots(scene: &Scene<'_>, view: &View) -> String {
                 s,
                 "<path class=\"driven\" fill=\"none\" stroke=\"{dark}\" stroke-width=\"{}\" stroke-linejoin=\"round\" d=\"{}\"/>",
                 n(width * 0.6),
-                path_d(track.positions.iter().map(|q| view.pt(*q)))
+                path_d(track.positions.iter().map(|q| view.pt(*q)), view.scale)
             );
         }
         s.push_str("</g>\n");
@@ -217,7 +217,12 @@ fn robots(scene: &Scene<'_>, view: &View) -> String {
 fn names(scene: &Scene<'_>, view: &View, r: f64, font: f64) -> String {
     let sc = scene.scenario;
     let count = sc.robots.len();
-    let mut placed = Labels::default();
+    let mut placed = Labels::within((
+        2.0,
+        TITLE - 4.0,
+        view.left + view.width() + MARGIN - 2.0,
+        view.top + view.height() + MARGIN - 2.0,
+    ));
     for (i, robot) in sc.robots.iter().enumerate() {
         placed.marker(view.pt(robot.start), r);
         placed.marker(view.pt(robot.goal), r);

@@ -71,6 +71,18 @@ pub fn boxed(pm: &mut Pixmap, (x0, y0): (f64, f64), (x1, y1): (f64, f64), c: Rgb
     }
 }
 
+/// A filled box snapped to whole pixels, without anti-aliasing, so that boxes side by side
+/// (a map's merged cells) leave no seam between them.
+pub fn crisp_box(pm: &mut Pixmap, (x0, y0): (f64, f64), (x1, y1): (f64, f64), c: Rgb) {
+    let (l, r) = (x0.min(x1).round() as f32, x0.max(x1).round() as f32);
+    let (t, b) = (y0.min(y1).round() as f32, y0.max(y1).round() as f32);
+    if let Some(rect) = Rect::from_ltrb(l, t, r.max(l + 1.0), b.max(t + 1.0)) {
+        let mut p = paint(c, 1.0);
+        p.anti_alias = false;
+        pm.fill_rect(rect, &p, Transform::identity(), None);
+    }
+}
+
 /// One stroke through many polylines (pixels).
 pub fn polylines(pm: &mut Pixmap, lines: &[Vec<(f64, f64)>], width: f64, c: Rgb) {
     let mut pb = PathBuilder::new();
@@ -127,7 +139,8 @@ fn shape_path(s: &Shape, view: &View) -> Option<tiny_skia::Path> {
 }
 
 /// What does not move: the boundary (outside greyed), blocked cells, obstacles as written, the
-/// spherical workspace's planning circles (dashed), and each goal as a small grey square.
+/// spherical workspace's planning circles (dashed), and (for a few robots) each goal as a small
+/// grey square.
 pub fn still_layer(scene: &Scene<'_>, view: &View, width: u32, height: u32) -> Pixmap {
     let sc = scene.scenario;
     let world = &sc.world;
@@ -161,7 +174,7 @@ pub fn still_layer(scene: &Scene<'_>, view: &View, width: u32, height: u32) -> P
         for (c0, r0, c1, r1) in blocked_rects(map) {
             let min = Point::new(c0 as f64 - 0.5, r0 as f64 - 0.5);
             let max = Point::new(c1 as f64 - 0.5, r1 as f64 - 0.5);
-            boxed(&mut pm, view.pt(min), view.pt(max), style::OBSTACLE, 1.0);
+            crisp_box(&mut pm, view.pt(min), view.pt(max), style::OBSTACLE);
         }
     }
     for s in &world.obstacles {
@@ -194,7 +207,13 @@ pub fn still_layer(scene: &Scene<'_>, view: &View, width: u32, height: u32) -> P
         }
     }
     let r = style::robot_radius(view.scale, sc.sim.robot_separation);
-    for robot in &sc.robots {
+    // Goals help with a few robots; among hundreds they only look like more obstacles.
+    let goals = if sc.robots.len() <= crate::paths::MAX_LABELS {
+        sc.robots.as_slice()
+    } else {
+        &[]
+    };
+    for robot in goals {
         let (x, y) = view.pt(robot.goal);
         let k = (r * 0.6).max(1.0);
         boxed(&mut pm, (x - k, y - k), (x + k, y + k), style::TRAIL, 1.0);

@@ -127,7 +127,14 @@ pub fn replay_gif_with(scene: &Scene<'_>, progress: &mut dyn FnMut(usize, usize)
             if names {
                 for (robot, tr) in sc.robots.iter().zip(&run.robots) {
                     let (x, y) = view.pt(tr.positions[t.min(tr.positions.len() - 1)]);
-                    let (x, y) = ((x + r + 1.0).round() as i32, (y - r - 7.0).round() as i32);
+                    let w = font::text_width(&robot.name, 1) as f64;
+                    // Right of the robot, or left of it near the right edge.
+                    let x = if x + r + 1.0 + w < WIDTH as f64 - 2.0 {
+                        x + r + 1.0
+                    } else {
+                        x - r - 1.0 - w
+                    };
+                    let (x, y) = (x.round() as i32, (y - r - 7.0).round().max(0.0) as i32);
                     font::draw(data, WIDTH, x, y, 1, [34, 34, 34], &robot.name);
                 }
             }

@@ -36,11 +36,32 @@ pub fn esc(s: &str) -> String {
     out
 }
 
-/// A polyline's `d` attribute from pixel points.
-pub fn path_d(points: impl IntoIterator<Item = (f64, f64)>) -> String {
+/// A polyline's `d` attribute from pixel points, with two decimals (one when the figure is
+/// drawn at under 5 pixels per world unit, as a large map is), repeated points left out.
+pub fn path_d(points: impl IntoIterator<Item = (f64, f64)>, scale: f64) -> String {
+    let round = |v: f64| {
+        if scale < 5.0 {
+            let mut s = format!("{:.1}", v);
+            if s.ends_with(".0") {
+                s.truncate(s.len() - 2);
+            }
+            if s == "-0" {
+                s = "0".into();
+            }
+            s
+        } else {
+            n(v)
+        }
+    };
     let mut d = String::new();
-    for (k, (x, y)) in points.into_iter().enumerate() {
-        let _ = write!(d, "{}{} {}", if k == 0 { "M" } else { "L" }, n(x), n(y));
+    let mut last = String::new();
+    for (x, y) in points {
+        let xy = format!("{} {}", round(x), round(y));
+        if xy == last {
+            continue;
+        }
+        let _ = write!(d, "{}{xy}", if last.is_empty() { "M" } else { "L" });
+        last = xy;
     }
     d
 }

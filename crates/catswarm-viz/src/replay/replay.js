@@ -101,7 +101,7 @@
   }
 
   function buildLayers() {
-    radius = Math.max(1.5 * dpr, Math.min(9 * dpr, 0.4 * (D.separation > 0 ? D.separation : 1) * scale));
+    radius = Math.max(2 * dpr, Math.min(9 * dpr, 0.4 * (D.separation > 0 ? D.separation : 1) * scale));
     baseLayer = layer();
     var g = baseLayer.getContext("2d");
     g.fillStyle = css(C.background);
