@@ -9,6 +9,7 @@
 const fs = require("fs");
 const os = require("os");
 const path = require("path");
+const { pathToFileURL } = require("url");
 const { chromium } = require("playwright-core");
 
 const dir = path.resolve(process.argv[2] || "catswarm-out");
@@ -63,7 +64,7 @@ async function main() {
     page.on("request", (r) => {
       if (!r.url().startsWith("file:") && !r.url().startsWith("data:")) fail(`network request: ${r.url()}`);
     });
-    await page.goto("file://" + html);
+    await page.goto(pathToFileURL(html).href);
     await page.waitForFunction(() => window.catswarmReplay && window.catswarmReplay.ready, null, { timeout: 20000 });
     const info = await page.evaluate(() => ({ steps: catswarmReplay.steps, robots: catswarmReplay.robots }));
     if (info.steps !== report.summary.steps) fail(`the page has ${info.steps} steps, report.json ${report.summary.steps}`);

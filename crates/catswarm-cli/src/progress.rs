@@ -36,7 +36,8 @@ impl Progress {
             return;
         }
         if self.bar.is_none() && self.started.elapsed() >= DELAY {
-            let bar = ProgressBar::with_draw_target(Some(self.len), ProgressDrawTarget::stderr());
+            let bar = ProgressBar::with_draw_target(Some(self.len), ProgressDrawTarget::stderr())
+                .with_elapsed(self.started.elapsed());
             let style = ProgressStyle::with_template(
                 "{prefix:>13} [{bar:32}] {pos}/{len} {elapsed_precise} {msg}",
             )

@@ -280,15 +280,18 @@
       var c = blockAt(k, t), w = D.blocks.sizes[2 * k], h = D.blocks.sizes[2 * k + 1];
       ctx.fillRect(sx(c[0] - w / 2), Math.min(sy(c[1] - h / 2), sy(c[1] + h / 2)), w * scale, h * scale);
     }
-    // Violations within 3 steps of now: a red ring where they happened.
+    // Violations within 3 steps of now: a red ring where they happened, solid at their step.
     ctx.strokeStyle = css(C.violation);
     ctx.lineWidth = 2 * dpr;
+    var now = Math.round(t);
     for (k = firstViolation(Math.floor(t) - 3); k < V.length && V[k].step <= t + 3; k++) {
       if (!V[k].at) continue;
+      ctx.globalAlpha = V[k].step === now ? 1 : 0.3;
       ctx.beginPath();
       ctx.arc(sx(V[k].at[0]), sy(V[k].at[1]), radius * 2.2, 0, 2 * Math.PI);
       ctx.stroke();
     }
+    ctx.globalAlpha = 1;
     if (show.labels.checked && N <= 40) {
       ctx.fillStyle = css(C.ink);
       ctx.font = Math.round(10 * dpr) + "px sans-serif";
