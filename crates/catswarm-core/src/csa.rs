@@ -9,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::geometry::Point;
 use crate::scenario::CsaParams;
-use crate::workspace::DIRS;
+use crate::workspace::unit_moves;
 
 /// Eq. 10: robots in seek mode, `round(MR × n)` (half away from zero: 0.4 × 12 = 4.8 → 5).
 ///
@@ -52,11 +52,7 @@ pub fn assign_flags(
 /// The unit moves a copy may take: with CDC = 2 both coordinates change (8 directions), with
 /// CDC = 1 only one (4 directions); `moves = 4` also restricts to the axes.
 pub fn copy_directions(params: &CsaParams, moves: u8) -> Vec<Point> {
-    DIRS.iter()
-        .enumerate()
-        .filter(|(d, _)| (params.cdc == 2 && moves == 8) || d % 2 == 0)
-        .map(|(_, &(dx, dy))| Point::new(dx as f64, dy as f64))
-        .collect()
+    unit_moves(if params.cdc == 2 { moves } else { 4 }).collect()
 }
 
 /// Algorithm 4 steps 6.1–6.2: the candidates of seek mode. SMP copies, each SRD cells away in a

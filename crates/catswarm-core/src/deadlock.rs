@@ -144,6 +144,21 @@ pub(crate) fn resolve(
         if goal_in_way && self_plan(ws, hash, bots, (a, b), sep, fields, &mut resolved) {
             continue;
         }
+        // The served robot may itself be backing off for the mover (an older order the other
+        // way round): that order is void now, or the two would back off for each other.
+        if bots[served]
+            .evade
+            .as_ref()
+            .is_some_and(|e| e.for_robot == mover)
+        {
+            bots[served].evade = None;
+            let (goal, pos) = (bots[served].goal, bots[served].pos);
+            if let Some(route) = field(fields, ws, served, goal, pos)
+                .and_then(|f| f.route_within(ws, pos, ROUTE_POINTS))
+            {
+                bots[served].set_route(route);
+            }
+        }
         if let Some(way) = refuge(ws, hash, bots, mover, served, sep) {
             let p = priority(&bots[served]);
             let refuge = *way.last().expect("a way has points");

@@ -9,7 +9,79 @@ use std::collections::HashSet;
 
 use crate::geometry::Point;
 use crate::sim::StepView;
-use crate::workspace::DIRS;
+use crate::workspace::unit_moves;
+
+/// What the search over the foreseen steps found.
+enum Found {
+    /// A place where standing stays clear of every foreseen block, reached by this first move.
+    Clear(Point),
+    /// No such place, but this first move keeps clear longest.
+    Survive(Point),
+    Nothing,
+}
+
+/// Breadth-first from `layer` (positions at step `s0`, each with its first move) over the
+/// foreseen steps, each move checked against the blocks' foreseen motion.
+/// With `robot = Some(i)`, places within the separation of where the other robots stand now are
+/// out (a cautious guess that they stay).
+fn search(
+    view: &StepView<'_>,
+    moves: u8,
+    target: Point,
+    mut layer: Vec<(Point, Point)>,
+    s0: usize,
+    robot: Option<usize>,
+) -> Found {
+    let mut near = Vec::new();
+    let mut free_of_robots = |q: Point| {
+        let Some(i) = robot else { return true };
+        view.hash.near(q, view.sep, &mut near);
+        near.iter()
+            .all(|&j| j == i || view.pos[j].distance(q) >= view.sep - 1e-9)
+    };
+    let horizon = view.future.len() - 1;
+    let res = view.ws.resolution;
+    let steps: Vec<Point> = std::iter::once(Point::ZERO)
+        .chain(unit_moves(moves).map(|d| d * res))
+        .collect();
+    let origin = layer.first().map_or(Point::ZERO, |l| l.0);
+    let key = |p: Point| {
+        let d = (p - origin) / res;
+        (d.x.round() as i32, d.y.round() as i32)
+    };
+    for s in s0..=horizon {
+        if s > s0 {
+            let mut seen = HashSet::new();
+            let mut next = Vec::new();
+            for &(p, first) in &layer {
+                for &d in &steps {
+                    let q = p + d;
+                    if seen.insert(key(q))
+                        && (d == Point::ZERO || view.ws.segment_free(p, q))
+                        && view.clear_of_blocks(p, q, s)
+                        && free_of_robots(q)
+                    {
+                        next.push((q, first));
+                    }
+                }
+            }
+            if next.is_empty() {
+                break;
+            }
+            layer = next;
+        }
+        let out_of_the_way = layer
+            .iter()
+            .filter(|(q, _)| (s + 1..=horizon).all(|k| view.clear_of_blocks(*q, *q, k)))
+            .min_by(|a, b| a.0.distance(target).total_cmp(&b.0.distance(target)));
+        if let Some(&(_, first)) = out_of_the_way {
+            return Found::Clear(first);
+        }
+    }
+    layer
+        .first()
+        .map_or(Found::Nothing, |&(_, first)| Found::Survive(first))
+}
 
 /// The first move of an escape from the blocks for robot `i` standing at `here`: towards the
 /// place, reachable soonest, where standing is clear of every foreseen block, nearest `target`
@@ -23,57 +95,29 @@ pub(crate) fn escape(
     view: &StepView<'_>,
     scratch: &mut Vec<usize>,
 ) -> Option<Point> {
-    let horizon = view.future.len() - 1;
     let res = view.ws.resolution;
-    let steps: Vec<Point> = std::iter::once(Point::ZERO)
-        .chain(
-            DIRS.iter()
-                .enumerate()
-                .filter(|(d, _)| moves == 8 || d % 2 == 0)
-                .map(|(_, &(dx, dy))| Point::new(dx as f64, dy as f64) * res),
-        )
+    let first: Vec<(Point, Point)> = std::iter::once(Point::ZERO)
+        .chain(unit_moves(moves).map(|d| d * res))
+        .map(|d| here + d)
+        .filter(|&q| view.safe(i, here, q, scratch))
+        .map(|q| (q, q))
         .collect();
-    let key = |p: Point| {
-        let d = (p - here) / res;
-        (d.x.round() as i32, d.y.round() as i32)
-    };
-    // Positions reachable at step s, each with the first move that leads there.
-    let mut layer: Vec<(Point, Point)> = vec![(here, here)];
-    for s in 1..=horizon {
-        let mut seen = HashSet::new();
-        let mut next = Vec::new();
-        for &(p, first) in &layer {
-            for &d in &steps {
-                let q = p + d;
-                if !seen.insert(key(q)) {
-                    continue;
-                }
-                let ok = if s == 1 {
-                    view.safe(i, here, q, scratch)
-                } else {
-                    (d == Point::ZERO || view.ws.segment_free(p, q))
-                        && view.clear_of_blocks(p, q, s)
-                };
-                if ok {
-                    next.push((q, if s == 1 { q } else { first }));
-                }
-            }
-        }
-        if next.is_empty() {
-            break;
-        }
-        let out_of_the_way = next
-            .iter()
-            .filter(|(q, _)| (s + 1..=horizon).all(|k| view.clear_of_blocks(*q, *q, k)))
-            .min_by(|a, b| a.0.distance(target).total_cmp(&b.0.distance(target)));
-        if let Some(&(_, first)) = out_of_the_way {
-            return Some(first);
-        }
-        layer = next;
-    }
-    if layer.len() == 1 && layer[0].0 == here && layer[0].1 == here {
-        // Not even one step survives.
+    if first.is_empty() {
         return None;
     }
-    layer.first().map(|&(_, first)| first)
+    match search(view, moves, target, first, 1, None) {
+        Found::Clear(q) | Found::Survive(q) => Some(q),
+        Found::Nothing => None,
+    }
+}
+
+/// Whether robot `i`, standing at `q` after this step, can still get out of every foreseen
+/// block's way in time, around the other robots where they stand now: crossing a block's lane is
+/// fine when the block is far enough off and the way out is open.
+pub(crate) fn can_clear(i: usize, q: Point, moves: u8, view: &StepView<'_>) -> bool {
+    view.danger(q) == 0.0
+        || matches!(
+            search(view, moves, q, vec![(q, q)], 1, Some(i)),
+            Found::Clear(_)
+        )
 }

@@ -235,7 +235,10 @@ impl GoalField {
                 let rest = self.dist(ws, n) + ws.node_point(n).distance(out[out.len() - 1]);
                 return Some((out, rest));
             }
-            out.push(ws.node_point(n));
+            // A start on a node attaches to itself at distance 0: do not list it twice.
+            if out[out.len() - 1] != ws.node_point(n) {
+                out.push(ws.node_point(n));
+            }
             match self.successor(ws, n)? {
                 Step::Goal => {
                     if ws.node_point(n).distance(self.goal) > 1e-12 {

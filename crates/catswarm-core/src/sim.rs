@@ -604,7 +604,11 @@ impl Step<'_> {
                 && v.danger(p1) == 0.0
                 && v.safe_except(i, p, a0, a1, &mut sc)
                 && v.safe_except(p, i, p0, p1, &mut sc);
-            let stay = v.safe(i, a0, a0, &mut sc) && v.safe(p, p0, p0, &mut sc);
+            // Waiting for the partner is fine unless a block is coming: then the script ends.
+            let stay = v.safe(i, a0, a0, &mut sc)
+                && v.safe(p, p0, p0, &mut sc)
+                && v.danger(a0) == 0.0
+                && v.danger(p0) == 0.0;
             self.scratch = sc;
             (go, stay)
         };
@@ -661,13 +665,11 @@ impl Step<'_> {
     fn moves_by_preference(&mut self, i: usize) -> Vec<(Point, f64)> {
         let here = self.bots[i].pos;
         let res = self.ws.resolution;
-        let mut out: Vec<(Point, f64)> =
-            crate::csa::copy_directions(&crate::scenario::CsaParams::default(), self.sc.sim.moves)
-                .into_iter()
-                .map(|d| here + d * res)
-                .filter(|&q| self.ws.segment_free(here, q))
-                .map(|q| (q, 0.0))
-                .collect();
+        let mut out: Vec<(Point, f64)> = crate::workspace::unit_moves(self.sc.sim.moves)
+            .map(|d| here + d * res)
+            .filter(|&q| self.ws.segment_free(here, q))
+            .map(|q| (q, 0.0))
+            .collect();
         for c in out.iter_mut() {
             c.1 = self.preference(i, c.0);
         }
@@ -862,8 +864,11 @@ fn decide(
     }
     let det = detect(here, intent, objects, unit);
     let block_near = view.block_near(here, unit) || view.block_near(intent, unit);
-    let intent_ok =
-        intent != here && view.safe(i, here, intent, scratch) && view.danger(intent) == 0.0;
+    let may_cross = may_cross_lanes(b, view, i, unit, scratch);
+    let intent_ok = intent != here
+        && view.safe(i, here, intent, scratch)
+        && (view.danger(intent) == 0.0
+            || may_cross && crate::escape::can_clear(i, intent, sc.sim.moves, view));
     if !det.collision() && !block_near && intent_ok {
         return (intent, Mode::Path, false);
     }
@@ -882,6 +887,26 @@ fn decide(
         }
     }
     seek(i, b, view, sc, rng, fields, scratch, b.evade.is_none())
+}
+
+/// Whether robot `i` may step into a block's lane while the block is still some steps off: only
+/// when it has waited at the lane for a while ([`crate::deadlock::STALL_STEPS`]; a lane swept
+/// every few steps would otherwise stop it for good) and no robot stands within two separations
+/// (a crowd may close the way out it counted on).
+fn may_cross_lanes(
+    b: &Bot,
+    view: &StepView<'_>,
+    i: usize,
+    unit: f64,
+    scratch: &mut Vec<usize>,
+) -> bool {
+    if b.stall < crate::deadlock::STALL_STEPS {
+        return false;
+    }
+    view.hash.near(b.pos, 2.0 * unit, scratch);
+    scratch
+        .iter()
+        .all(|&j| j == i || view.pos[j].distance(b.pos) > 2.0 * unit)
 }
 
 /// Seek mode (Algorithm 4 step 6): copies around the robot, the unsafe ones dropped (6.3), the
@@ -907,10 +932,23 @@ fn seek(
         None
     };
     let fitness = |p: Point| f.map_or_else(|| p.distance(target), |f| f.value_at(ws, p));
+    let may_cross = may_cross_lanes(
+        b,
+        view,
+        i,
+        sc.sim.robot_separation.max(ws.resolution),
+        scratch,
+    );
     let mut cands: Vec<(Point, f64)> = Vec::new();
     for c in copies {
         if view.safe(i, here, c, scratch) {
-            let fit = fitness(c) + 1e3 * view.danger(c);
+            // A place a block will reach costs heavily, unless the robot may cross and can still
+            // get clear.
+            let danger = view.danger(c);
+            let cross =
+                danger > 0.0 && may_cross && crate::escape::can_clear(i, c, sc.sim.moves, view);
+            let threat = if cross { 0.0 } else { danger };
+            let fit = fitness(c) + 1e3 * threat;
             if fit.is_finite() {
                 cands.push((c, fit));
             }
@@ -922,8 +960,8 @@ fn seek(
         let stay = view.safe(i, here, here, scratch);
         if !stay || view.danger(here) > 0.0 {
             let mut best: Option<(Point, f64)> = None;
-            for (dx, dy) in crate::workspace::DIRS {
-                let c = here + Point::new(dx as f64, dy as f64) * ws.resolution;
+            for d in crate::workspace::unit_moves(sc.sim.moves) {
+                let c = here + d * ws.resolution;
                 if view.safe(i, here, c, scratch) {
                     let s = view.danger(c) * 1e3 + c.distance(target);
                     if best.is_none_or(|(_, bs)| s < bs) {

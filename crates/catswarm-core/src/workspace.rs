@@ -18,6 +18,15 @@ pub const DIRS: [(i64, i64); 8] = [
     (1, -1),
 ];
 
+/// The unit moves a robot may make, in [`DIRS`] order: all 8 directions, or the 4 axis ones for
+/// the MAPF benchmark's rule (`moves = 4`).
+pub fn unit_moves(moves: u8) -> impl Iterator<Item = crate::geometry::Point> {
+    DIRS.iter()
+        .enumerate()
+        .filter(move |(d, _)| moves == 8 || d % 2 == 0)
+        .map(|(_, &(dx, dy))| crate::geometry::Point::new(dx as f64, dy as f64))
+}
+
 /// A node of the planning grid, as a flat index `j * nx + i`.
 pub type Node = usize;
 

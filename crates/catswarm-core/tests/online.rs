@@ -331,3 +331,30 @@ max_steps = 400
     assert!(run.robots[0].positions.iter().any(|p| p.x < 5.5));
     assert!(run.deadlocks_resolved >= 1);
 }
+
+/// A block shuttles up and down a short lane across the robot's way, back within the robots'
+/// foresight every few steps: waiting for the lane to be clear for the whole foresight would
+/// stop the robot for good, so it crosses when it can still get clear of the block.
+#[test]
+fn robot_crosses_a_lane_a_block_sweeps_every_few_steps() {
+    let sc = scenario(
+        r#"
+[workspace]
+width = 10.0
+height = 7.0
+[[moving_obstacles]]
+name = "M"
+center = [5.0, 0.5]
+size = [1.0, 1.0]
+velocity = [0.0, 1.0]
+[[robots]]
+name = "r"
+start = [1.0, 3.0]
+goal = [9.0, 3.0]
+[sim]
+max_steps = 300
+"#,
+    );
+    let (run, v) = run(&sc);
+    assert_success(&sc, &run, &v);
+}
