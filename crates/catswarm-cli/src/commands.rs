@@ -21,11 +21,12 @@ pub fn dispatch(cmd: Command) -> Result<Outcome, Fatal> {
     }
 }
 
-/// The offline phase (timed): the prepared workspace and every robot's path.
+/// The offline phase (timed): the prepared workspace (for the scenario's move rule) and every
+/// robot's path.
 fn offline(loaded: &Loaded) -> Result<(Workspace, Vec<OfflinePath>, f64), Fatal> {
     let sc = &loaded.scenario;
     let t = Instant::now();
-    let ws = Workspace::new(&sc.world);
+    let ws = Workspace::for_scenario(sc);
     let paths = plan_all(&ws, &sc.robots, &sc.apf).map_err(|e| loaded.plan_error(&e))?;
     Ok((ws, paths, t.elapsed().as_secs_f64()))
 }

@@ -1,4 +1,5 @@
-//! A* on the 8-connected planning grid (Algorithm 1, step 7: `Path_A* = A*(SS_i, G_i)`), and the
+//! A* on the 8-connected planning grid (Algorithm 1, step 7: `Path_A* = A*(SS_i, G_i)`; a
+//! workspace built with `moves = 4` is 4-connected, and so is every search here), and the
 //! whole-grid distance field that the online phase uses as its seek-mode fitness (eq. 12).
 //!
 //! Hand-written on flat arrays rather than through a generic crate: a [`Search`] keeps its arrays
@@ -140,7 +141,8 @@ impl Search {
         Some((path, self.g[n]))
     }
 
-    /// A* from `from` to `to` over the free 8-connected moves of `ws`. Returns the node path
+    /// A* from `from` to `to` over the free moves of `ws` (8-connected, or 4-connected for a
+    /// workspace built with `moves = 4`). Returns the node path
     /// (both ends included) and its length in world units, or `None` when `to` lies in another
     /// connected region (or either end is not a free node).
     pub fn astar(&mut self, ws: &Workspace, from: Node, to: Node) -> Option<(Vec<Node>, f64)> {
@@ -152,11 +154,17 @@ impl Search {
         let (nx, res) = (ws.nx, ws.resolution);
         let (tx, ty) = ws.node_coords(to);
         let diag = res * std::f64::consts::SQRT_2;
-        // The octile heuristic from grid coordinates (no division in the inner loop).
+        // The octile heuristic from grid coordinates (no division in the inner loop); on a
+        // 4-connected workspace (`moves = 4`) the Manhattan distance, its exact empty-grid length.
+        let diag_gain = if ws.moves() == 4 {
+            1.0
+        } else {
+            std::f64::consts::SQRT_2 - 1.0
+        };
         let h = |x: usize, y: usize| {
             let (dx, dy) = (x.abs_diff(tx) as f64, y.abs_diff(ty) as f64);
             let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
-            res * (hi + (std::f64::consts::SQRT_2 - 1.0) * lo)
+            res * (hi + diag_gain * lo)
         };
         self.g[from] = 0.0;
         self.parent[from] = NO_PARENT;
@@ -206,10 +214,11 @@ pub fn astar(ws: &Workspace, from: Node, to: Node) -> Option<(Vec<Node>, f64)> {
     Search::new(ws.len()).astar(ws, from, to)
 }
 
-/// The length of the shortest 8-connected path from every node to `goal` (Dijkstra from the
-/// goal; moves are symmetric, so the reverse search gives the forward lengths). Unreachable and
-/// blocked nodes hold `f32::INFINITY`. The online phase reads it as the seek-mode fitness
-/// (eq. 12: the length of the path from a copy to the goal) in O(1) per copy.
+/// The length of the shortest path over the workspace's moves (8- or 4-connected) from every
+/// node to `goal` (Dijkstra from the goal; moves are symmetric, so the reverse search gives the
+/// forward lengths). Unreachable and blocked nodes hold `f32::INFINITY`. The online phase reads
+/// it as the seek-mode fitness (eq. 12: the length of the path from a copy to the goal) in O(1)
+/// per copy.
 pub fn distance_field(ws: &Workspace, goal: Node) -> Grid<f32> {
     let mut dist = vec![f64::INFINITY; ws.len()];
     let mut out = Grid::new(ws.nx, ws.ny, f32::INFINITY);

@@ -30,9 +30,10 @@ impl Ord for Key {
     }
 }
 
-/// Longest single move: the contract's speed limit.
+/// Longest single move of the workspace's move rule: the contract's speed limit `√2 · resolution`,
+/// or one cell with `moves = 4` (so every field, attachment and route is 4-connected there).
 fn hop(ws: &Workspace) -> f64 {
-    ws.resolution * std::f64::consts::SQRT_2 + 1e-9
+    ws.max_step() + 1e-9
 }
 
 /// Nodes within one move of `p` that a free straight segment joins to it.

@@ -13,6 +13,9 @@
 //!    curve is rebuilt, until every span is free (at worst the raw polygon);
 //! 4. the curve is resampled so that consecutive points are at most `resolution` apart (one
 //!    robot step) and every segment between them is free.
+//!
+//! Under the MAPF benchmark's move rule (`moves = 4`) the path is the 4-connected A* path itself
+//! (see `plan_on_axes`): APF descent and smoothing leave the grid's axes.
 
 use std::cell::RefCell;
 
@@ -85,6 +88,9 @@ pub fn plan_robot(
         robot: robot.name.clone(),
         reason,
     };
+    if ws.moves() == 4 {
+        return plan_on_axes(ws, robot).map_err(fail);
+    }
     let descent = apf::descend(ws, robot.start, robot.goal, apf);
     let Some(stall) = descent.stall else {
         let n = descent.points.len();
@@ -112,6 +118,33 @@ pub fn plan_robot(
         let smooth = resample(ws, &smooth(ws, &poly));
         points.extend(smooth.into_iter().skip(1));
         Ok(finish(points, apf_points, Some(stall)))
+    })
+}
+
+/// The offline path under the MAPF benchmark's move rule (`moves = 4`, a workspace built with
+/// [`Workspace::with_moves`]): the APF descent and the B-spline do not keep to the grid's axes,
+/// so the path is the 4-connected A* path from the start to the goal itself, unsmoothed (every
+/// point a node, every move one cell along an axis, when start and goal are nodes, as on a
+/// MovingAI map). A join to the grid longer than one cell (a start off the nodes) is cut into
+/// equal pieces of at most a cell. `apf_points` is 1 (only the start) and `local_minimum` false.
+fn plan_on_axes(ws: &Workspace, robot: &Robot) -> Result<OfflinePath, String> {
+    SEARCH.with(|s| {
+        let poly = complete(
+            ws,
+            &mut s.borrow_mut(),
+            robot.start,
+            "the start",
+            robot.goal,
+        )?;
+        let mut points = vec![poly[0]];
+        for w in poly.windows(2) {
+            let k = (w[0].distance(w[1]) / ws.resolution - 1e-9).ceil().max(1.0) as usize;
+            for i in 1..k {
+                points.push(w[0].lerp(w[1], i as f64 / k as f64));
+            }
+            points.push(w[1]);
+        }
+        Ok(finish(points, 1, None))
     })
 }
 
@@ -249,7 +282,8 @@ fn complete(
     }
     Err(format!(
         "goal unreachable from start: they are in different connected regions of the planning grid \
-         (no 8-connected path of free moves joins {label} {} to the goal {})",
+         (no {}-connected path of free moves joins {label} {} to the goal {})",
+        ws.moves(),
         fmt_point(origin),
         fmt_point(goal)
     ))

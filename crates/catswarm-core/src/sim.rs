@@ -181,7 +181,7 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
     let n = sc.robots.len();
     let sep = sc.sim.robot_separation;
     let clear = sc.sim.obstacle_clearance;
-    let hop = ws.resolution * std::f64::consts::SQRT_2;
+    let hop = ws.max_step();
     let unit = if sep > 0.0 { sep } else { ws.resolution };
     let mut ranks: Vec<u32> = (0..n as u32).collect();
     ranks.shuffle(&mut rng);

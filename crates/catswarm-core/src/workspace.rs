@@ -95,14 +95,45 @@ pub struct Workspace {
     pub resolution: f64,
     /// Free nodes (`true` = free).
     pub free: Grid<bool>,
-    /// Per node, bit `d` set when the straight move in `DIRS[d]` stays free.
+    /// Per node, bit `d` set when the straight move in `DIRS[d]` stays free (and, with
+    /// `moves == 4`, is one of the four axis moves).
     edges: Vec<u8>,
     index: ShapeIndex,
+    /// The move rule the grid's edges follow: 8 (axis and diagonal moves) or 4 (axis moves only).
+    moves: u8,
 }
 
+/// The edge bits of the four axis moves (even indices of [`DIRS`]).
+const AXIS_EDGES: u8 = 0b0101_0101;
+
 impl Workspace {
-    /// Prepares the workspace of a validated world.
+    /// Prepares the workspace of a validated world, with the paper's eight moves.
     pub fn new(world: &World) -> Workspace {
+        Workspace::with_moves(world, 8)
+    }
+
+    /// Prepares the workspace for a scenario: its world and its move rule (`sim.moves`).
+    pub fn for_scenario(sc: &crate::scenario::Scenario) -> Workspace {
+        Workspace::with_moves(&sc.world, sc.sim.moves)
+    }
+
+    /// Prepares the workspace of a validated world for a move rule: `moves = 8` keeps every free
+    /// straight move to the 8 neighbouring nodes; `moves = 4` (the MAPF benchmark's rule) keeps
+    /// only the four axis moves, so that A*, the distance fields and every search over the grid's
+    /// edges ([`Workspace::neighbors`], [`Workspace::edge_free`]) are 4-connected, and
+    /// [`Workspace::max_step`] is one cell. Any other value counts as 8.
+    ///
+    /// # Example
+    /// ```
+    /// use catswarm_core::{Scenario, Workspace};
+    /// let sc = Scenario::paper();
+    /// let four = Workspace::with_moves(&sc.world, 4);
+    /// let n = four.nearest_node(sc.robots[0].start);
+    /// assert!(four.neighbors(n).all(|(_, len)| len == four.resolution));
+    /// assert_eq!(four.max_step(), four.resolution);
+    /// ```
+    pub fn with_moves(world: &World, moves: u8) -> Workspace {
+        let moves = if moves == 4 { 4 } else { 8 };
         let planning: Vec<Shape> = world
             .obstacles
             .iter()
@@ -132,6 +163,7 @@ impl Workspace {
             free: Grid::new(nx, ny, false),
             edges: vec![0; nx * ny],
             index,
+            moves,
         };
         let mut seen = Vec::new();
         for j in 0..ny {
@@ -165,7 +197,29 @@ impl Workspace {
             }
             ws.edges[n] = mask;
         }
+        if moves == 4 {
+            for e in &mut ws.edges {
+                *e &= AXIS_EDGES;
+            }
+        }
         ws
+    }
+
+    /// The move rule of the grid's edges: 8 or 4.
+    #[inline]
+    pub fn moves(&self) -> u8 {
+        self.moves
+    }
+
+    /// The longest single move of the move rule: `√2 · resolution` (8 moves) or `resolution`
+    /// (4 moves).
+    #[inline]
+    pub fn max_step(&self) -> f64 {
+        if self.moves == 4 {
+            self.resolution
+        } else {
+            self.resolution * std::f64::consts::SQRT_2
+        }
     }
 
     /// Number of planning-grid nodes.
