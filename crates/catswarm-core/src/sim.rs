@@ -177,6 +177,19 @@ impl StepView<'_> {
 
 /// Runs the online phase on the offline paths (one per robot, scenario order).
 pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
+    simulate_until(sc, ws, paths, None).0
+}
+
+/// [`simulate`] with a cooperative deadline, checked once before each step: when the clock has
+/// passed `deadline`, the run stops there and the flag is `true` (the `Run` holds the steps done
+/// so far). A step in progress is not interrupted. `None`: no deadline.
+pub fn simulate_until(
+    sc: &Scenario,
+    ws: &Workspace,
+    paths: &[OfflinePath],
+    deadline: Option<std::time::Instant>,
+) -> (Run, bool) {
+    let mut timed_out = false;
     let mut rng = ChaCha8Rng::seed_from_u64(sc.seed);
     let n = sc.robots.len();
     let sep = sc.sim.robot_separation;
@@ -225,6 +238,10 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
 
     for t in 1..=sc.sim.max_steps as usize {
         if bots.iter().all(|b| b.arrived && b.evade.is_none()) && t > 1 {
+            break;
+        }
+        if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+            timed_out = true;
             break;
         }
         let blocks_now = blocks.centers.clone();
@@ -389,7 +406,7 @@ pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
     }
     run.robots = tracks;
     run.blocks = block_tracks;
-    run
+    (run, timed_out)
 }
 
 /// The robot's distance-to-goal field, computed on first use.
