@@ -21,10 +21,12 @@
 //! | [`deadlock`] | beyond the paper | stall detection, back-off with priority inheritance |
 //! | [`verify`] | — | the independent verifier of the contract's rules |
 //! | [`report`] | Table 1 | `report.json` and `trajectories.csv` as data (the CLI writes them) |
+//! | [`bench`] | — | benchmark suites on MovingAI maps: instances, deadline, results tables, figure |
 #![forbid(unsafe_code)]
 
 pub mod apf;
 pub mod astar;
+pub mod bench;
 pub mod bspline;
 pub mod geometry;
 pub mod grid;

@@ -1,6 +1,7 @@
 //! The core crate's integration tests: one binary (faster to link on 2 cores), one module per
 //! subject.
 
+mod bench;
 mod online;
 mod suite;
 mod verify;

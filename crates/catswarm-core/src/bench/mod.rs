@@ -1,0 +1,267 @@
+//! Benchmarks at scale: suites of MovingAI instances (maps × robot counts × moving blocks × move
+//! rules × `.scen` files × seeds), each run through the whole method — offline phase, online
+//! phase with a deadline, verification — and the tables and figure of what they did.
+//!
+//! No I/O here: the caller reads the map and `.scen` texts ([`Files`]), builds the scenarios with
+//! [`build_scenario`], runs them with [`run_suite`], and writes [`results_csv`], [`summary_md`]
+//! and [`scaling_svg`].
+//!
+//! | part | what |
+//! | --- | --- |
+//! | [`Suite`] | the suite file and its instances, in suite order |
+//! | [`build_scenario`], [`place_blocks`] | an instance as a validated scenario, its blocks from the seed |
+//! | [`lower_bound`] | the sum of each robot's own shortest path, in steps, under the same move rule |
+//! | [`run_instance`], [`run_suite`] | one instance with a deadline; many in parallel, results in suite order |
+//! | [`results_csv`], [`summary_md`], [`scaling_svg`] | `results.csv`, `summary.md`, `scaling.svg` |
+
+mod instance;
+mod suite;
+mod svg;
+mod table;
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+pub use instance::{
+    build_scenario, lower_bound, place_blocks, scenario_toml, Bfs, Files, BLOCK_START_DISTANCE,
+};
+pub use suite::{parse_list, Group, Suite};
+pub use svg::scaling_svg;
+pub use table::{results_csv, summary_md, RunInfo, RESULTS_HEADER};
+
+use crate::offline::plan_all;
+use crate::report::{self, RunReport, Timings};
+use crate::scenario::Scenario;
+use crate::sim::simulate_until;
+use crate::verify::verify;
+use crate::Workspace;
+
+/// One benchmark instance: which map, agents, blocks, move rule and seed.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct Instance {
+    /// The map's name, without `.map`.
+    pub map: String,
+    /// `random` or `even`.
+    pub scen_kind: String,
+    /// The `.scen` file's number.
+    pub scen: u32,
+    /// The first `robots` agents of the `.scen`.
+    pub robots: usize,
+    /// Moving blocks placed from the seed.
+    pub blocks: usize,
+    pub seed: u64,
+    /// 8 or 4.
+    pub moves: u8,
+    /// The scenario's `sim.max_steps`; `None`: its default.
+    pub max_steps: Option<u32>,
+}
+
+impl Instance {
+    /// `{map}.map`.
+    pub fn map_file(&self) -> String {
+        format!("{}.map", self.map)
+    }
+
+    /// `{map}-{scen_kind}-{scen}.scen`.
+    pub fn scen_file(&self) -> String {
+        format!("{}-{}.scen", self.map, self.scen_label())
+    }
+
+    /// `{scen_kind}-{scen}`, as `results.csv` writes it.
+    pub fn scen_label(&self) -> String {
+        format!("{}-{}", self.scen_kind, self.scen)
+    }
+
+    /// A name for messages and the scenario: `random-32-32-10/random-1/r100/b10/m4/s1`.
+    pub fn name(&self) -> String {
+        format!(
+            "{}/{}/r{}/b{}/m{}/s{}",
+            self.map,
+            self.scen_label(),
+            self.robots,
+            self.blocks,
+            self.moves,
+            self.seed
+        )
+    }
+}
+
+/// How an instance ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Status {
+    /// Every robot reached its goal and the verifier found no violation.
+    Solved,
+    /// The run used its steps (or ended) with some robot short of its goal, or with a violation.
+    Incomplete,
+    /// The time limit stopped the instance.
+    Timeout,
+    /// The offline phase found no path for some robot (the instance never ran).
+    Error,
+}
+
+impl Status {
+    /// As `results.csv` writes it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Solved => "solved",
+            Status::Incomplete => "incomplete",
+            Status::Timeout => "timeout",
+            Status::Error => "error",
+        }
+    }
+}
+
+/// What one instance did: a row of `results.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    pub instance: Instance,
+    pub status: Status,
+    /// Robots on their goals at the end, as the verifier found.
+    pub reached: usize,
+    /// The verifier's violations (of the steps run, for a timeout).
+    pub violations: usize,
+    pub deadlocks_resolved: usize,
+    /// The arrival steps of the robots that arrived, added up (as `report.json`).
+    pub sum_of_costs: usize,
+    /// The largest arrival step; `None` when some robot did not arrive.
+    pub makespan: Option<usize>,
+    /// [`lower_bound`]; `None` when some goal is unreachable.
+    pub lower_bound: Option<u64>,
+    /// Steps simulated.
+    pub steps: usize,
+    pub offline_seconds: f64,
+    pub online_seconds: f64,
+    /// The process's peak resident memory so far, in MiB, when the caller measured it.
+    pub peak_rss_mb: Option<f64>,
+}
+
+impl Row {
+    /// Sum of costs over the lower bound, when every robot arrived (and the bound is positive).
+    pub fn soc_ratio(&self) -> Option<f64> {
+        match (self.makespan, self.lower_bound) {
+            (Some(_), Some(lb)) if lb > 0 => Some(self.sum_of_costs as f64 / lb as f64),
+            _ => None,
+        }
+    }
+
+    /// Offline plus online seconds.
+    pub fn seconds(&self) -> f64 {
+        self.offline_seconds + self.online_seconds
+    }
+}
+
+/// Runs one instance: the offline phase (on a workspace built for the scenario's move rule), the
+/// online phase until every robot arrives, `max_steps` runs out or the deadline `time_limit`
+/// after the start passes (checked once per step, and once after the offline phase), then the
+/// verifier on what was run. The result does not depend on the number of threads, except for the
+/// seconds.
+pub fn run_instance(inst: &Instance, sc: &Scenario, time_limit: Option<Duration>) -> Row {
+    let (mut row, ws) = run_timed(inst, sc, time_limit);
+    // Not the planner's work: computed after the run, outside its timings and its deadline.
+    row.lower_bound = lower_bound(&ws, &sc.robots);
+    row
+}
+
+fn run_timed(inst: &Instance, sc: &Scenario, time_limit: Option<Duration>) -> (Row, Workspace) {
+    let start = Instant::now();
+    let deadline = time_limit.map(|d| start + d);
+    // The offline phase as `catswarm run` times it: the prepared workspace and every path.
+    let ws = Workspace::for_scenario(sc);
+    let planned = plan_all(&ws, &sc.robots, &sc.apf);
+    let offline_seconds = start.elapsed().as_secs_f64();
+    let mut row = Row {
+        instance: inst.clone(),
+        status: Status::Error,
+        reached: 0,
+        violations: 0,
+        deadlocks_resolved: 0,
+        sum_of_costs: 0,
+        makespan: None,
+        lower_bound: None,
+        steps: 0,
+        offline_seconds,
+        online_seconds: 0.0,
+        peak_rss_mb: None,
+    };
+    let Ok(paths) = planned else {
+        return (row, ws);
+    };
+    if deadline.is_some_and(|d| Instant::now() >= d) {
+        row.status = Status::Timeout;
+        row.reached = sc
+            .robots
+            .iter()
+            .filter(|r| r.start.distance(r.goal) <= 1e-6)
+            .count();
+        return (row, ws);
+    }
+    let t = Instant::now();
+    let (run, timed_out) = simulate_until(sc, &ws, &paths, deadline);
+    row.online_seconds = t.elapsed().as_secs_f64();
+    let verdict = verify(sc, &report::trajectories(sc, &run));
+    let rep = RunReport::new(sc, &paths, &run, &verdict, Timings::default());
+    let s = &rep.summary;
+    row.reached = s.reached;
+    row.violations = s.collisions;
+    row.deadlocks_resolved = s.deadlocks_resolved;
+    row.sum_of_costs = s.sum_of_costs;
+    row.makespan = s.makespan;
+    row.steps = s.steps;
+    row.status = if timed_out {
+        Status::Timeout
+    } else if rep.success() {
+        Status::Solved
+    } else {
+        Status::Incomplete
+    };
+    (row, ws)
+}
+
+/// Runs instances `jobs` at a time and returns their rows in the order given, whatever the
+/// threads did. `after(&mut row)` runs on the worker as each instance ends (to measure memory,
+/// to show progress).
+///
+/// Each of the `jobs` workers is a plain thread with its own rayon pool of
+/// `max(1, cores / jobs)` threads for the instance's parallel parts (offline phase, verifier):
+/// one rayon pool for all would let a thread waiting inside one instance steal and run a whole
+/// other instance, charging its time (and its deadline) to the first.
+pub fn run_suite<F>(
+    cases: &[(Instance, Scenario)],
+    jobs: usize,
+    time_limit: Option<Duration>,
+    after: F,
+) -> Vec<Row>
+where
+    F: Fn(&mut Row) + Sync,
+{
+    let jobs = jobs.clamp(1, cases.len().max(1));
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let inner = (cores / jobs).max(1);
+    let next = AtomicUsize::new(0);
+    let rows: Mutex<Vec<Option<Row>>> = Mutex::new(vec![None; cases.len()]);
+    std::thread::scope(|s| {
+        for _ in 0..jobs {
+            s.spawn(|| {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(inner)
+                    .build()
+                    .expect("a rayon pool for the bench worker");
+                loop {
+                    let k = next.fetch_add(1, Ordering::Relaxed);
+                    let Some((inst, sc)) = cases.get(k) else {
+                        break;
+                    };
+                    let mut row = pool.install(|| run_instance(inst, sc, time_limit));
+                    after(&mut row);
+                    rows.lock().expect("no worker panicked")[k] = Some(row);
+                }
+            });
+        }
+    });
+    rows.into_inner()
+        .expect("no worker panicked")
+        .into_iter()
+        .map(|r| r.expect("every instance ran"))
+        .collect()
+}

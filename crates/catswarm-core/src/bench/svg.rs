@@ -1,0 +1,261 @@
+//! `scaling.svg`, written by hand: runtime and success rate against the number of robots, one
+//! line per map (colour), one dash pattern per variant (move rule, blocks).
+
+use std::fmt::Write;
+
+use super::table::{groups, median};
+use super::{Row, Status};
+
+const PANEL_W: f64 = 420.0;
+const PANEL_H: f64 = 280.0;
+const LEFT: f64 = 64.0;
+const TOP: f64 = 40.0;
+const GAP: f64 = 90.0;
+const COLOURS: [&str; 8] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf",
+];
+const DASHES: [&str; 4] = ["", "6 3", "2 3", "8 3 2 3"];
+
+/// One line: a map and a variant, with (robots, median seconds, success %) per robot count.
+struct Series {
+    label: String,
+    colour: &'static str,
+    dash: &'static str,
+    points: Vec<(f64, f64, f64)>,
+}
+
+/// A "nice" step (1, 2 or 5 times a power of ten) for about `n` ticks over `span`.
+fn nice_step(span: f64, n: f64) -> f64 {
+    let raw = (span / n).max(1e-12);
+    let p = 10f64.powf(raw.log10().floor());
+    let f = raw / p;
+    p * if f <= 1.0 {
+        1.0
+    } else if f <= 2.0 {
+        2.0
+    } else if f <= 5.0 {
+        5.0
+    } else {
+        10.0
+    }
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn series(rows: &[Row]) -> Vec<Series> {
+    let mut maps: Vec<String> = Vec::new();
+    let mut variants: Vec<(u8, usize)> = Vec::new();
+    let mut out: Vec<Series> = Vec::new();
+    for ((map, moves, blocks, robots), g) in groups(rows) {
+        if !maps.contains(&map) {
+            maps.push(map.clone());
+        }
+        if !variants.contains(&(moves, blocks)) {
+            variants.push((moves, blocks));
+        }
+        let mi = maps.iter().position(|m| *m == map).unwrap_or(0);
+        let vi = variants
+            .iter()
+            .position(|v| *v == (moves, blocks))
+            .unwrap_or(0);
+        let label = format!("{map}, {moves} moves, {blocks} blocks");
+        let secs = median(g.iter().map(|r| r.seconds()).collect()).unwrap_or(0.0);
+        let ok = g.iter().filter(|r| r.status == Status::Solved).count();
+        let rate = 100.0 * ok as f64 / g.len() as f64;
+        let point = (robots as f64, secs, rate);
+        match out.iter_mut().find(|s| s.label == label) {
+            Some(s) => s.points.push(point),
+            None => out.push(Series {
+                label,
+                colour: COLOURS[mi % COLOURS.len()],
+                dash: DASHES[vi % DASHES.len()],
+                points: vec![point],
+            }),
+        }
+    }
+    for s in &mut out {
+        s.points.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    out
+}
+
+/// A panel: axes, ticks, grid, and each series as a polyline with markers. `y` maps a value to
+/// the panel's [0, 1] height; `ticks` are (value, label) on the y axis.
+#[allow(clippy::too_many_arguments)]
+fn panel(
+    s: &mut String,
+    x0: f64,
+    title: &str,
+    ylabel: &str,
+    xmax: f64,
+    ticks: &[(f64, String)],
+    y: &dyn Fn(f64) -> f64,
+    all: &[Series],
+    pick: fn(&(f64, f64, f64)) -> f64,
+) {
+    let (left, top) = (x0 + LEFT, TOP);
+    let px = |v: f64| left + PANEL_W * v / xmax;
+    let py = |v: f64| top + PANEL_H * (1.0 - y(v).clamp(0.0, 1.0));
+    let _ = writeln!(
+        s,
+        r#"<text x="{:.1}" y="{:.1}" font-size="14" text-anchor="middle">{}</text>"#,
+        left + PANEL_W / 2.0,
+        top - 16.0,
+        esc(title)
+    );
+    let _ = writeln!(
+        s,
+        r##"<rect x="{left:.1}" y="{top:.1}" width="{PANEL_W}" height="{PANEL_H}" fill="none" stroke="#444"/>"##
+    );
+    for (v, label) in ticks {
+        let yy = py(*v);
+        let _ = writeln!(
+            s,
+            r##"<line x1="{left:.1}" y1="{yy:.1}" x2="{:.1}" y2="{yy:.1}" stroke="#ddd"/><text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"##,
+            left + PANEL_W,
+            left - 6.0,
+            yy + 4.0,
+            esc(label)
+        );
+    }
+    let step = nice_step(xmax, 5.0);
+    let mut v = 0.0;
+    while v <= xmax + 1e-9 {
+        let xx = px(v);
+        let _ = writeln!(
+            s,
+            r##"<line x1="{xx:.1}" y1="{top:.1}" x2="{xx:.1}" y2="{:.1}" stroke="#eee"/><text x="{xx:.1}" y="{:.1}" text-anchor="middle">{v}</text>"##,
+            top + PANEL_H,
+            top + PANEL_H + 16.0
+        );
+        v += step;
+    }
+    let _ = writeln!(
+        s,
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">robots</text>"#,
+        left + PANEL_W / 2.0,
+        top + PANEL_H + 36.0
+    );
+    let _ = writeln!(
+        s,
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle" transform="rotate(-90 {:.1} {:.1})">{}</text>"#,
+        left - 46.0,
+        top + PANEL_H / 2.0,
+        left - 46.0,
+        top + PANEL_H / 2.0,
+        esc(ylabel)
+    );
+    for se in all {
+        let pts: Vec<String> = se
+            .points
+            .iter()
+            .map(|p| format!("{:.1},{:.1}", px(p.0), py(pick(p))))
+            .collect();
+        if pts.len() > 1 {
+            let _ = writeln!(
+                s,
+                r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="2" stroke-dasharray="{}"/>"#,
+                pts.join(" "),
+                se.colour,
+                se.dash
+            );
+        }
+        for p in &se.points {
+            let _ = writeln!(
+                s,
+                r#"<circle cx="{:.1}" cy="{:.1}" r="3" fill="{}"/>"#,
+                px(p.0),
+                py(pick(p)),
+                se.colour
+            );
+        }
+    }
+}
+
+/// `scaling.svg`: on the left the median seconds per instance (offline + online, log scale)
+/// against the number of robots, on the right the success rate (solved / instances); a legend
+/// below names each line.
+pub fn scaling_svg(rows: &[Row]) -> String {
+    let all = series(rows);
+    let xmax = all
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0))
+        .fold(1.0f64, f64::max);
+    let xmax = nice_step(xmax, 5.0) * (xmax / nice_step(xmax, 5.0)).ceil();
+    // Log scale over whole decades around the medians.
+    let secs: Vec<f64> = all
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1.max(1e-4)))
+        .collect();
+    let lo = secs.iter().copied().fold(1.0f64, f64::min).log10().floor();
+    let hi = secs.iter().copied().fold(1.0f64, f64::max).log10().ceil();
+    let hi = if hi <= lo { lo + 1.0 } else { hi };
+    let log_y = move |v: f64| (v.max(1e-4).log10() - lo) / (hi - lo);
+    let sec_ticks: Vec<(f64, String)> = (lo as i32..=hi as i32)
+        .map(|e| {
+            let v = 10f64.powi(e);
+            let label = if e < 0 {
+                format!("{v:.*}", (-e) as usize)
+            } else {
+                format!("{v:.0}")
+            };
+            (v, label)
+        })
+        .collect();
+    let rate_ticks: Vec<(f64, String)> = (0..=5)
+        .map(|k| (20.0 * k as f64, format!("{}%", 20 * k)))
+        .collect();
+    let legend_rows = all.len().div_ceil(2);
+    let width = 2.0 * (LEFT + PANEL_W) + GAP - LEFT + 24.0;
+    let height = TOP + PANEL_H + 60.0 + 18.0 * legend_rows as f64 + 10.0;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif" font-size="12">"#
+    );
+    s.push_str("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
+    panel(
+        &mut s,
+        0.0,
+        "runtime per instance (median, offline + online)",
+        "seconds",
+        xmax,
+        &sec_ticks,
+        &log_y,
+        &all,
+        |p| p.1,
+    );
+    panel(
+        &mut s,
+        LEFT + PANEL_W + GAP - LEFT,
+        "success rate (every robot arrived, no violation)",
+        "solved",
+        xmax,
+        &rate_ticks,
+        &|v| v / 100.0,
+        &all,
+        |p| p.2,
+    );
+    let ly = TOP + PANEL_H + 60.0;
+    for (k, se) in all.iter().enumerate() {
+        let x = LEFT + (k % 2) as f64 * (PANEL_W + GAP);
+        let y = ly + 18.0 * (k / 2) as f64;
+        let _ = writeln!(
+            s,
+            r#"<line x1="{x:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{}" stroke-width="2" stroke-dasharray="{}"/><text x="{:.1}" y="{:.1}">{}</text>"#,
+            x + 28.0,
+            se.colour,
+            se.dash,
+            x + 34.0,
+            y + 4.0,
+            esc(&se.label)
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
