@@ -35,6 +35,9 @@ pub enum Command {
         #[command(flatten)]
         out: OutOpts,
     },
+    /// Run a benchmark suite of MovingAI instances (maps x robots x moving blocks x move rules x
+    /// .scen files x seeds) in parallel; write results.csv, summary.md and scaling.svg
+    Bench(Box<BenchOpts>),
     /// Re-check DIR/trajectories.csv against the scenario; print each violation
     Verify {
         /// The scenario file the run was made from
@@ -62,4 +65,55 @@ pub struct OutOpts {
     /// write byte-identical files (the timings still print on stdout)
     #[arg(long)]
     pub reproducible: bool,
+}
+
+/// `catswarm bench SUITE.toml` or `catswarm bench --map NAME --robots 25,50 ...`.
+#[derive(Debug, Args)]
+pub struct BenchOpts {
+    /// The suite file (TOML: [[maps]] entries with name and robots, axes blocks, moves, scen,
+    /// scen_kind, seeds, max_steps, time_limit); or leave it out and give --map and the axes
+    #[arg(value_name = "SUITE.toml", required_unless_present = "map")]
+    pub suite: Option<PathBuf>,
+    /// The MovingAI folder holding {map}.map and {map}-{kind}-{k}.scen [default: ../shared/data/mapf, when it exists]
+    #[arg(long, value_name = "DIR")]
+    pub data: Option<PathBuf>,
+    /// Where to write results.csv, summary.md and scaling.svg
+    #[arg(long, value_name = "DIR", default_value = "catswarm-bench")]
+    pub out: PathBuf,
+    /// Seconds per instance before it is stopped and recorded as `timeout` [default: the suite's
+    /// time_limit, else 10]
+    #[arg(long, value_name = "SECONDS")]
+    pub time_limit: Option<f64>,
+    /// Instances run at a time [default: the number of cores]
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Map names, without .map (comma-separated or repeated), instead of a suite file
+    #[arg(
+        long,
+        value_name = "NAME",
+        value_delimiter = ',',
+        conflicts_with = "suite"
+    )]
+    pub map: Vec<String>,
+    /// Robot counts, e.g. 25,50 or 25-30 (with --map)
+    #[arg(long, value_name = "LIST", requires = "map")]
+    pub robots: Option<String>,
+    /// Numbers of moving blocks [default: 0] (with --map)
+    #[arg(long, value_name = "LIST", requires = "map")]
+    pub blocks: Option<String>,
+    /// Move rules, 8 and/or 4 [default: 8] (with --map)
+    #[arg(long, value_name = "LIST", requires = "map")]
+    pub moves: Option<String>,
+    /// .scen file numbers, e.g. 1-5 [default: 1] (with --map)
+    #[arg(long, value_name = "LIST", requires = "map")]
+    pub scen: Option<String>,
+    /// .scen kind: random or even [default: random] (with --map)
+    #[arg(long, value_name = "KIND", requires = "map")]
+    pub scen_kind: Option<String>,
+    /// Seeds [default: 1] (with --map)
+    #[arg(long, value_name = "LIST", requires = "map")]
+    pub seeds: Option<String>,
+    /// Steps per run [default: the scenario default] (with --map)
+    #[arg(long, value_name = "N", requires = "map")]
+    pub max_steps: Option<u32>,
 }

@@ -1,4 +1,4 @@
-//! The four commands: each reads its input, runs the core's phases, and writes its outputs only
+//! The commands: each reads its input, runs the core's phases, and writes its outputs only
 //! once everything that can fail on bad input has passed.
 
 use std::path::Path;
@@ -18,6 +18,7 @@ pub fn dispatch(cmd: Command) -> Result<Outcome, Fatal> {
         Command::Run { scenario, opts } => run(input::load(&scenario)?, &opts),
         Command::Plan { scenario, out } => plan(input::load(&scenario)?, &out),
         Command::Verify { scenario, dir } => check(input::load(&scenario)?, &dir),
+        Command::Bench(opts) => crate::bench::bench(&opts),
     }
 }
 

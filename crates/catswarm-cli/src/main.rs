@@ -2,6 +2,7 @@
 //! wires the core's phases together; every algorithm lives in `catswarm-core`.
 
 mod args;
+mod bench;
 mod commands;
 mod input;
 mod output;

@@ -678,3 +678,297 @@ fn usage_errors_exit_2() {
     }
     assert_eq!(catswarm(case.path(), &["--help"]).status.code(), Some(0));
 }
+
+// ---- bench -------------------------------------------------------------------------------------
+
+/// The MovingAI files the core's tests ship (empty-8-8 and a few 32 x 32 maps, random-1 each).
+fn core_data() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../catswarm-core/tests/data")
+}
+
+const TINY_SUITE: &str = "name = \"tiny\"\nmoves = [8, 4]\nblocks = [0, 2]\n\
+    [[maps]]\nname = \"empty-8-8\"\nrobots = [2, 5]\n";
+
+const RESULTS_HEADER: &str = "map,scen,robots,blocks,seed,moves,status,reached,violations,deadlocks_resolved,sum_of_costs,makespan,lower_bound,soc_ratio,offline_seconds,online_seconds,peak_rss_mb";
+
+fn bench(case: &Case, extra: &[&str]) -> Output {
+    let data = core_data();
+    let mut args = vec!["bench", "--data", data.to_str().expect("a UTF-8 path")];
+    args.extend_from_slice(extra);
+    catswarm(case.path(), &args)
+}
+
+fn results(dir: &Path) -> Vec<Vec<String>> {
+    let text = std::fs::read_to_string(dir.join("results.csv")).expect("results.csv is written");
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some(RESULTS_HEADER));
+    lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect()
+}
+
+fn column(name: &str) -> usize {
+    RESULTS_HEADER
+        .split(',')
+        .position(|c| c == name)
+        .expect("a results.csv column")
+}
+
+#[test]
+fn bench_runs_a_suite_and_writes_results_summary_and_figure() {
+    let case = Case::new();
+    case.file("tiny.toml", TINY_SUITE);
+    let out = bench(&case, &["tiny.toml", "--out", "b", "--jobs", "2"]);
+    let code = out.status.code();
+    assert!(code == Some(0) || code == Some(1), "{}", stderr(&out));
+    assert!(
+        stdout(&out).contains("bench tiny: 8 instances"),
+        "{}",
+        stdout(&out)
+    );
+    let dir = case.path().join("b");
+    let rows = results(&dir);
+    assert_eq!(rows.len(), 8);
+    let (robots, blocks, moves) = (column("robots"), column("blocks"), column("moves"));
+    let order: Vec<(&str, &str, &str)> = rows
+        .iter()
+        .map(|r| (r[robots].as_str(), r[blocks].as_str(), r[moves].as_str()))
+        .collect();
+    assert_eq!(
+        order,
+        [
+            ("2", "0", "8"),
+            ("2", "0", "4"),
+            ("2", "2", "8"),
+            ("2", "2", "4"),
+            ("5", "0", "8"),
+            ("5", "0", "4"),
+            ("5", "2", "8"),
+            ("5", "2", "4")
+        ],
+        "suite order"
+    );
+    for r in &rows {
+        assert_eq!(r.len(), RESULTS_HEADER.split(',').count());
+        assert_eq!((r[0].as_str(), r[1].as_str()), ("empty-8-8", "random-1"));
+        assert!(["solved", "incomplete", "timeout"].contains(&r[column("status")].as_str()));
+        let lb: u64 = r[column("lower_bound")].parse().expect("a lower bound");
+        assert!(lb > 0);
+        if r[column("status")] == "solved" {
+            assert_eq!(r[column("reached")], r[robots]);
+            assert_eq!(r[column("violations")], "0");
+            let soc: f64 = r[column("sum_of_costs")].parse().unwrap();
+            let ratio: f64 = r[column("soc_ratio")].parse().unwrap();
+            assert!((ratio - soc / lb as f64).abs() < 1e-4);
+            assert!(ratio >= 1.0, "the sum of costs is at least the lower bound");
+        }
+        let rss: f64 = r[column("peak_rss_mb")].parse().expect("VmHWM is read");
+        assert!(rss > 0.0);
+    }
+    // Without blocks an open 8 x 8 map with 2 robots is solved.
+    assert_eq!(rows[0][column("status")], "solved");
+    assert_eq!(rows[1][column("status")], "solved");
+    let summary = std::fs::read_to_string(dir.join("summary.md")).unwrap();
+    assert!(summary.starts_with("# Benchmark: tiny"));
+    assert_eq!(
+        summary
+            .lines()
+            .filter(|l| l.starts_with("| empty-8-8 |"))
+            .count(),
+        8
+    );
+    let svg = std::fs::read_to_string(dir.join("scaling.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("empty-8-8, 4 moves, 2 blocks"));
+    // Not a terminal: no progress bar, one line per instance on stderr.
+    assert_eq!(
+        stderr(&out).lines().filter(|l| l.starts_with('[')).count(),
+        8
+    );
+}
+
+#[test]
+fn bench_with_flags_runs_the_same_instances_as_a_suite_file() {
+    let case = Case::new();
+    case.file("tiny.toml", TINY_SUITE);
+    bench(&case, &["tiny.toml", "--out", "a", "--jobs", "1"]);
+    let out = bench(
+        &case,
+        &[
+            "--map",
+            "empty-8-8",
+            "--robots",
+            "2,5",
+            "--blocks",
+            "0,2",
+            "--moves",
+            "8,4",
+            "--scen",
+            "1",
+            "--seeds",
+            "1",
+            "--out",
+            "b",
+        ],
+    );
+    assert!(out.status.code() != Some(2), "{}", stderr(&out));
+    let strip = |rows: Vec<Vec<String>>| -> Vec<Vec<String>> {
+        rows.into_iter()
+            .map(|r| r[..column("offline_seconds")].to_vec())
+            .collect()
+    };
+    assert_eq!(
+        strip(results(&case.path().join("a"))),
+        strip(results(&case.path().join("b")))
+    );
+}
+
+#[test]
+fn bench_twice_writes_the_same_results_apart_from_seconds_and_memory() {
+    let case = Case::new();
+    case.file("tiny.toml", TINY_SUITE);
+    bench(&case, &["tiny.toml", "--out", "one", "--jobs", "2"]);
+    bench(&case, &["tiny.toml", "--out", "two", "--jobs", "1"]);
+    let measured = [
+        column("offline_seconds"),
+        column("online_seconds"),
+        column("peak_rss_mb"),
+    ];
+    let strip = |rows: Vec<Vec<String>>| -> Vec<Vec<String>> {
+        rows.into_iter()
+            .map(|r| {
+                r.into_iter()
+                    .enumerate()
+                    .filter(|(k, _)| !measured.contains(k))
+                    .map(|(_, v)| v)
+                    .collect()
+            })
+            .collect()
+    };
+    let one = strip(results(&case.path().join("one")));
+    assert_eq!(one.len(), 8);
+    assert_eq!(one, strip(results(&case.path().join("two"))));
+}
+
+#[test]
+fn bench_over_the_time_limit_records_timeouts() {
+    let case = Case::new();
+    let out = bench(
+        &case,
+        &[
+            "--map",
+            "random-32-32-10",
+            "--robots",
+            "40",
+            "--blocks",
+            "0,3",
+            "--time-limit",
+            "0.000001",
+            "--out",
+            "t",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    let rows = results(&case.path().join("t"));
+    assert_eq!(rows.len(), 2);
+    for r in &rows {
+        assert_eq!(r[column("status")], "timeout");
+        assert_eq!(r[column("makespan")], "");
+        assert_eq!(r[column("soc_ratio")], "");
+    }
+    assert!(stdout(&out).contains("2 timeout"));
+}
+
+#[test]
+fn bench_refuses_bad_input_with_exit_2() {
+    let case = Case::new();
+    // No --data and no ../shared/data/mapf beside the current folder.
+    let out = catswarm(
+        case.path(),
+        &["bench", "--map", "empty-8-8", "--robots", "2"],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("pass --data"), "{}", stderr(&out));
+    case.file(
+        "bad.toml",
+        "[[maps]]\nname = \"empty-8-8\"\nrobots = [2]\nmoves = [6]\n",
+    );
+    case.file(
+        "far.toml",
+        "[[maps]]\nname = \"empty-8-8\"\nrobots = [2]\nscen = [9]\n",
+    );
+    case.file(
+        "many.toml",
+        "[[maps]]\nname = \"empty-8-8\"\nrobots = [5000]\n",
+    );
+    for (args, needle) in [
+        (&["bad.toml"][..], "neither 4 nor 8"),
+        (&["far.toml"], "empty-8-8-random-9.scen"),
+        (&["many.toml"], "robots_from_scen.count"),
+        (&["missing.toml"], "missing.toml"),
+        (&["--map", "nowhere", "--robots", "2"], "nowhere.map"),
+        (&["--map", "empty-8-8"], "--robots"),
+        (
+            &["--map", "empty-8-8", "--robots", "2", "--jobs", "0"],
+            "--jobs",
+        ),
+        (
+            &["--map", "empty-8-8", "--robots", "2", "--time-limit", "0"],
+            "--time-limit",
+        ),
+        (
+            &["--map", "empty-8-8", "--robots", "2", "--blocks", "60"],
+            "60 moving blocks",
+        ),
+    ] {
+        let mut full = args.to_vec();
+        full.extend_from_slice(&["--out", "out"]);
+        let out = bench(&case, &full);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "bench {args:?}: {err}");
+        assert!(err.starts_with("catswarm: error: "), "{err}");
+        assert!(
+            err.contains(needle),
+            "bench {args:?}: `{needle}` not in {err}"
+        );
+        assert!(!case.out().exists(), "bench {args:?} wrote its outputs");
+    }
+}
+
+#[test]
+fn run_with_moves_4_drives_only_axis_aligned_unit_moves() {
+    let case = Case::new();
+    let data = core_data();
+    let map = data.join("random-32-32-10.map");
+    let scen = data.join("random-32-32-10-random-1.scen");
+    case.file(
+        "four.toml",
+        &format!(
+            "[workspace]\nmap = {:?}\n[robots_from_scen]\nfile = {:?}\ncount = 30\n[sim]\nmoves = 4\n",
+            map.display().to_string(),
+            scen.display().to_string()
+        ),
+    );
+    let out = case.run("four.toml");
+    assert!(out.status.code() != Some(2), "{}", stderr(&out));
+    let text = std::fs::read_to_string(case.out().join("trajectories.csv")).unwrap();
+    let mut last: std::collections::HashMap<String, (f64, f64)> = Default::default();
+    let mut moves = 0;
+    for line in text.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        if f[2] != "robot" {
+            continue;
+        }
+        let p: (f64, f64) = (f[3].parse().unwrap(), f[4].parse().unwrap());
+        if let Some(q) = last.insert(f[1].to_string(), p) {
+            let d = ((p.0 - q.0).abs(), (p.1 - q.1).abs());
+            assert!(
+                [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)].contains(&d),
+                "{} moved {q:?} -> {p:?} at step {}",
+                f[1],
+                f[0]
+            );
+            moves += usize::from(d != (0.0, 0.0));
+        }
+    }
+    assert!(moves > 30);
+}

@@ -68,9 +68,12 @@ pub(crate) fn median(mut v: Vec<f64>) -> Option<f64> {
     })
 }
 
+/// A summary line's key: map, moves, blocks, robots.
+pub(crate) type Key = (String, u8, usize, usize);
+
 /// Rows grouped by (map, moves, blocks, robots): maps and move rules in the order they first
 /// appear, then blocks and robots ascending.
-pub(crate) fn groups(rows: &[Row]) -> Vec<((String, u8, usize, usize), Vec<&Row>)> {
+pub(crate) fn groups(rows: &[Row]) -> Vec<(Key, Vec<&Row>)> {
     let mut maps: Vec<&str> = Vec::new();
     let mut moves: Vec<u8> = Vec::new();
     for r in rows {
@@ -87,7 +90,7 @@ pub(crate) fn groups(rows: &[Row]) -> Vec<((String, u8, usize, usize), Vec<&Row>
             moves.iter().position(|x| *x == mv).unwrap_or(0),
         )
     };
-    let mut out: Vec<((String, u8, usize, usize), Vec<&Row>)> = Vec::new();
+    let mut out: Vec<(Key, Vec<&Row>)> = Vec::new();
     for r in rows {
         let i = &r.instance;
         let key = (i.map.clone(), i.moves, i.blocks, i.robots);
@@ -96,7 +99,7 @@ pub(crate) fn groups(rows: &[Row]) -> Vec<((String, u8, usize, usize), Vec<&Row>
             None => out.push((key, vec![r])),
         }
     }
-    out.sort_by(|(a, _), (b, _)| (rank(&a.0, a.1), a.2, a.3).cmp(&(rank(&b.0, b.1), b.2, b.3)));
+    out.sort_by_key(|(k, _)| (rank(&k.0, k.1), k.2, k.3));
     out
 }
 

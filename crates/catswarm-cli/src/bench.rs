@@ -1,0 +1,235 @@
+//! `catswarm bench`: reads the suite and the MovingAI files, hands the scenarios to the core's
+//! bench runner, shows progress, writes results.csv, summary.md and scaling.svg.
+
+use std::collections::HashMap;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use catswarm_core::bench::{self, Files, Group, Instance, Row, RunInfo, Status, Suite};
+use catswarm_core::Scenario;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::args::BenchOpts;
+use crate::{output, Fatal, Outcome};
+
+/// Where `--data` points when it is not given, relative to the current folder.
+const DEFAULT_DATA: &str = "../shared/data/mapf";
+/// Seconds per instance when neither the flag nor the suite sets it.
+const DEFAULT_TIME_LIMIT: f64 = 10.0;
+
+pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
+    let data = data_dir(opts.data.as_deref())?;
+    let suite = suite(opts)?;
+    let limit = opts
+        .time_limit
+        .or(suite.time_limit)
+        .unwrap_or(DEFAULT_TIME_LIMIT);
+    if !(limit.is_finite() && limit > 0.0) {
+        return Err(Fatal(format!(
+            "--time-limit: must be a positive number of seconds, is {limit}"
+        )));
+    }
+    let jobs = match opts.jobs {
+        Some(0) => return Err(Fatal("--jobs: must be at least 1".into())),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let cases = scenarios(&suite.instances(), &data)?;
+
+    let bar = if std::io::stderr().is_terminal() {
+        let b = ProgressBar::new(cases.len() as u64);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:40}] {pos}/{len} instances, eta {eta} {msg}",
+            )
+            .expect("a valid progress template")
+            .progress_chars("=> "),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    let total = cases.len();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let rows = bench::run_suite(
+        &cases,
+        jobs,
+        Some(Duration::from_secs_f64(limit)),
+        |row: &mut Row| {
+            row.peak_rss_mb = peak_rss_mb();
+            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            match &bar {
+                Some(b) => {
+                    b.set_message(row.instance.name());
+                    b.inc(1);
+                }
+                // Not a terminal: one line per finished instance, for logs of long runs.
+                None => eprintln!("{}", progress_line(k, total, row)),
+            }
+        },
+    );
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+
+    let info = RunInfo {
+        suite: &suite.name,
+        time_limit: limit,
+        jobs,
+    };
+    let files = output::write(
+        &opts.out,
+        &[
+            ("results.csv", bench::results_csv(&rows)),
+            ("summary.md", bench::summary_md(&rows, info)),
+            ("scaling.svg", bench::scaling_svg(&rows)),
+        ],
+    )?;
+    let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
+    let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
+    output::print(&format!(
+        "bench {}: {} instances, {} solved, {} incomplete, {} timeout, {} error\nwrote {}\n",
+        suite.name,
+        rows.len(),
+        count(Status::Solved),
+        count(Status::Incomplete),
+        count(Status::Timeout),
+        count(Status::Error),
+        names.join(", ")
+    ));
+    Ok(if count(Status::Solved) == rows.len() {
+        Outcome::Success
+    } else {
+        Outcome::Incomplete
+    })
+}
+
+fn progress_line(k: usize, total: usize, r: &Row) -> String {
+    format!(
+        "[{k}/{total}] {}: {} {}/{} reached, {:.3} s",
+        r.instance.name(),
+        r.status.as_str(),
+        r.reached,
+        r.instance.robots,
+        r.seconds()
+    )
+}
+
+/// `--data`, or `../shared/data/mapf` when it exists.
+fn data_dir(given: Option<&Path>) -> Result<PathBuf, Fatal> {
+    match given {
+        Some(d) if d.is_dir() => Ok(d.to_path_buf()),
+        Some(d) => Err(Fatal(format!(
+            "{}: --data: not a folder; pass --data DIR with the MovingAI .map and .scen files",
+            d.display()
+        ))),
+        None if Path::new(DEFAULT_DATA).is_dir() => Ok(PathBuf::from(DEFAULT_DATA)),
+        None => Err(Fatal(format!(
+            "--data: no MovingAI data folder: {DEFAULT_DATA} does not exist here; pass --data DIR \
+             with the .map and .scen files"
+        ))),
+    }
+}
+
+fn suite(opts: &BenchOpts) -> Result<Suite, Fatal> {
+    if let Some(path) = &opts.suite {
+        let shown = path.display();
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            Fatal(format!(
+                "{shown}: cannot read the suite: {e}; check the path"
+            ))
+        })?;
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        return Suite::parse(&text, &stem)
+            .map_err(|e| Fatal(format!("{shown}: {e}; see `catswarm bench --help`")));
+    }
+    let list = |flag: &str, v: &Option<String>, default: &str| {
+        bench::parse_list(v.as_deref().unwrap_or(default))
+            .map_err(|e| Fatal(format!("--{flag}: {e}; give numbers like 25,50 or 1-5")))
+    };
+    let robots = match &opts.robots {
+        Some(r) => list("robots", &Some(r.clone()), "")?,
+        None => {
+            return Err(Fatal(
+                "--robots: missing; give the robot counts with --map, e.g. --robots 25,50".into(),
+            ))
+        }
+    };
+    let blocks = list("blocks", &opts.blocks, "0")?;
+    let moves = list("moves", &opts.moves, "8")?;
+    let scen = list("scen", &opts.scen, "1")?;
+    let seeds = list("seeds", &opts.seeds, "1")?;
+    if let Some(m) = moves.iter().find(|&&m| m != 4 && m != 8) {
+        return Err(Fatal(format!("--moves: {m} is neither 4 nor 8")));
+    }
+    let mut groups = Vec::new();
+    for map in &opts.map {
+        let g = Group {
+            map: map.trim().trim_end_matches(".map").to_string(),
+            robots: robots.iter().map(|&x| x as usize).collect(),
+            blocks: blocks.iter().map(|&x| x as usize).collect(),
+            moves: moves.iter().map(|&x| x as u8).collect(),
+            scen_kind: opts.scen_kind.clone().unwrap_or_else(|| "random".into()),
+            scen: scen
+                .iter()
+                .map(|&x| x.min(u32::MAX as u64) as u32)
+                .collect(),
+            seeds: seeds.clone(),
+            max_steps: opts.max_steps,
+        };
+        g.validate().map_err(|e| Fatal(format!("--map: {e}")))?;
+        groups.push(g);
+    }
+    Ok(Suite {
+        name: opts.map.join("+"),
+        time_limit: None,
+        groups,
+    })
+}
+
+/// Reads each map and `.scen` file once and builds every instance's scenario.
+fn scenarios(instances: &[Instance], data: &Path) -> Result<Vec<(Instance, Scenario)>, Fatal> {
+    let mut texts: HashMap<String, (String, String)> = HashMap::new();
+    let mut read = |name: String| -> Result<(String, String), Fatal> {
+        if let Some(t) = texts.get(&name) {
+            return Ok(t.clone());
+        }
+        let p = data.join(&name);
+        let shown = p.display().to_string();
+        let text = std::fs::read_to_string(&p).map_err(|e| {
+            Fatal(format!(
+                "{shown}: cannot read: {e}; check the map name and scen numbers, or pass --data DIR"
+            ))
+        })?;
+        texts.insert(name, (shown.clone(), text.clone()));
+        Ok((shown, text))
+    };
+    let mut out = Vec::with_capacity(instances.len());
+    for inst in instances {
+        let (map_path, map_text) = read(inst.map_file())?;
+        let (scen_path, scen_text) = read(inst.scen_file())?;
+        let files = Files {
+            map_path: &map_path,
+            map_text: &map_text,
+            scen_path: &scen_path,
+            scen_text: &scen_text,
+        };
+        let sc = bench::build_scenario(inst, files).map_err(|e| Fatal(e.to_string()))?;
+        out.push((inst.clone(), sc));
+    }
+    Ok(out)
+}
+
+/// The process's peak resident memory so far (`VmHWM` of /proc/self/status), in MiB: a
+/// process-wide peak, over every instance run before and beside the one just finished. `None`
+/// where /proc is not there.
+fn peak_rss_mb() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
