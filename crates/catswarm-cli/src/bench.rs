@@ -106,13 +106,19 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
 }
 
 fn progress_line(k: usize, total: usize, r: &Row) -> String {
+    let ratio = r
+        .soc_ratio()
+        .map_or_else(|| "-".into(), |x| format!("{x:.3}"));
     format!(
-        "[{k}/{total}] {}: {} {}/{} reached, {:.3} s",
+        "[{k}/{total}] {}: {} {}/{} reached, {} violations, SoC/LB {ratio}, {} steps, offline {:.3} s, online {:.3} s",
         r.instance.name(),
         r.status.as_str(),
         r.reached,
         r.instance.robots,
-        r.seconds()
+        r.violations,
+        r.steps,
+        r.offline_seconds,
+        r.online_seconds
     )
 }
 
