@@ -30,14 +30,16 @@ pub struct Files<'a> {
 /// The scenario file of an instance, written in memory (the suite's instances are scenarios like
 /// any other, validated by [`Scenario::load`]).
 pub fn scenario_toml(inst: &Instance, blocks: &[MovingBlock]) -> String {
+    // A TOML string, quoted and escaped (map names are file names, but any may be given).
+    let quote = |v: String| toml::Value::String(v).to_string();
     let mut s = String::new();
-    let _ = writeln!(s, "name = \"{}\"", inst.name());
+    let _ = writeln!(s, "name = {}", quote(inst.name()));
     let _ = writeln!(s, "seed = {}", inst.seed);
-    let _ = writeln!(s, "[workspace]\nmap = \"{}\"", inst.map_file());
+    let _ = writeln!(s, "[workspace]\nmap = {}", quote(inst.map_file()));
     let _ = writeln!(
         s,
-        "[robots_from_scen]\nfile = \"{}\"\ncount = {}",
-        inst.scen_file(),
+        "[robots_from_scen]\nfile = {}\ncount = {}",
+        quote(inst.scen_file()),
         inst.robots
     );
     let _ = writeln!(s, "[sim]\nmoves = {}", inst.moves);
