@@ -150,6 +150,15 @@ fn kernels(c: &mut Criterion) {
         })
     });
     let one = simulate(&step, &ws, &paths);
+    // Each robot that seeks builds its goal field on first use (a Dijkstra over the map): that
+    // is most of a first step's cost.
+    eprintln!(
+        "sim_step_1000: {} of 1000 robots in seek mode at step 1",
+        one.robots
+            .iter()
+            .filter(|t| t.modes.get(1) == Some(&catswarm_core::run::Mode::Seek))
+            .count()
+    );
     let v = verify(&step, &report::trajectories(&step, &one));
     assert!(
         v.violations.is_empty(),

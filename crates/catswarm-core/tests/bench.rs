@@ -227,7 +227,10 @@ fn lower_bound_is_the_sum_of_bfs_steps_under_the_move_rule() {
     // LaCAM3's published lower bound for the first 400 agents of random-32-32-10-random-1.scen
     // (the sum of 4-connected distances) is 8,500.
     let sc = scenario(&instance("random-32-32-10", 400, 0, 4, 1));
-    assert_eq!(lower_bound(&Workspace::for_scenario(&sc), &sc.robots), Some(8500));
+    assert_eq!(
+        lower_bound(&Workspace::for_scenario(&sc), &sc.robots),
+        Some(8500)
+    );
     // On an open map the 4-connected bound is the Manhattan distance.
     let sc = scenario(&instance("empty-8-8", 8, 0, 4, 1));
     let ws = Workspace::for_scenario(&sc);
