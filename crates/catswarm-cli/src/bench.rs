@@ -81,9 +81,9 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
     let files = output::write(
         &opts.out,
         &[
-            ("results.csv", bench::results_csv(&rows)),
-            ("summary.md", bench::summary_md(&rows, info)),
-            ("scaling.svg", bench::scaling_svg(&rows)),
+            ("results.csv", bench::results_csv(&rows).into_bytes()),
+            ("summary.md", bench::summary_md(&rows, info).into_bytes()),
+            ("scaling.svg", bench::scaling_svg(&rows).into_bytes()),
         ],
     )?;
     let count = |s: Status| rows.iter().filter(|r| r.status == s).count();

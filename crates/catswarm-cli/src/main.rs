@@ -4,8 +4,10 @@
 mod args;
 mod bench;
 mod commands;
+mod figures;
 mod input;
 mod output;
+mod progress;
 mod table;
 
 use std::process::ExitCode;

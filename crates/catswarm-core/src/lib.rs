@@ -19,6 +19,8 @@
 //! | [`navigate`] | eq. 12, step 6.6 | distance-to-goal fields: seek fitness and replanning |
 //! | [`sim`] | Alg. 4, eq. 16–17 | the step-by-step online phase, safe by construction |
 //! | [`deadlock`] | beyond the paper | stall detection, back-off with priority inheritance |
+//! | [`escape`] | beyond the paper | getting out of a block's foreseen way |
+//! | [`joint`] | beyond the paper | a short joint replan of two robots in each other's way |
 //! | [`verify`] | — | the independent verifier of the contract's rules |
 //! | [`report`] | Table 1 | `report.json` and `trajectories.csv` as data (the CLI writes them) |
 //! | [`bench`] | — | benchmark suites on MovingAI maps: instances, deadline, results tables, figure |
@@ -40,6 +42,8 @@ pub use workspace::Workspace;
 pub mod csa;
 pub mod deadlock;
 pub mod detect;
+pub mod escape;
+pub mod joint;
 pub mod navigate;
 pub mod obstacles;
 pub mod offline;

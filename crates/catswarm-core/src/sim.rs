@@ -38,6 +38,9 @@ pub(crate) struct Bot {
     pub cursor: usize,
     /// `suffix[k]`: length of the plan from `path[k]` to its end.
     suffix: Vec<f64>,
+    /// Length of the way beyond the plan's last point, when the plan is a replanned route's
+    /// first points only (0: the plan ends at the goal, or is an evasion's way).
+    tail: f64,
     pub arrived: bool,
     /// Best remaining length since the plan was last set, and steps since it last improved.
     best: f64,
@@ -45,6 +48,19 @@ pub(crate) struct Bot {
     pub evade: Option<Evade>,
     /// Fixed priority drawn from the seed; lower decides first among equals and wins deadlocks.
     pub rank: u32,
+    /// Steps since the robot was last on its goal: the longer, the more it may push (PIBT).
+    pub age: u32,
+    /// A joint replan's positions for the coming steps, first first (see `joint`), and the
+    /// partner who follows the other half in lockstep.
+    pub script: std::collections::VecDeque<Point>,
+    pub partner: usize,
+}
+
+impl Bot {
+    /// Push priority: age first, then rank (a lower rank wins). Higher is stronger.
+    fn priority(&self) -> u64 {
+        ((self.age as u64) << 32) | (u32::MAX - self.rank) as u64
+    }
 }
 
 impl Bot {
@@ -55,6 +71,7 @@ impl Bot {
         }
         self.path = path;
         self.suffix = suffix;
+        self.tail = 0.0;
         self.cursor = self
             .path
             .iter()
@@ -69,11 +86,34 @@ impl Bot {
         self.path.get(self.cursor).copied().unwrap_or(self.pos)
     }
 
+    /// A replanned route: its first points and the length of the rest.
+    pub fn set_route(&mut self, (path, tail): (Vec<Point>, f64)) {
+        self.set_path(path);
+        self.tail = tail;
+        self.best = self.remaining();
+    }
+
     /// Remaining length of the plan from the current position.
     pub fn remaining(&self) -> f64 {
-        match self.path.get(self.cursor) {
-            Some(p) => self.pos.distance(*p) + self.suffix[self.cursor],
-            None => 0.0,
+        self.tail
+            + match self.path.get(self.cursor) {
+                Some(p) => self.pos.distance(*p) + self.suffix[self.cursor],
+                None => 0.0,
+            }
+    }
+
+    /// Extends a partial route before the robot runs out of it.
+    fn extend_route(&mut self, ws: &Workspace, f: &GoalField) {
+        if self.tail <= 0.0 || self.cursor + ROUTE_POINTS / 4 < self.path.len() {
+            return;
+        }
+        let last = *self.path.last().unwrap_or(&self.pos);
+        if let Some((more, tail)) = f.route_within(ws, last, ROUTE_POINTS) {
+            let (cursor, best, stall) = (self.cursor, self.best, self.stall);
+            let mut path = std::mem::take(&mut self.path);
+            path.extend_from_slice(&more[1..]);
+            self.set_path(path);
+            (self.cursor, self.best, self.stall, self.tail) = (cursor, best, stall, tail);
         }
     }
 
@@ -84,8 +124,12 @@ impl Bot {
     }
 }
 
-/// What the robots know this step: everyone's current position, the commitments so far, the
-/// blocks' current and next positions.
+/// What the robots know this step: everyone's current position, the commitments so far, and the
+/// blocks' positions now, next step (what Algorithm 2 uses) and a few steps further.
+///
+/// Blocks do not react to robots, so their rule (straight on, turning at walls, obstacles and each
+/// other, a seeded draw when both reflections are blocked, from a random stream of their own)
+/// foresees them exactly: `future[0]` is now, `future[s]` is `s` steps ahead.
 pub(crate) struct StepView<'a> {
     pub ws: &'a Workspace,
     pub sep: f64,
@@ -93,9 +137,11 @@ pub(crate) struct StepView<'a> {
     pub pos: &'a [Point],
     pub committed: &'a [Option<Point>],
     pub hash: &'a SpatialHash,
-    pub blocks_now: &'a [Point],
-    pub blocks_next: &'a [Point],
-    pub blocks: &'a Blocks,
+    pub future: &'a [Vec<Point>],
+    /// Half sizes of the blocks.
+    pub half: &'a [Point],
+    /// Per block, the box around its centres over the foresight (a quick "nowhere near").
+    pub sweep: &'a [(Point, Point)],
     pub reach: f64,
 }
 
@@ -104,13 +150,25 @@ impl StepView<'_> {
     /// than the separation to a committed move or an undecided robot, never closer than the
     /// clearance to a block's motion.
     pub fn safe(&self, i: usize, from: Point, to: Point, scratch: &mut Vec<usize>) -> bool {
+        self.safe_except(i, usize::MAX, from, to, scratch)
+    }
+
+    /// [`Self::safe`], leaving robot `except` out (a partner whose move is checked with ours).
+    pub fn safe_except(
+        &self,
+        i: usize,
+        except: usize,
+        from: Point,
+        to: Point,
+        scratch: &mut Vec<usize>,
+    ) -> bool {
         if from != to && (from.distance(to) > self.reach + 1e-9 || !self.ws.segment_free(from, to))
         {
             return false;
         }
         self.hash.near(from, self.sep + 2.0 * self.reach, scratch);
         for &j in scratch.iter() {
-            if j == i {
+            if j == i || j == except {
                 continue;
             }
             let d = match self.committed[j] {
@@ -121,41 +179,40 @@ impl StepView<'_> {
                 return false;
             }
         }
-        (0..self.blocks_now.len()).all(|k| {
-            robot_block_distance(
-                from,
-                to,
-                self.blocks_now[k],
-                self.blocks_next[k],
-                self.blocks.half[k],
-            ) >= self.clear + MARGIN
+        self.clear_of_blocks(from, to, 1)
+    }
+
+    /// Whether the move `from`→`to` over the step that ends `s` steps ahead keeps the clearance
+    /// from every block.
+    pub fn clear_of_blocks(&self, from: Point, to: Point, s: usize) -> bool {
+        let (a, b) = (&self.future[s - 1], &self.future[s]);
+        let (lo, hi) = (from.min(to), from.max(to));
+        (0..a.len()).all(|k| {
+            // The boxes around the two motions apart by the clearance on some axis: clear.
+            let reach = self.half[k] + Point::splat(self.clear + 1e-6);
+            let (blo, bhi) = (a[k].min(b[k]) - reach, a[k].max(b[k]) + reach);
+            let apart = lo.x > bhi.x || hi.x < blo.x || lo.y > bhi.y || hi.y < blo.y;
+            apart || robot_block_distance(from, to, a[k], b[k], self.half[k]) >= self.clear + MARGIN
         })
     }
 
-    /// How much the blocks threaten position `p` if the robot then stood still: a block threatens
-    /// the lane it sweeps ahead of itself (its width plus the clearance, along its velocity), the
-    /// more the sooner it gets there, for [`LOOKAHEAD`] steps ahead. 0 outside every lane. Only
-    /// leaving the lane helps, so a dodge steps sideways instead of running ahead of the block
-    /// into a wall.
+    /// How much the blocks threaten position `p` if the robot stood there from the next step
+    /// on: every foreseen step whose block would come within the clearance adds weight, the
+    /// sooner the more. 0 when no block will come near within the foresight.
     pub fn danger(&self, p: Point) -> f64 {
+        let last = self.future.len() - 1;
+        let near = (0..self.half.len()).any(|k| {
+            let r = self.half[k] + Point::splat(self.clear + 1e-6);
+            let (lo, hi) = self.sweep[k];
+            p.x >= lo.x - r.x && p.x <= hi.x + r.x && p.y >= lo.y - r.y && p.y <= hi.y + r.y
+        });
+        if !near {
+            return 0.0;
+        }
         let mut total = 0.0;
-        for k in 0..self.blocks_next.len() {
-            let v = self.blocks.velocities[k];
-            let speed = v.length();
-            if speed == 0.0 {
-                continue;
-            }
-            let (u, h) = (v / speed, self.blocks.half[k]);
-            let n = u.perp();
-            let rel = p - self.blocks_next[k];
-            let side = h.x * n.x.abs() + h.y * n.y.abs() + self.clear;
-            let front = h.x * u.x.abs() + h.y * u.y.abs() + self.clear;
-            let along = rel.dot(u);
-            if rel.dot(n).abs() < side - 1e-9 && along > -front {
-                let steps = (along - front).max(0.0) / speed;
-                if steps <= LOOKAHEAD as f64 {
-                    total += 1.0 + LOOKAHEAD as f64 - steps;
-                }
+        for s in 2..=last {
+            if !self.clear_of_blocks(p, p, s) {
+                total += (last + 2 - s) as f64;
             }
         }
         total
@@ -164,9 +221,9 @@ impl StepView<'_> {
     /// Whether a block is in the short or medium class of robot `p`'s surroundings: measured as
     /// the gap to the block's box less the clearance, in separation units (Algorithm 4 step 5).
     pub fn block_near(&self, p: Point, unit: f64) -> bool {
-        (0..self.blocks_now.len()).any(|k| {
-            let h = self.blocks.half[k];
-            let d = [self.blocks_now[k], self.blocks_next[k]]
+        (0..self.half.len()).any(|k| {
+            let h = self.half[k];
+            let d = [self.future[0][k], self.future[1][k]]
                 .iter()
                 .map(|c| crate::geometry::point_rect_distance(p, *c - h, *c + h))
                 .fold(f64::INFINITY, f64::min);
@@ -177,7 +234,17 @@ impl StepView<'_> {
 
 /// Runs the online phase on the offline paths (one per robot, scenario order).
 pub fn simulate(sc: &Scenario, ws: &Workspace, paths: &[OfflinePath]) -> Run {
-    simulate_until(sc, ws, paths, None).0
+    simulate_with(sc, ws, paths, &mut |_| {})
+}
+
+/// [`simulate`], calling `progress(t)` after each step `t` (for a progress bar).
+pub fn simulate_with(
+    sc: &Scenario,
+    ws: &Workspace,
+    paths: &[OfflinePath],
+    progress: &mut dyn FnMut(usize),
+) -> Run {
+    online(sc, ws, paths, None, progress).0
 }
 
 /// [`simulate`] with a cooperative deadline, checked once before each step: when the clock has
@@ -188,6 +255,17 @@ pub fn simulate_until(
     ws: &Workspace,
     paths: &[OfflinePath],
     deadline: Option<std::time::Instant>,
+) -> (Run, bool) {
+    online(sc, ws, paths, deadline, &mut |_| {})
+}
+
+/// [`simulate_with`] and [`simulate_until`] in one: the run, and whether the deadline stopped it.
+fn online(
+    sc: &Scenario,
+    ws: &Workspace,
+    paths: &[OfflinePath],
+    deadline: Option<std::time::Instant>,
+    progress: &mut dyn FnMut(usize),
 ) -> (Run, bool) {
     let mut timed_out = false;
     let mut rng = ChaCha8Rng::seed_from_u64(sc.seed);
@@ -210,18 +288,32 @@ pub fn simulate_until(
                 path: Vec::new(),
                 cursor: 0,
                 suffix: Vec::new(),
+                tail: 0.0,
                 arrived: r.start.distance(r.goal) <= 1e-9,
                 best: 0.0,
                 stall: 0,
                 evade: None,
                 rank,
+                age: 0,
+                script: std::collections::VecDeque::new(),
+                partner: usize::MAX,
             };
             b.set_path(p.points.clone());
             b
         })
         .collect();
     let mut fields: Vec<Option<Option<GoalField>>> = vec![None; n];
+    // The blocks run ahead of the robots by the foresight, on their own random stream.
     let mut blocks = Blocks::new(&sc.moving);
+    let mut block_rng = ChaCha8Rng::seed_from_u64(sc.seed);
+    block_rng.set_stream(1);
+    let mut future: std::collections::VecDeque<Vec<Point>> = std::collections::VecDeque::new();
+    future.push_back(blocks.centers.clone());
+    for _ in 0..=LOOKAHEAD {
+        blocks.advance(&sc.world, &mut block_rng);
+        future.push_back(blocks.centers.clone());
+    }
+    let half = blocks.half.clone();
     let mut tracks: Vec<RobotTrack> = bots
         .iter()
         .map(|b| RobotTrack {
@@ -230,23 +322,44 @@ pub fn simulate_until(
             ..RobotTrack::default()
         })
         .collect();
-    let mut block_tracks: Vec<Vec<Point>> = blocks.centers.iter().map(|&c| vec![c]).collect();
-    let mut hash = SpatialHash::new((sep + 2.0 * hop).max(ws.resolution));
+    let mut block_tracks: Vec<Vec<Point>> = future[0].iter().map(|&c| vec![c]).collect();
+    let mut hash = SpatialHash::new(
+        (sep + 2.0 * hop).max(ws.resolution),
+        Point::splat(-1.0),
+        Point::new(sc.world.width, sc.world.height) + Point::splat(1.0),
+    );
     let mut run = Run::default();
-    let mut scratch = Vec::new();
-    let mut objects = Vec::new();
 
     for t in 1..=sc.sim.max_steps as usize {
-        if bots.iter().all(|b| b.arrived && b.evade.is_none()) && t > 1 {
+        if bots
+            .iter()
+            .all(|b| b.arrived && b.evade.is_none() && b.script.is_empty())
+            && t > 1
+        {
             break;
         }
         if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
             timed_out = true;
             break;
         }
-        let blocks_now = blocks.centers.clone();
-        blocks.advance(&sc.world, &mut rng);
-        let blocks_next = blocks.centers.clone();
+        for (i, b) in bots.iter_mut().enumerate() {
+            if b.tail > 0.0 {
+                let (goal, pos) = (b.goal, b.pos);
+                if let Some(f) = field(&mut fields, ws, i, goal, pos) {
+                    b.extend_route(ws, f);
+                }
+            }
+        }
+        let future_now: Vec<Vec<Point>> = future.iter().cloned().collect();
+        let sweep: Vec<(Point, Point)> = (0..half.len())
+            .map(|k| {
+                let it = future_now.iter().map(|f| f[k]);
+                (
+                    it.clone().fold(Point::INFINITY, Point::min),
+                    it.fold(Point::NEG_INFINITY, Point::max),
+                )
+            })
+            .collect();
 
         let remaining: Vec<Option<f64>> = bots
             .iter()
@@ -254,14 +367,11 @@ pub fn simulate_until(
             .collect();
         let flags = csa::assign_flags(&remaining, sc.csa.mixture_ratio, &mut rng);
 
-        hash.clear();
-        for (i, b) in bots.iter().enumerate() {
-            hash.insert(b.pos, i);
-        }
         let pos: Vec<Point> = bots.iter().map(|b| b.pos).collect();
+        hash.rebuild(&pos);
         run.deadlocks_resolved += deadlock::resolve(&mut bots, ws, &hash, sep, t, &mut fields);
 
-        let mut committed: Vec<Option<Point>> = vec![None; n];
+        let committed: Vec<Option<Point>> = vec![None; n];
         // Who decides first: robots a block threatens, then evading, then stalled robots, then the
         // rest; arrived robots last. Within a class, by rank.
         let order = {
@@ -272,16 +382,19 @@ pub fn simulate_until(
                 pos: &pos,
                 committed: &committed,
                 hash: &hash,
-                blocks_now: &blocks_now,
-                blocks_next: &blocks_next,
-                blocks: &blocks,
+                future: &future_now,
+                half: &half,
+                sweep: &sweep,
                 reach: hop,
             };
-            let mut order: Vec<(u8, u32, usize)> = bots
+            // Robots a block threatens go first, the least threatened (farthest down the lane)
+            // first, so the ones ahead make room for those behind.
+            let mut order: Vec<(u8, u64, u32, usize)> = bots
                 .iter()
                 .enumerate()
                 .map(|(i, b)| {
-                    let class = if view.danger(b.pos) > 0.0 {
+                    let danger = view.danger(b.pos);
+                    let class = if danger > 0.0 {
                         0
                     } else if b.evade.is_some() {
                         1
@@ -292,89 +405,46 @@ pub fn simulate_until(
                     } else {
                         4
                     };
-                    (class, b.rank, i)
+                    (class, (danger * 1e6) as u64, b.rank, i)
                 })
                 .collect();
             order.sort_unstable();
             order
         };
-        let mut modes = vec![Mode::Wait; n];
-        for &(_, _, i) in &order {
-            let view = StepView {
-                ws,
-                sep,
-                clear,
-                pos: &pos,
-                committed: &committed,
-                hash: &hash,
-                blocks_now: &blocks_now,
-                blocks_next: &blocks_next,
-                blocks: &blocks,
-                reach: hop,
-            };
-            let clock = std::time::Instant::now();
-            let (next, mode, replan) = decide(
-                i,
-                &bots,
-                &view,
-                &flags,
-                sc,
-                unit,
-                &mut rng,
-                &mut fields,
-                &mut scratch,
-                &mut objects,
-            );
-            if mode == Mode::Seek {
-                run.seek_decisions += 1;
-                run.seek_seconds += clock.elapsed().as_secs_f64();
-            }
-            committed[i] = Some(next);
-            modes[i] = mode;
-            let b = &mut bots[i];
-            let moved = next.distance(b.pos) > 1e-12;
-            let on_plan = b
-                .path
-                .get(b.cursor)
-                .is_some_and(|p| p.distance(next) <= 1e-12);
-            b.pos = next;
-            if replan && b.evade.is_none() {
-                let f = field(&mut fields, ws, i, b.goal);
-                if let Some(route) = f.and_then(|f| f.route(ws, next)) {
-                    b.set_path(route);
-                    b.arrived = false;
-                }
-            } else if on_plan {
-                b.cursor += 1;
-            } else if moved {
-                // Off the plan without a replan (a dodge): rejoin the plan from here when its next
-                // point is one free move away, else give up any evasion and replan to the goal.
-                let rejoin = b
-                    .path
-                    .get(b.cursor)
-                    .copied()
-                    .filter(|&q| q.distance(next) <= hop + 1e-9 && ws.segment_free(next, q));
-                if let Some(q) = rejoin {
-                    let mut p = vec![next, q];
-                    p.extend_from_slice(&b.path[b.cursor + 1..]);
-                    b.set_path(p);
-                } else {
-                    b.evade = None;
-                    let f = field(&mut fields, ws, i, b.goal);
-                    if let Some(route) = f.and_then(|f| f.route(ws, next)) {
-                        b.set_path(route);
-                        b.arrived = false;
-                    }
-                }
-            }
+        let mut step = Step {
+            ws,
+            sc,
+            unit,
+            hop,
+            pos: &pos,
+            hash: &hash,
+            future: &future_now,
+            half: &half,
+            sweep: &sweep,
+            flags: &flags,
+            bots: &mut bots,
+            committed,
+            busy: vec![false; n],
+            modes: vec![Mode::Wait; n],
+            fields: &mut fields,
+            rng: &mut rng,
+            scratch: Vec::new(),
+            objects: Vec::new(),
+            run: &mut run,
+        };
+        for &(_, _, _, i) in &order {
+            step.settle(i, None, 0, 0);
         }
+        let modes = std::mem::take(&mut step.modes);
         for (i, b) in bots.iter_mut().enumerate() {
             let rem = b.remaining();
             let holding = b
                 .evade
                 .as_ref()
                 .is_some_and(|e| b.pos.distance(e.refuge) <= 1e-9);
-            if rem < b.best - 1e-9 || holding {
+            if !b.script.is_empty() {
+                // A scripted pair keeps its own count of steps waited (see `settle_pair`).
+            } else if rem < b.best - 1e-9 || holding {
                 b.best = rem.min(b.best);
                 b.stall = 0;
             } else if !b.arrived {
@@ -384,6 +454,11 @@ pub fn simulate_until(
                 b.arrived = true;
                 b.stall = 0;
             }
+            b.age = if b.pos.distance(b.goal) <= 1e-9 {
+                0
+            } else {
+                b.age + 1
+            };
             let mode = if b.arrived && modes[i] == Mode::Wait {
                 Mode::Arrived
             } else {
@@ -399,25 +474,372 @@ pub fn simulate_until(
             tr.positions.push(b.pos);
             tr.modes.push(mode);
         }
-        for (k, c) in blocks.centers.iter().enumerate() {
+        future.pop_front();
+        blocks.advance(&sc.world, &mut block_rng);
+        future.push_back(blocks.centers.clone());
+        for (k, c) in future[0].iter().enumerate() {
             block_tracks[k].push(*c);
         }
         run.steps = t;
+        progress(t);
+    }
+    if std::env::var_os("CATSWARM_DEBUG_FIELDS").is_some() {
+        let made: Vec<usize> = fields
+            .iter()
+            .flatten()
+            .flatten()
+            .map(|f| f.settled())
+            .collect();
+        eprintln!(
+            "fields made {} settled total {} free nodes {}",
+            made.len(),
+            made.iter().sum::<usize>(),
+            ws.free.data.iter().filter(|&&f| f).count()
+        );
     }
     run.robots = tracks;
     run.blocks = block_tracks;
     (run, timed_out)
 }
 
-/// The robot's distance-to-goal field, computed on first use.
+/// Eq. 13 sums the distances between every pair of a copy's path points, O(N²): we score the
+/// first points of each path only, where tied copies differ (their ways soon merge).
+const TIE_BREAK_POINTS: usize = 48;
+
+/// How many points of a replanned route a robot holds at a time (Step 6.6 replans often).
+pub(crate) const ROUTE_POINTS: usize = 48;
+
+/// How many robots deep one robot may push others out of its way in a step.
+const PUSH_DEPTH: usize = 3;
+/// Steps without progress after which a robot starts pushing.
+const PUSH_STALL: u32 = 2;
+
+/// One step's decisions. Robots settle one after another; a robot that cannot move may first
+/// make the robot in its way settle, asking it to vacate its place (priority inheritance, as in
+/// PIBT), to a depth of [`PUSH_DEPTH`]: beyond the paper, which lets such robots wait.
+struct Step<'a> {
+    ws: &'a Workspace,
+    sc: &'a Scenario,
+    unit: f64,
+    hop: f64,
+    pos: &'a [Point],
+    hash: &'a SpatialHash,
+    future: &'a [Vec<Point>],
+    half: &'a [Point],
+    sweep: &'a [(Point, Point)],
+    flags: &'a [bool],
+    bots: &'a mut Vec<Bot>,
+    committed: Vec<Option<Point>>,
+    /// Robots settled or being settled (on the chain of pushes) this step.
+    busy: Vec<bool>,
+    modes: Vec<Mode>,
+    fields: &'a mut Vec<Option<Option<GoalField>>>,
+    rng: &'a mut ChaCha8Rng,
+    scratch: Vec<usize>,
+    objects: Vec<(usize, Point, Point)>,
+    run: &'a mut Run,
+}
+
+macro_rules! view {
+    ($s:expr) => {
+        StepView {
+            ws: $s.ws,
+            sep: $s.sc.sim.robot_separation,
+            clear: $s.sc.sim.obstacle_clearance,
+            pos: $s.pos,
+            committed: &$s.committed,
+            hash: $s.hash,
+            future: $s.future,
+            half: $s.half,
+            sweep: $s.sweep,
+            reach: $s.hop,
+        }
+    };
+}
+
+impl Step<'_> {
+    /// Decides robot `i`'s move and commits it. `requester`: the robot that asked `i` to vacate.
+    /// `inherited`: the push priority of the chain that asked, 0 when none.
+    fn settle(&mut self, i: usize, requester: Option<usize>, depth: usize, inherited: u64) {
+        if self.busy[i] {
+            return;
+        }
+        self.busy[i] = true;
+        if !self.bots[i].script.is_empty() && requester.is_none() && self.settle_pair(i) {
+            return;
+        }
+        let clock = std::time::Instant::now();
+        let here = self.bots[i].pos;
+        let (mut next, mut mode, mut replan) = match requester {
+            Some(r) => self.vacate(i, r),
+            None => {
+                let view = view!(self);
+                decide(
+                    i,
+                    self.bots,
+                    &view,
+                    self.flags,
+                    self.sc,
+                    self.unit,
+                    self.rng,
+                    self.fields,
+                    &mut self.scratch,
+                    &mut self.objects,
+                )
+            }
+        };
+        if next == here && depth < PUSH_DEPTH && self.wants_push(i, requester) {
+            let priority = inherited.max(self.bots[i].priority());
+            if let Some(q) = self.push(i, requester, depth, priority) {
+                (next, mode, replan) = (q, Mode::Seek, self.bots[i].evade.is_none());
+                if requester.is_none() && self.bots[i].stall >= PUSH_STALL {
+                    // A stalled robot got through by moving others: a deadlock resolved.
+                    self.run.deadlocks_resolved += 1;
+                }
+            }
+        }
+        if mode == Mode::Seek {
+            self.run.seek_decisions += 1;
+            self.run.seek_seconds += clock.elapsed().as_secs_f64();
+        }
+        self.commit(i, next, mode, replan);
+    }
+
+    /// A scripted pair moves in lockstep: both take their next scripted positions together
+    /// (checked as a pair, and each against everyone else), or both wait. A pair that cannot go on
+    /// (a block comes, or it has waited 8 steps) drops its scripts and decides as usual.
+    fn settle_pair(&mut self, i: usize) -> bool {
+        let p = self.bots[i].partner;
+        if p >= self.bots.len()
+            || self.busy[p] && self.committed[p].is_none()
+            || self.bots[p].script.is_empty()
+        {
+            self.bots[i].script.clear();
+            return false;
+        }
+        if self.committed[p].is_some() {
+            return false;
+        }
+        self.busy[p] = true;
+        let (a0, p0) = (self.bots[i].pos, self.bots[p].pos);
+        let (a1, p1) = (self.bots[i].script[0], self.bots[p].script[0]);
+        let sep = self.sc.sim.robot_separation;
+        let (go, stay) = {
+            let v = view!(self);
+            let mut sc = std::mem::take(&mut self.scratch);
+            let go = closest_approach(a0, a1, p0, p1) >= sep + MARGIN
+                && v.danger(a1) == 0.0
+                && v.danger(p1) == 0.0
+                && v.safe_except(i, p, a0, a1, &mut sc)
+                && v.safe_except(p, i, p0, p1, &mut sc);
+            let stay = v.safe(i, a0, a0, &mut sc) && v.safe(p, p0, p0, &mut sc);
+            self.scratch = sc;
+            (go, stay)
+        };
+        let waited = self.bots[i].stall.max(self.bots[p].stall);
+        if go || stay && waited < 8 {
+            for (k, to) in [(i, if go { a1 } else { a0 }), (p, if go { p1 } else { p0 })] {
+                let b = &mut self.bots[k];
+                let mode = if to == b.pos { Mode::Wait } else { Mode::Track };
+                self.committed[k] = Some(to);
+                self.modes[k] = mode;
+                b.pos = to;
+                b.stall = if go { 0 } else { waited + 1 };
+                if go {
+                    b.script.pop_front();
+                    if b.script.is_empty() {
+                        let (goal, ws) = (b.goal, self.ws);
+                        let f = field(self.fields, ws, k, goal, to);
+                        if let Some(route) = f.and_then(|f| f.route_within(ws, to, ROUTE_POINTS)) {
+                            self.bots[k].set_route(route);
+                        }
+                        self.bots[k].arrived = false;
+                    }
+                }
+            }
+            return true;
+        }
+        self.bots[i].script.clear();
+        self.bots[p].script.clear();
+        self.busy[p] = false;
+        false
+    }
+
+    fn wants_push(&self, i: usize, requester: Option<usize>) -> bool {
+        let b = &self.bots[i];
+        b.script.is_empty()
+            && (requester.is_some() || b.stall >= PUSH_STALL || view!(self).danger(b.pos) > 0.0)
+    }
+
+    /// What robot `i` would rather be at: its field's length to the goal (or to its refuge), and
+    /// far more the more a block threatens the place.
+    fn preference(&mut self, i: usize, q: Point) -> f64 {
+        let b = &self.bots[i];
+        let (goal, pos) = (b.goal, b.pos);
+        let danger = view!(self).danger(q);
+        let base = match &self.bots[i].evade {
+            Some(e) => q.distance(e.refuge),
+            None => field(self.fields, self.ws, i, goal, pos)
+                .map_or_else(|| q.distance(goal), |f| f.value_at(self.ws, q)),
+        };
+        base + 1e3 * danger
+    }
+
+    /// The unit moves around robot `i`, best first by [`Self::preference`], that leave its place.
+    fn moves_by_preference(&mut self, i: usize) -> Vec<(Point, f64)> {
+        let here = self.bots[i].pos;
+        let res = self.ws.resolution;
+        let mut out: Vec<(Point, f64)> =
+            crate::csa::copy_directions(&crate::scenario::CsaParams::default(), self.sc.sim.moves)
+                .into_iter()
+                .map(|d| here + d * res)
+                .filter(|&q| self.ws.segment_free(here, q))
+                .map(|q| (q, 0.0))
+                .collect();
+        for c in out.iter_mut() {
+            c.1 = self.preference(i, c.0);
+        }
+        out.retain(|c| c.1.is_finite());
+        out.sort_by(|a, b| {
+            a.1.total_cmp(&b.1)
+                .then(a.0.x.total_cmp(&b.0.x))
+                .then(a.0.y.total_cmp(&b.0.y))
+        });
+        out
+    }
+
+    /// Robot `i` was asked by `requester` to leave its place: the best safe move away, else stay.
+    /// (Moves onto the requester's place fail the safety test: it has not moved yet.)
+    fn vacate(&mut self, i: usize, requester: usize) -> (Point, Mode, bool) {
+        let _ = requester;
+        let here = self.bots[i].pos;
+        for (q, _) in self.moves_by_preference(i) {
+            if view!(self).safe(i, here, q, &mut self.scratch) {
+                return (q, Mode::Seek, self.bots[i].evade.is_none());
+            }
+        }
+        (here, Mode::Wait, false)
+    }
+
+    /// Robot `i` cannot move: try its preferred moves, making the one or two undecided robots in
+    /// the way settle first (asked to vacate). The first move that becomes safe.
+    /// Only robots of lower priority than `priority` are pushed, so two robots cannot push each
+    /// other back and forth: the one longer away from its goal goes first.
+    fn push(
+        &mut self,
+        i: usize,
+        requester: Option<usize>,
+        depth: usize,
+        priority: u64,
+    ) -> Option<Point> {
+        let here = self.bots[i].pos;
+        let sep = self.sc.sim.robot_separation;
+        let stay = self.preference(i, here);
+        let urgent = requester.is_some() || view!(self).danger(here) > 0.0;
+        for (q, pref) in self.moves_by_preference(i) {
+            if !urgent && pref >= stay {
+                break;
+            }
+            if requester.is_some_and(|r| q.distance(self.pos[r]) < sep)
+                || !view!(self).clear_of_blocks(here, q, 1)
+            {
+                continue;
+            }
+            let mut near = std::mem::take(&mut self.scratch);
+            self.hash.near(here, sep + 2.0 * self.hop, &mut near);
+            let mut blockers = Vec::new();
+            let mut fixed = false;
+            for &j in &near {
+                if j == i {
+                    continue;
+                }
+                let d = match self.committed[j] {
+                    Some(nj) => closest_approach(here, q, self.pos[j], nj),
+                    None => segment_point_distance(here, q, self.pos[j]),
+                };
+                if d < sep + MARGIN {
+                    let bj = &self.bots[j];
+                    if self.busy[j]
+                        || bj.priority() >= priority
+                        || bj.evade.is_some()
+                        || !bj.script.is_empty()
+                    {
+                        fixed = true;
+                    } else {
+                        blockers.push(j);
+                    }
+                }
+            }
+            self.scratch = near;
+            if fixed || blockers.len() > 2 {
+                continue;
+            }
+            for j in blockers {
+                self.settle(j, Some(i), depth + 1, priority);
+            }
+            if view!(self).safe(i, here, q, &mut self.scratch) {
+                return Some(q);
+            }
+        }
+        None
+    }
+
+    /// Records robot `i`'s decision and updates its plan.
+    fn commit(&mut self, i: usize, next: Point, mode: Mode, replan: bool) {
+        let (ws, hop) = (self.ws, self.hop);
+        self.committed[i] = Some(next);
+        self.modes[i] = mode;
+        let b = &mut self.bots[i];
+        // Decided outside its pair (which dropped its script): no script any more.
+        b.script.clear();
+        let moved = next.distance(b.pos) > 1e-12;
+        let on_plan = b
+            .path
+            .get(b.cursor)
+            .is_some_and(|p| p.distance(next) <= 1e-12);
+        b.pos = next;
+        if replan && b.evade.is_none() {
+            let f = field(self.fields, ws, i, b.goal, b.pos);
+            if let Some(route) = f.and_then(|f| f.route_within(ws, next, ROUTE_POINTS)) {
+                b.set_route(route);
+                b.arrived = false;
+            }
+        } else if on_plan {
+            b.cursor += 1;
+        } else if moved {
+            // Off the plan without a replan (a dodge): rejoin the plan from here when its next
+            // point is one free move away, else give up any evasion and replan to the goal.
+            let rejoin = b
+                .path
+                .get(b.cursor)
+                .copied()
+                .filter(|&q| q.distance(next) <= hop + 1e-9 && ws.segment_free(next, q));
+            if let Some(q) = rejoin {
+                let mut p = vec![next, q];
+                p.extend_from_slice(&b.path[b.cursor + 1..]);
+                b.set_path(p);
+            } else {
+                b.evade = None;
+                let f = field(self.fields, ws, i, b.goal, b.pos);
+                if let Some(route) = f.and_then(|f| f.route_within(ws, next, ROUTE_POINTS)) {
+                    b.set_route(route);
+                    b.arrived = false;
+                }
+            }
+        }
+    }
+}
+
+/// The robot's distance-to-goal field, made on first use with its search aimed at `from`.
 pub(crate) fn field<'f>(
     fields: &'f mut [Option<Option<GoalField>>],
     ws: &Workspace,
     i: usize,
     goal: Point,
+    from: Point,
 ) -> Option<&'f GoalField> {
     fields[i]
-        .get_or_insert_with(|| GoalField::new(ws, goal))
+        .get_or_insert_with(|| GoalField::toward(ws, goal, from))
         .as_ref()
 }
 
@@ -439,6 +861,16 @@ fn decide(
     let b = &bots[i];
     let here = b.pos;
     let stay_ok = view.safe(i, here, here, scratch) && view.danger(here) == 0.0;
+    if !stay_ok && view.danger(here) > 0.0 {
+        // A block will come where the robot stands: escape through its foreseen positions.
+        let target = b.evade.as_ref().map_or(b.goal, |e| e.refuge);
+        if let Some(q) = crate::escape::escape(i, here, target, sc.sim.moves, view, scratch) {
+            if q == here {
+                return (here, Mode::Wait, false);
+            }
+            return (q, Mode::Seek, b.evade.is_none());
+        }
+    }
     if b.arrived && b.evade.is_none() {
         if stay_ok {
             return (here, Mode::Arrived, false);
@@ -498,7 +930,7 @@ fn seek(
     let copies = csa::seek_copies(here, ws.resolution, &sc.csa, sc.sim.moves, rng);
     let target = b.evade.as_ref().map_or(b.goal, |e| e.refuge);
     let f = if b.evade.is_none() {
-        field(fields, ws, i, b.goal)
+        field(fields, ws, i, b.goal, b.pos)
     } else {
         None
     };
@@ -544,7 +976,7 @@ fn seek(
     } else {
         // Eq. 13: among equal path lengths, the smallest D / L of the copy's path.
         let score = |p: Point| {
-            f.and_then(|f| f.route(ws, p))
+            f.and_then(|f| f.route_within(ws, p, TIE_BREAK_POINTS).map(|(r, _)| r))
                 .map_or(f64::INFINITY, |r| csa::tie_break_score(&r))
         };
         let mut best = (ties[0], score(ties[0]));
