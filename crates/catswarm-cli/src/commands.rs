@@ -1,4 +1,4 @@
-//! The four commands: each reads its input, runs the core's phases, and writes its outputs only
+//! The commands: each reads its input, runs the core's phases, and writes its outputs only
 //! once everything that can fail on bad input has passed.
 
 use std::path::Path;
@@ -20,14 +20,16 @@ pub fn dispatch(cmd: Command) -> Result<Outcome, Fatal> {
         Command::Run { scenario, opts } => run(input::load(&scenario)?, &opts),
         Command::Plan { scenario, out } => plan(input::load(&scenario)?, &out),
         Command::Verify { scenario, dir } => check(input::load(&scenario)?, &dir),
+        Command::Bench(opts) => crate::bench::bench(&opts),
     }
 }
 
-/// The offline phase (timed): the prepared workspace and every robot's path.
+/// The offline phase (timed): the prepared workspace (for the scenario's move rule) and every
+/// robot's path.
 fn offline(loaded: &Loaded) -> Result<(Workspace, Vec<OfflinePath>, f64), Fatal> {
     let sc = &loaded.scenario;
     let t = Instant::now();
-    let ws = Workspace::new(&sc.world);
+    let ws = Workspace::for_scenario(sc);
     let paths = plan_all(&ws, &sc.robots, &sc.apf).map_err(|e| loaded.plan_error(&e))?;
     Ok((ws, paths, t.elapsed().as_secs_f64()))
 }

@@ -244,11 +244,35 @@ pub fn simulate_with(
     paths: &[OfflinePath],
     progress: &mut dyn FnMut(usize),
 ) -> Run {
+    online(sc, ws, paths, None, progress).0
+}
+
+/// [`simulate`] with a cooperative deadline, checked once before each step: when the clock has
+/// passed `deadline`, the run stops there and the flag is `true` (the `Run` holds the steps done
+/// so far). A step in progress is not interrupted. `None`: no deadline.
+pub fn simulate_until(
+    sc: &Scenario,
+    ws: &Workspace,
+    paths: &[OfflinePath],
+    deadline: Option<std::time::Instant>,
+) -> (Run, bool) {
+    online(sc, ws, paths, deadline, &mut |_| {})
+}
+
+/// [`simulate_with`] and [`simulate_until`] in one: the run, and whether the deadline stopped it.
+fn online(
+    sc: &Scenario,
+    ws: &Workspace,
+    paths: &[OfflinePath],
+    deadline: Option<std::time::Instant>,
+    progress: &mut dyn FnMut(usize),
+) -> (Run, bool) {
+    let mut timed_out = false;
     let mut rng = ChaCha8Rng::seed_from_u64(sc.seed);
     let n = sc.robots.len();
     let sep = sc.sim.robot_separation;
     let clear = sc.sim.obstacle_clearance;
-    let hop = ws.resolution * std::f64::consts::SQRT_2;
+    let hop = ws.max_step();
     let unit = if sep > 0.0 { sep } else { ws.resolution };
     let mut ranks: Vec<u32> = (0..n as u32).collect();
     ranks.shuffle(&mut rng);
@@ -312,6 +336,10 @@ pub fn simulate_with(
             .all(|b| b.arrived && b.evade.is_none() && b.script.is_empty())
             && t > 1
         {
+            break;
+        }
+        if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+            timed_out = true;
             break;
         }
         for (i, b) in bots.iter_mut().enumerate() {
@@ -471,7 +499,7 @@ pub fn simulate_with(
     }
     run.robots = tracks;
     run.blocks = block_tracks;
-    run
+    (run, timed_out)
 }
 
 /// Eq. 13 sums the distances between every pair of a copy's path points, O(N²): we score the
