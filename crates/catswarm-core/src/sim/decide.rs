@@ -1,0 +1,192 @@
+//! One robot's decision: collision detection (Algorithms 2–3), then track or seek mode
+//! (Algorithm 4).
+
+use super::*;
+
+/// One robot's decision: its next position, how it got there, and whether to replan from there
+/// (Step 6.6, after a seek move).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn decide(
+    i: usize,
+    bots: &[Bot],
+    view: &StepView<'_>,
+    flags: &[bool],
+    sc: &Scenario,
+    unit: f64,
+    rng: &mut ChaCha8Rng,
+    fields: &mut [Option<Option<GoalField>>],
+    scratch: &mut Vec<usize>,
+    objects: &mut Vec<(usize, Point, Point)>,
+) -> (Point, Mode, bool) {
+    let b = &bots[i];
+    let here = b.pos;
+    let stay_ok = view.safe(i, here, here, scratch) && view.danger(here) == 0.0;
+    if !stay_ok && view.danger(here) > 0.0 {
+        // A block will come where the robot stands: escape through its foreseen positions.
+        let target = b.evade.as_ref().map_or(b.goal, |e| e.refuge);
+        if let Some(q) = crate::escape::escape(i, here, target, sc.sim.moves, view, scratch) {
+            if q == here {
+                return (here, Mode::Wait, false);
+            }
+            return (q, Mode::Seek, b.evade.is_none());
+        }
+    }
+    if b.arrived && b.evade.is_none() {
+        if stay_ok {
+            return (here, Mode::Arrived, false);
+        }
+        // A block is coming for a robot on its goal: step aside, come back afterwards.
+        return seek(i, b, view, sc, rng, fields, scratch, true);
+    }
+    let intent = b.next_point();
+    // Algorithm 2: the robots around the current and next positions.
+    view.hash.near(here, 4.0 * unit + 2.0 * view.reach, scratch);
+    objects.clear();
+    for &j in scratch.iter() {
+        if j != i {
+            let nj = view.committed[j].unwrap_or_else(|| bots[j].next_point());
+            objects.push((j, view.pos[j], nj));
+        }
+    }
+    let det = detect(here, intent, objects, unit);
+    let block_near = view.block_near(here, unit) || view.block_near(intent, unit);
+    let may_cross = may_cross_lanes(b, view, i, unit, scratch);
+    let intent_ok = intent != here
+        && view.safe(i, here, intent, scratch)
+        && (view.danger(intent) == 0.0
+            || may_cross && crate::escape::can_clear(i, intent, sc.sim.moves, view));
+    if !det.collision() && !block_near && intent_ok {
+        return (intent, Mode::Path, false);
+    }
+    // Algorithm 4. Evading robots keep to their way out (track mode) unless a block forces a dodge.
+    let seek_mode = if b.evade.is_some() {
+        false
+    } else {
+        flags[i] || block_near
+    };
+    if !seek_mode {
+        if intent_ok {
+            return (intent, Mode::Track, false);
+        }
+        if stay_ok {
+            return (here, Mode::Wait, false);
+        }
+    }
+    seek(i, b, view, sc, rng, fields, scratch, b.evade.is_none())
+}
+
+/// Whether robot `i` may step into a block's lane while the block is still some steps off: only
+/// when it has waited at the lane for a while ([`crate::deadlock::STALL_STEPS`]; a lane swept
+/// every few steps would otherwise stop it for good) and no robot stands within two separations
+/// (a crowd may close the way out it counted on).
+fn may_cross_lanes(
+    b: &Bot,
+    view: &StepView<'_>,
+    i: usize,
+    unit: f64,
+    scratch: &mut Vec<usize>,
+) -> bool {
+    if b.stall < crate::deadlock::STALL_STEPS {
+        return false;
+    }
+    view.hash.near(b.pos, 2.0 * unit, scratch);
+    scratch
+        .iter()
+        .all(|&j| j == i || view.pos[j].distance(b.pos) > 2.0 * unit)
+}
+
+/// Seek mode (Algorithm 4 step 6): copies around the robot, the unsafe ones dropped (6.3), the
+/// shortest path to the goal wins (eq. 12), ties by eq. 13; none left: wait (6.4).
+#[allow(clippy::too_many_arguments)]
+fn seek(
+    i: usize,
+    b: &Bot,
+    view: &StepView<'_>,
+    sc: &Scenario,
+    rng: &mut ChaCha8Rng,
+    fields: &mut [Option<Option<GoalField>>],
+    scratch: &mut Vec<usize>,
+    replan: bool,
+) -> (Point, Mode, bool) {
+    let ws = view.ws;
+    let here = b.pos;
+    let copies = csa::seek_copies(here, ws.resolution, &sc.csa, sc.sim.moves, rng);
+    let target = b.evade.as_ref().map_or(b.goal, |e| e.refuge);
+    let f = if b.evade.is_none() {
+        field(fields, ws, i, b.goal, b.pos)
+    } else {
+        None
+    };
+    let fitness = |p: Point| f.map_or_else(|| p.distance(target), |f| f.value_at(ws, p));
+    let may_cross = may_cross_lanes(
+        b,
+        view,
+        i,
+        sc.sim.robot_separation.max(ws.resolution),
+        scratch,
+    );
+    let mut cands: Vec<(Point, f64)> = Vec::new();
+    for c in copies {
+        if view.safe(i, here, c, scratch) {
+            // A place a block will reach costs heavily, unless the robot may cross and can still
+            // get clear.
+            let danger = view.danger(c);
+            let cross =
+                danger > 0.0 && may_cross && crate::escape::can_clear(i, c, sc.sim.moves, view);
+            let threat = if cross { 0.0 } else { danger };
+            let fit = fitness(c) + 1e3 * threat;
+            if fit.is_finite() {
+                cands.push((c, fit));
+            }
+        }
+    }
+    if cands.is_empty() {
+        // Step 6.4: no copy left, the robot waits. If waiting is not safe either (a block comes),
+        // any safe move beats standing in its way.
+        let stay = view.safe(i, here, here, scratch);
+        if !stay || view.danger(here) > 0.0 {
+            let mut best: Option<(Point, f64)> = None;
+            for d in crate::workspace::unit_moves(sc.sim.moves) {
+                let c = here + d * ws.resolution;
+                if view.safe(i, here, c, scratch) {
+                    let s = view.danger(c) * 1e3 + c.distance(target);
+                    if best.is_none_or(|(_, bs)| s < bs) {
+                        best = Some((c, s));
+                    }
+                }
+            }
+            if let Some((c, _)) = best {
+                return (c, Mode::Seek, replan);
+            }
+        }
+        return (here, Mode::Wait, false);
+    }
+    let best_fit = cands.iter().map(|c| c.1).fold(f64::INFINITY, f64::min);
+    let ties: Vec<Point> = cands
+        .iter()
+        .filter(|c| c.1 <= best_fit + 1e-9)
+        .map(|c| c.0)
+        .collect();
+    let choice = if ties.len() == 1 {
+        ties[0]
+    } else {
+        // Eq. 13: among equal path lengths, the smallest D / L of the copy's path.
+        let score = |p: Point| {
+            f.and_then(|f| f.route_within(ws, p, TIE_BREAK_POINTS).map(|(r, _)| r))
+                .map_or(f64::INFINITY, |r| csa::tie_break_score(&r))
+        };
+        let mut best = (ties[0], score(ties[0]));
+        for &p in &ties[1..] {
+            let s = score(p);
+            if s < best.1 - 1e-12 {
+                best = (p, s);
+            }
+        }
+        best.0
+    };
+    if choice.distance(here) <= 1e-12 {
+        (here, Mode::Wait, false)
+    } else {
+        (choice, Mode::Seek, replan)
+    }
+}

@@ -1,0 +1,328 @@
+//! One step's decisions: robots settle in order, push the robots in their way, scripted pairs
+//! move in lockstep.
+
+use super::*;
+
+/// One step's decisions. Robots settle one after another; a robot that cannot move may first
+/// make the robot in its way settle, asking it to vacate its place (priority inheritance, as in
+/// PIBT), to a depth of [`PUSH_DEPTH`]: beyond the paper, which lets such robots wait.
+pub(super) struct Step<'a> {
+    pub(super) ws: &'a Workspace,
+    pub(super) sc: &'a Scenario,
+    pub(super) unit: f64,
+    pub(super) hop: f64,
+    pub(super) pos: &'a [Point],
+    pub(super) hash: &'a SpatialHash,
+    pub(super) future: &'a [Vec<Point>],
+    pub(super) half: &'a [Point],
+    pub(super) sweep: &'a [(Point, Point)],
+    pub(super) flags: &'a [bool],
+    pub(super) bots: &'a mut Vec<Bot>,
+    pub(super) committed: Vec<Option<Point>>,
+    /// Robots settled or being settled (on the chain of pushes) this step.
+    pub(super) busy: Vec<bool>,
+    pub(super) modes: Vec<Mode>,
+    pub(super) fields: &'a mut Vec<Option<Option<GoalField>>>,
+    pub(super) rng: &'a mut ChaCha8Rng,
+    pub(super) scratch: Vec<usize>,
+    pub(super) objects: Vec<(usize, Point, Point)>,
+    pub(super) run: &'a mut Run,
+}
+
+macro_rules! view {
+    ($s:expr) => {
+        StepView {
+            ws: $s.ws,
+            sep: $s.sc.sim.robot_separation,
+            clear: $s.sc.sim.obstacle_clearance,
+            pos: $s.pos,
+            committed: &$s.committed,
+            hash: $s.hash,
+            future: $s.future,
+            half: $s.half,
+            sweep: $s.sweep,
+            reach: $s.hop,
+        }
+    };
+}
+
+impl Step<'_> {
+    /// Decides robot `i`'s move and commits it. `requester`: the robot that asked `i` to vacate.
+    /// `inherited`: the push priority of the chain that asked, 0 when none.
+    pub(super) fn settle(
+        &mut self,
+        i: usize,
+        requester: Option<usize>,
+        depth: usize,
+        inherited: u64,
+    ) {
+        if self.busy[i] {
+            return;
+        }
+        self.busy[i] = true;
+        if !self.bots[i].script.is_empty() && requester.is_none() && self.settle_pair(i) {
+            return;
+        }
+        let clock = std::time::Instant::now();
+        let here = self.bots[i].pos;
+        let (mut next, mut mode, mut replan) = match requester {
+            Some(r) => self.vacate(i, r),
+            None => {
+                let view = view!(self);
+                decide(
+                    i,
+                    self.bots,
+                    &view,
+                    self.flags,
+                    self.sc,
+                    self.unit,
+                    self.rng,
+                    self.fields,
+                    &mut self.scratch,
+                    &mut self.objects,
+                )
+            }
+        };
+        if next == here && depth < PUSH_DEPTH && self.wants_push(i, requester) {
+            let priority = inherited.max(self.bots[i].priority());
+            if let Some(q) = self.push(i, requester, depth, priority) {
+                (next, mode, replan) = (q, Mode::Seek, self.bots[i].evade.is_none());
+                if requester.is_none() && self.bots[i].stall >= PUSH_STALL {
+                    // A stalled robot got through by moving others: a deadlock resolved.
+                    self.run.deadlocks_resolved += 1;
+                }
+            }
+        }
+        if mode == Mode::Seek {
+            self.run.seek_decisions += 1;
+            self.run.seek_seconds += clock.elapsed().as_secs_f64();
+        }
+        self.commit(i, next, mode, replan);
+    }
+
+    /// A scripted pair moves in lockstep: both take their next scripted positions together
+    /// (checked as a pair, and each against everyone else), or both wait. A pair that cannot go on
+    /// (a block comes, or it has waited 8 steps) drops its scripts and decides as usual.
+    fn settle_pair(&mut self, i: usize) -> bool {
+        let p = self.bots[i].partner;
+        if p >= self.bots.len()
+            || self.busy[p] && self.committed[p].is_none()
+            || self.bots[p].script.is_empty()
+        {
+            self.bots[i].script.clear();
+            return false;
+        }
+        if self.committed[p].is_some() {
+            return false;
+        }
+        self.busy[p] = true;
+        let (a0, p0) = (self.bots[i].pos, self.bots[p].pos);
+        let (a1, p1) = (self.bots[i].script[0], self.bots[p].script[0]);
+        let sep = self.sc.sim.robot_separation;
+        let (go, stay) = {
+            let v = view!(self);
+            let mut sc = std::mem::take(&mut self.scratch);
+            let go = closest_approach(a0, a1, p0, p1) >= sep + MARGIN
+                && v.danger(a1) == 0.0
+                && v.danger(p1) == 0.0
+                && v.safe_except(i, p, a0, a1, &mut sc)
+                && v.safe_except(p, i, p0, p1, &mut sc);
+            // Waiting for the partner is fine unless a block is coming: then the script ends.
+            let stay = v.safe(i, a0, a0, &mut sc)
+                && v.safe(p, p0, p0, &mut sc)
+                && v.danger(a0) == 0.0
+                && v.danger(p0) == 0.0;
+            self.scratch = sc;
+            (go, stay)
+        };
+        let waited = self.bots[i].stall.max(self.bots[p].stall);
+        if go || stay && waited < 8 {
+            for (k, to) in [(i, if go { a1 } else { a0 }), (p, if go { p1 } else { p0 })] {
+                let b = &mut self.bots[k];
+                let mode = if to == b.pos { Mode::Wait } else { Mode::Track };
+                self.committed[k] = Some(to);
+                self.modes[k] = mode;
+                b.pos = to;
+                b.stall = if go { 0 } else { waited + 1 };
+                if go {
+                    b.script.pop_front();
+                    if b.script.is_empty() {
+                        let (goal, ws) = (b.goal, self.ws);
+                        let f = field(self.fields, ws, k, goal, to);
+                        if let Some(route) = f.and_then(|f| f.route_within(ws, to, ROUTE_POINTS)) {
+                            self.bots[k].set_route(route);
+                        }
+                        self.bots[k].arrived = false;
+                    }
+                }
+            }
+            return true;
+        }
+        self.bots[i].script.clear();
+        self.bots[p].script.clear();
+        self.busy[p] = false;
+        false
+    }
+
+    fn wants_push(&self, i: usize, requester: Option<usize>) -> bool {
+        let b = &self.bots[i];
+        b.script.is_empty()
+            && (requester.is_some() || b.stall >= PUSH_STALL || view!(self).danger(b.pos) > 0.0)
+    }
+
+    /// What robot `i` would rather be at: its field's length to the goal (or to its refuge), and
+    /// far more the more a block threatens the place.
+    fn preference(&mut self, i: usize, q: Point) -> f64 {
+        let b = &self.bots[i];
+        let (goal, pos) = (b.goal, b.pos);
+        let danger = view!(self).danger(q);
+        let base = match &self.bots[i].evade {
+            Some(e) => q.distance(e.refuge),
+            None => field(self.fields, self.ws, i, goal, pos)
+                .map_or_else(|| q.distance(goal), |f| f.value_at(self.ws, q)),
+        };
+        base + 1e3 * danger
+    }
+
+    /// The unit moves around robot `i`, best first by [`Self::preference`], that leave its place.
+    fn moves_by_preference(&mut self, i: usize) -> Vec<(Point, f64)> {
+        let here = self.bots[i].pos;
+        let res = self.ws.resolution;
+        let mut out: Vec<(Point, f64)> = crate::workspace::unit_moves(self.sc.sim.moves)
+            .map(|d| here + d * res)
+            .filter(|&q| self.ws.segment_free(here, q))
+            .map(|q| (q, 0.0))
+            .collect();
+        for c in out.iter_mut() {
+            c.1 = self.preference(i, c.0);
+        }
+        out.retain(|c| c.1.is_finite());
+        out.sort_by(|a, b| {
+            a.1.total_cmp(&b.1)
+                .then(a.0.x.total_cmp(&b.0.x))
+                .then(a.0.y.total_cmp(&b.0.y))
+        });
+        out
+    }
+
+    /// Robot `i` was asked by `requester` to leave its place: the best safe move away, else stay.
+    /// (Moves onto the requester's place fail the safety test: it has not moved yet.)
+    fn vacate(&mut self, i: usize, requester: usize) -> (Point, Mode, bool) {
+        let _ = requester;
+        let here = self.bots[i].pos;
+        for (q, _) in self.moves_by_preference(i) {
+            if view!(self).safe(i, here, q, &mut self.scratch) {
+                return (q, Mode::Seek, self.bots[i].evade.is_none());
+            }
+        }
+        (here, Mode::Wait, false)
+    }
+
+    /// Robot `i` cannot move: try its preferred moves, making the one or two undecided robots in
+    /// the way settle first (asked to vacate). The first move that becomes safe.
+    /// Only robots of lower priority than `priority` are pushed, so two robots cannot push each
+    /// other back and forth: the one longer away from its goal goes first.
+    fn push(
+        &mut self,
+        i: usize,
+        requester: Option<usize>,
+        depth: usize,
+        priority: u64,
+    ) -> Option<Point> {
+        let here = self.bots[i].pos;
+        let sep = self.sc.sim.robot_separation;
+        let stay = self.preference(i, here);
+        let urgent = requester.is_some() || view!(self).danger(here) > 0.0;
+        for (q, pref) in self.moves_by_preference(i) {
+            if !urgent && pref >= stay {
+                break;
+            }
+            if requester.is_some_and(|r| q.distance(self.pos[r]) < sep)
+                || !view!(self).clear_of_blocks(here, q, 1)
+            {
+                continue;
+            }
+            let mut near = std::mem::take(&mut self.scratch);
+            self.hash.near(here, sep + 2.0 * self.hop, &mut near);
+            let mut blockers = Vec::new();
+            let mut fixed = false;
+            for &j in &near {
+                if j == i {
+                    continue;
+                }
+                let d = match self.committed[j] {
+                    Some(nj) => closest_approach(here, q, self.pos[j], nj),
+                    None => segment_point_distance(here, q, self.pos[j]),
+                };
+                if d < sep + MARGIN {
+                    let bj = &self.bots[j];
+                    if self.busy[j]
+                        || bj.priority() >= priority
+                        || bj.evade.is_some()
+                        || !bj.script.is_empty()
+                    {
+                        fixed = true;
+                    } else {
+                        blockers.push(j);
+                    }
+                }
+            }
+            self.scratch = near;
+            if fixed || blockers.len() > 2 {
+                continue;
+            }
+            for j in blockers {
+                self.settle(j, Some(i), depth + 1, priority);
+            }
+            if view!(self).safe(i, here, q, &mut self.scratch) {
+                return Some(q);
+            }
+        }
+        None
+    }
+
+    /// Records robot `i`'s decision and updates its plan.
+    fn commit(&mut self, i: usize, next: Point, mode: Mode, replan: bool) {
+        let (ws, hop) = (self.ws, self.hop);
+        self.committed[i] = Some(next);
+        self.modes[i] = mode;
+        let b = &mut self.bots[i];
+        // Decided outside its pair (which dropped its script): no script any more.
+        b.script.clear();
+        let moved = next.distance(b.pos) > 1e-12;
+        let on_plan = b
+            .path
+            .get(b.cursor)
+            .is_some_and(|p| p.distance(next) <= 1e-12);
+        b.pos = next;
+        if replan && b.evade.is_none() {
+            let f = field(self.fields, ws, i, b.goal, b.pos);
+            if let Some(route) = f.and_then(|f| f.route_within(ws, next, ROUTE_POINTS)) {
+                b.set_route(route);
+                b.arrived = false;
+            }
+        } else if on_plan {
+            b.cursor += 1;
+        } else if moved {
+            // Off the plan without a replan (a dodge): rejoin the plan from here when its next
+            // point is one free move away, else give up any evasion and replan to the goal.
+            let rejoin = b
+                .path
+                .get(b.cursor)
+                .copied()
+                .filter(|&q| q.distance(next) <= hop + 1e-9 && ws.segment_free(next, q));
+            if let Some(q) = rejoin {
+                let mut p = vec![next, q];
+                p.extend_from_slice(&b.path[b.cursor + 1..]);
+                b.set_path(p);
+            } else {
+                b.evade = None;
+                let f = field(self.fields, ws, i, b.goal, b.pos);
+                if let Some(route) = f.and_then(|f| f.route_within(ws, next, ROUTE_POINTS)) {
+                    b.set_route(route);
+                    b.arrived = false;
+                }
+            }
+        }
+    }
+}
