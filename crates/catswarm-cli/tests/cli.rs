@@ -612,6 +612,13 @@ fn a_mixture_ratio_above_one_is_refused() {
 }
 
 #[test]
+fn an_unknown_online_method_is_refused() {
+    let case = Case::new();
+    case.file("s.toml", &format!("{WS}{R1}[sim]\nmethod = \"magic\"\n"));
+    case.refuses("s.toml", &["s.toml:9:", "sim.method", "magic", "paper"]);
+}
+
+#[test]
 fn a_start_inside_an_obstacle_is_refused() {
     let case = Case::new();
     case.file(

@@ -73,6 +73,8 @@ pub struct RunSummary {
     /// Robots whose APF descent stalled and A* completed the path.
     pub local_minima: usize,
     pub moving_obstacles: usize,
+    /// `sim.method`: `catswarm` (the paper and what catswarm adds) or `paper` (the paper alone).
+    pub method: &'static str,
     pub verifier: &'static str,
 }
 
@@ -228,6 +230,10 @@ impl RunReport {
                 seek_decisions: run.seek_decisions,
                 local_minima: robots.iter().filter(|r| r.local_minimum).count(),
                 moving_obstacles: sc.moving.len(),
+                method: match sc.sim.method {
+                    crate::scenario::Method::Catswarm => "catswarm",
+                    crate::scenario::Method::Paper => "paper",
+                },
                 verifier: VERIFIER,
             },
             robots,

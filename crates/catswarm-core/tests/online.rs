@@ -358,3 +358,52 @@ max_steps = 300
     let (run, v) = run(&sc);
     assert_success(&sc, &run, &v);
 }
+
+/// `[sim] method = "paper"` runs the paper's online phase alone: in the one-lane corridor with a
+/// bay the two robots stay stuck face to face (safely), which is what catswarm's deadlock
+/// handling is for.
+#[test]
+fn paper_method_alone_deadlocks_in_the_corridor_that_catswarm_clears() {
+    let text = |method: &str| {
+        format!(
+            r#"
+[workspace]
+width = 21.0
+height = 5.0
+spherical = false
+[[obstacles]]
+rect = {{ min = [0.0, 0.0], max = [21.0, 1.5] }}
+[[obstacles]]
+rect = {{ min = [0.0, 2.5], max = [9.5, 5.0] }}
+[[obstacles]]
+rect = {{ min = [11.5, 2.5], max = [21.0, 5.0] }}
+[[robots]]
+name = "east"
+start = [1.0, 2.0]
+goal = [20.0, 2.0]
+[[robots]]
+name = "west"
+start = [20.0, 2.0]
+goal = [1.0, 2.0]
+[sim]
+max_steps = 300
+method = "{method}"
+"#
+        )
+    };
+    let paper = scenario(&text("paper"));
+    let (run_p, v_p) = run(&paper);
+    assert!(
+        v_p.violations.is_empty(),
+        "paper mode must still be safe: {:?}",
+        v_p.violations
+    );
+    assert!(
+        v_p.reached.iter().any(|r| !r),
+        "the paper's method alone was expected to stay stuck"
+    );
+    assert_eq!(run_p.deadlocks_resolved, 0);
+    let ours = scenario(&text("catswarm"));
+    let (run_c, v_c) = run(&ours);
+    assert_success(&ours, &run_c, &v_c);
+}

@@ -106,4 +106,5 @@ pub struct SimFile {
     pub robot_separation: Option<f64>,
     pub obstacle_clearance: Option<f64>,
     pub moves: Option<i64>,
+    pub method: Option<String>,
 }

@@ -132,6 +132,20 @@ pub struct SimParams {
     pub obstacle_clearance: f64,
     /// 8 (default: the paper's eight directions) or 4 (the MAPF benchmark's moves).
     pub moves: u8,
+    /// `Method::Catswarm` (default): the paper's online phase with what catswarm adds beyond it;
+    /// `Method::Paper`: the paper's alone.
+    pub method: Method,
+}
+
+/// Which online phase runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// The paper's Algorithms 2–4 with the safety-by-construction order of decisions, plus the
+    /// blocks' foresight and escape, pushes, back-off and joint replans (docs/method.md).
+    Catswarm,
+    /// The paper's Algorithms 2–4 only (robots see the blocks' next positions, no deadlock
+    /// handling), still checked move by move: to compare with, as the paper describes it.
+    Paper,
 }
 
 impl Default for SimParams {
@@ -141,6 +155,7 @@ impl Default for SimParams {
             robot_separation: 1.0,
             obstacle_clearance: 0.5,
             moves: 8,
+            method: Method::Catswarm,
         }
     }
 }

@@ -656,11 +656,24 @@ fn build_sim(cx: &Ctx, s: &SimFile) -> Result<SimParams, InputError> {
             "use 8 (the paper) or 4 (the MAPF benchmark)",
         ));
     }
+    let method = match s.method.as_deref() {
+        None | Some("catswarm") => Method::Catswarm,
+        Some("paper") => Method::Paper,
+        Some(other) => {
+            return Err(cx.err(
+                cx.key_line("method"),
+                "sim.method",
+                format!("`{other}` is not a method"),
+                "use \"catswarm\" (the default) or \"paper\" (the paper's online phase alone)",
+            ))
+        }
+    };
     Ok(SimParams {
         max_steps: max_steps as u32,
         robot_separation: sep,
         obstacle_clearance: clear,
         moves: moves as u8,
+        method,
     })
 }
 

@@ -26,7 +26,7 @@ use crate::navigate::GoalField;
 use crate::obstacles::{robot_block_distance, Blocks};
 use crate::offline::OfflinePath;
 use crate::run::{Mode, RobotTrack, Run};
-use crate::scenario::Scenario;
+use crate::scenario::{Method, Scenario};
 use crate::workspace::Workspace;
 use decide::decide;
 use step::Step;
@@ -127,7 +127,10 @@ fn online(
     block_rng.set_stream(1);
     let mut future: std::collections::VecDeque<Vec<Point>> = std::collections::VecDeque::new();
     future.push_back(blocks.centers.clone());
-    for _ in 0..=LOOKAHEAD {
+    // The paper's robots know the blocks' next positions only (Algorithm 2).
+    let extended = sc.sim.method == Method::Catswarm;
+    let lookahead = if extended { LOOKAHEAD } else { 0 };
+    for _ in 0..=lookahead {
         blocks.advance(&sc.world, &mut block_rng);
         future.push_back(blocks.centers.clone());
     }
@@ -187,7 +190,9 @@ fn online(
 
         let pos: Vec<Point> = bots.iter().map(|b| b.pos).collect();
         hash.rebuild(&pos);
-        run.deadlocks_resolved += deadlock::resolve(&mut bots, ws, &hash, sep, t, &mut fields);
+        if extended {
+            run.deadlocks_resolved += deadlock::resolve(&mut bots, ws, &hash, sep, t, &mut fields);
+        }
 
         let committed: Vec<Option<Point>> = vec![None; n];
         // Who decides first: robots a block threatens, then evading, then stalled robots, then the

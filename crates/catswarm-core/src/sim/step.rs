@@ -166,7 +166,8 @@ impl Step<'_> {
 
     fn wants_push(&self, i: usize, requester: Option<usize>) -> bool {
         let b = &self.bots[i];
-        b.script.is_empty()
+        self.sc.sim.method == crate::scenario::Method::Catswarm
+            && b.script.is_empty()
             && (requester.is_some() || b.stall >= PUSH_STALL || view!(self).danger(b.pos) > 0.0)
     }
 
