@@ -5,8 +5,9 @@
 //! - `astar_longest` / `astar_longest_4`: A* for the agent with the longest optimal path, 8- and
 //!   4-connected (8: the length equals the benchmark's `optimal_length`; 4: it equals the BFS
 //!   step count);
-//! - `goal_field`: the distance-to-goal field of the online phase (`navigate::GoalField::new`),
-//!   whose value at the start equals the A* length (to f32 precision);
+//! - `goal_field` / `goal_field_whole`: the distance-to-goal field of the online phase
+//!   (`navigate::GoalField::new`, a lazy Dijkstra from the goal) asked for the start's length,
+//!   which equals the A* length (to f32 precision), and settled over the whole map;
 //! - `sim_step_1000`: one simulation step (`simulate` with `max_steps = 1`) of 1,000 robots and
 //!   10 moving blocks, offline paths planned beforehand; nothing is subtracted (the step includes
 //!   the set-up `simulate` does and the goal fields the step's seek moves compute);
@@ -126,9 +127,34 @@ fn kernels(c: &mut Criterion) {
         })
     });
 
+    // The online phase's fields are lazy (a Dijkstra from the goal, resumed as queries need):
+    // `goal_field` answers the start's length, `goal_field_whole` settles every node.
+    let probe = GoalField::new(&ws, longest.goal).expect("the goal is free");
+    probe.value_at(&ws, longest.start);
+    eprintln!(
+        "goal_field: the start's length settles {} of {free} free nodes",
+        probe.settled()
+    );
     g.bench_function("goal_field", |b| {
         b.iter(|| {
             let f = GoalField::new(black_box(&ws), longest.goal).expect("the goal is free");
+            let v = f.value_at(&ws, longest.start);
+            assert!(
+                (v - want).abs() < 1e-3 * want,
+                "field {v} vs optimal {want}"
+            );
+            f
+        })
+    });
+    let free_nodes: Vec<usize> = (0..ws.len()).filter(|&n| ws.free.data[n]).collect();
+    g.bench_function("goal_field_whole", |b| {
+        b.iter(|| {
+            let f = GoalField::new(black_box(&ws), longest.goal).expect("the goal is free");
+            let reached = free_nodes
+                .iter()
+                .filter(|&&n| f.dist(&ws, n).is_finite())
+                .count();
+            assert_eq!(f.settled(), reached);
             let v = f.value_at(&ws, longest.start);
             assert!(
                 (v - want).abs() < 1e-3 * want,
