@@ -4,8 +4,6 @@
 //! It finds the manoeuvres that no single robot's plan can: a robot parked on its goal in a
 //! dead-end corridor leaves it entirely, lets the other in, and comes back.
 
-use std::collections::HashMap;
-
 use crate::geometry::{closest_approach, Point};
 use crate::workspace::{Node, Workspace};
 
@@ -31,19 +29,29 @@ pub(crate) fn plan_pair(
         let q = ws.node_point(n);
         others.iter().all(|o| o.distance(q) >= sep - 1e-9)
     };
-    // The window's free nodes, numbered.
+    // The window's free nodes, numbered; `slot` maps a window cell to its number (dense arrays:
+    // this search runs in the simulation's inner loop, hashing would dominate it).
+    let side = (2 * WINDOW + 1) as usize;
+    let (i0, j0) = (ci - WINDOW, cj - WINDOW);
+    let mut slot = vec![usize::MAX; side * side];
+    let cell = |n: Node| {
+        let (i, j) = ws.node_coords(n);
+        let (di, dj) = (i as i64 - i0, j as i64 - j0);
+        (di >= 0 && dj >= 0 && (di as usize) < side && (dj as usize) < side)
+            .then(|| dj as usize * side + di as usize)
+    };
     let mut nodes: Vec<Node> = Vec::new();
-    let mut local: HashMap<Node, usize> = HashMap::new();
     for j in (cj - WINDOW).max(0)..=(cj + WINDOW).min(ws.ny as i64 - 1) {
         for i in (ci - WINDOW).max(0)..=(ci + WINDOW).min(ws.nx as i64 - 1) {
             let n = j as usize * ws.nx + i as usize;
             if ws.free.data[n] && (clear(n) || n == na || n == nb) {
-                local.insert(n, nodes.len());
+                slot[cell(n).expect("inside the window")] = nodes.len();
                 nodes.push(n);
             }
         }
     }
-    let (sa, sb) = (*local.get(&na)?, *local.get(&nb)?);
+    let local = |n: Node| cell(n).map(|c| slot[c]).filter(|&k| k != usize::MAX);
+    let (sa, sb) = (local(na)?, local(nb)?);
     let best = |d: &dyn Fn(Node) -> f64| {
         (0..nodes.len())
             .filter(|&k| d(nodes[k]).is_finite())
@@ -56,15 +64,16 @@ pub(crate) fn plan_pair(
     let moves: Vec<Vec<usize>> = nodes
         .iter()
         .map(|&n| {
-            let mut m = vec![local[&n]];
-            m.extend(ws.neighbors(n).filter_map(|(k, _)| local.get(&k).copied()));
+            let mut m = vec![local(n).expect("a window node")];
+            m.extend(ws.neighbors(n).filter_map(|(k, _)| local(k)));
             m
         })
         .collect();
     let w = nodes.len();
     let key = |x: usize, y: usize| x * w + y;
-    let mut parent: HashMap<usize, usize> = HashMap::new();
-    parent.insert(key(sa, sb), usize::MAX);
+    // parent[k]: the state the search came from (u32::MAX: unseen; the start points to itself).
+    let mut parent: Vec<u32> = vec![u32::MAX; w * w];
+    parent[key(sa, sb)] = key(sa, sb) as u32;
     let mut frontier = vec![(sa, sb)];
     while !frontier.is_empty() {
         let mut next = Vec::new();
@@ -72,12 +81,9 @@ pub(crate) fn plan_pair(
             if (x, y) == (ta, tb) {
                 let mut way = vec![(x, y)];
                 let mut k = key(x, y);
-                while let Some(&p) = parent.get(&k) {
-                    if p == usize::MAX {
-                        break;
-                    }
-                    way.push((p / w, p % w));
-                    k = p;
+                while parent[k] as usize != k {
+                    k = parent[k] as usize;
+                    way.push((k / w, k % w));
                 }
                 way.pop();
                 way.reverse();
@@ -91,14 +97,14 @@ pub(crate) fn plan_pair(
             for &x2 in &moves[x] {
                 for &y2 in &moves[y] {
                     let k = key(x2, y2);
-                    if x2 == y2 || parent.contains_key(&k) {
+                    if x2 == y2 || parent[k] != u32::MAX {
                         continue;
                     }
                     let (qx, qy) = (ws.node_point(nodes[x2]), ws.node_point(nodes[y2]));
                     if closest_approach(px, qx, py, qy) < sep - 1e-9 {
                         continue;
                     }
-                    parent.insert(k, key(x, y));
+                    parent[k] = key(x, y) as u32;
                     next.push((x2, y2));
                 }
             }
