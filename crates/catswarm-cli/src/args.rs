@@ -111,6 +111,9 @@ pub struct BenchOpts {
     /// Move rules, 8 and/or 4 [default: 8] (with --map)
     #[arg(long, value_name = "LIST", requires = "map")]
     pub moves: Option<String>,
+    /// Online phases, catswarm and/or paper [default: catswarm] (with --map)
+    #[arg(long, value_name = "LIST", requires = "map")]
+    pub method: Option<String>,
     /// .scen file numbers, e.g. 1-5 [default: 1] (with --map)
     #[arg(long, value_name = "LIST", requires = "map")]
     pub scen: Option<String>,

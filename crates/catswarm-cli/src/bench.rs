@@ -172,6 +172,20 @@ fn suite(opts: &BenchOpts) -> Result<Suite, Fatal> {
     if let Some(m) = moves.iter().find(|&&m| m != 4 && m != 8) {
         return Err(Fatal(format!("--moves: {m} is neither 4 nor 8")));
     }
+    let methods = opts
+        .method
+        .as_deref()
+        .unwrap_or("catswarm")
+        .split(',')
+        .map(|m| {
+            catswarm_core::scenario::Method::parse(m.trim()).ok_or_else(|| {
+                Fatal(format!(
+                    "--method: `{}` is neither catswarm nor paper",
+                    m.trim()
+                ))
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     let mut groups = Vec::new();
     for map in &opts.map {
         let g = Group {
@@ -179,6 +193,7 @@ fn suite(opts: &BenchOpts) -> Result<Suite, Fatal> {
             robots: robots.iter().map(|&x| x as usize).collect(),
             blocks: blocks.iter().map(|&x| x as usize).collect(),
             moves: moves.iter().map(|&x| x as u8).collect(),
+            methods: methods.clone(),
             scen_kind: opts.scen_kind.clone().unwrap_or_else(|| "random".into()),
             scen: scen
                 .iter()

@@ -48,6 +48,7 @@ fn berlin(robots: usize, blocks: usize, moves: u8, max_steps: Option<u32>) -> Op
         blocks,
         seed: 1,
         moves,
+        method: catswarm_core::scenario::Method::Catswarm,
         max_steps,
     };
     let dir = data_dir();

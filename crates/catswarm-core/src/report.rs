@@ -230,10 +230,7 @@ impl RunReport {
                 seek_decisions: run.seek_decisions,
                 local_minima: robots.iter().filter(|r| r.local_minimum).count(),
                 moving_obstacles: sc.moving.len(),
-                method: match sc.sim.method {
-                    crate::scenario::Method::Catswarm => "catswarm",
-                    crate::scenario::Method::Paper => "paper",
-                },
+                method: sc.sim.method.as_str(),
                 verifier: VERIFIER,
             },
             robots,

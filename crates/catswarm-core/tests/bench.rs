@@ -29,6 +29,7 @@ fn instance(map: &str, robots: usize, blocks: usize, moves: u8, seed: u64) -> In
         blocks,
         seed,
         moves,
+        method: catswarm_core::scenario::Method::Catswarm,
         max_steps: None,
     }
 }
@@ -390,4 +391,27 @@ fn suite_files_name_the_bad_field() {
     assert_eq!(s.groups[1].seeds, [7]);
     assert_eq!(s.instances().len(), 6 + 6);
     assert_eq!(s.instances()[0].scen_file(), "a-random-1.scen");
+}
+
+/// The paper's online phase alone runs beside catswarm's when a suite asks for both, and its
+/// instances' scenarios say so.
+#[test]
+fn a_suite_runs_the_paper_method_beside_catswarms() {
+    use catswarm_core::scenario::Method;
+    let s = bench::Suite::parse(
+        "method = [\"catswarm\", \"paper\"]\n[[maps]]\nname = \"empty-8-8\"\nrobots = 4\n",
+        "s",
+    )
+    .expect("a valid suite");
+    let methods: Vec<Method> = s.instances().iter().map(|i| i.method).collect();
+    assert_eq!(methods, [Method::Catswarm, Method::Paper]);
+    let paper = &s.instances()[1];
+    assert!(paper.name().ends_with("/paper"));
+    assert_eq!(scenario(paper).sim.method, Method::Paper);
+    assert!(bench::Suite::parse(
+        "method = \"magic\"\n[[maps]]\nname = \"e\"\nrobots = 1\n",
+        "s"
+    )
+    .unwrap_err()
+    .contains("neither catswarm nor paper"));
 }

@@ -42,7 +42,12 @@ pub fn scenario_toml(inst: &Instance, blocks: &[MovingBlock]) -> String {
         quote(inst.scen_file()),
         inst.robots
     );
-    let _ = writeln!(s, "[sim]\nmoves = {}", inst.moves);
+    let _ = writeln!(
+        s,
+        "[sim]\nmoves = {}\nmethod = \"{}\"",
+        inst.moves,
+        inst.method.as_str()
+    );
     if let Some(m) = inst.max_steps {
         let _ = writeln!(s, "max_steps = {m}");
     }

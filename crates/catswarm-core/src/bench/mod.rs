@@ -53,6 +53,8 @@ pub struct Instance {
     pub seed: u64,
     /// 8 or 4.
     pub moves: u8,
+    /// The online phase: catswarm's, or the paper's alone.
+    pub method: crate::scenario::Method,
     /// The scenario's `sim.max_steps`; `None`: its default.
     pub max_steps: Option<u32>,
 }
@@ -83,7 +85,11 @@ impl Instance {
             self.blocks,
             self.moves,
             self.seed
-        )
+        ) + if self.method == crate::scenario::Method::Paper {
+            "/paper"
+        } else {
+            ""
+        }
     }
 }
 

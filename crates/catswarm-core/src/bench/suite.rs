@@ -6,6 +6,7 @@
 //! # Axes for every [[maps]] entry; an entry may set its own.
 //! blocks = [0, 10]        # moving 1x1 blocks placed from the seed
 //! moves = [8, 4]          # 8: the paper's eight directions; 4: the MAPF benchmark's moves
+//! method = ["catswarm", "paper"]   # the online phase: catswarm's (default), the paper's alone
 //! scen = "1-5"            # .scen files {map}-{scen_kind}-{k}.scen: a list [1, 2] or "1-3,5"
 //! scen_kind = "random"    # or "even"
 //! seeds = [1]
@@ -18,7 +19,7 @@
 //!
 //! Every list may also be written as one number or a string of numbers and ranges (`"25,50"`,
 //! `"1-5"`). Instances come in suite order: each `[[maps]]` entry in turn, then robots, blocks,
-//! moves, scen files and seeds, each in the order written.
+//! moves, methods, scen files and seeds, each in the order written.
 
 use serde::Deserialize;
 
@@ -41,6 +42,7 @@ struct SuiteFile {
     robots: Option<ListFile>,
     blocks: Option<ListFile>,
     moves: Option<ListFile>,
+    method: Option<Names>,
     scen: Option<ListFile>,
     scen_kind: Option<String>,
     seeds: Option<ListFile>,
@@ -56,10 +58,19 @@ struct MapFile {
     robots: Option<ListFile>,
     blocks: Option<ListFile>,
     moves: Option<ListFile>,
+    method: Option<Names>,
     scen: Option<ListFile>,
     scen_kind: Option<String>,
     seeds: Option<ListFile>,
     max_steps: Option<i64>,
+}
+
+/// Names as a suite file may write them: `"paper"` or `["catswarm", "paper"]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+enum Names {
+    One(String),
+    Many(Vec<String>),
 }
 
 /// One map and the axes to run on it.
@@ -71,6 +82,8 @@ pub struct Group {
     pub blocks: Vec<usize>,
     /// Each 4 or 8.
     pub moves: Vec<u8>,
+    /// The online phases to run.
+    pub methods: Vec<crate::scenario::Method>,
     /// `random` or `even`.
     pub scen_kind: String,
     pub scen: Vec<u32>,
@@ -182,6 +195,9 @@ impl Group {
         if let Some(m) = self.moves.iter().find(|&&m| m != 4 && m != 8) {
             return Err(at(&format!("moves: {m} is neither 4 nor 8")));
         }
+        if self.methods.is_empty() {
+            return Err(at("method: is empty; give catswarm and/or paper"));
+        }
         if self.scen_kind != "random" && self.scen_kind != "even" {
             return Err(at(&format!(
                 "scen_kind: `{}` is neither `random` nor `even`",
@@ -194,24 +210,27 @@ impl Group {
         Ok(())
     }
 
-    /// The group's instances in suite order: robots, blocks, moves, scen files, seeds.
+    /// The group's instances in suite order: robots, blocks, moves, methods, scen files, seeds.
     pub fn instances(&self) -> Vec<Instance> {
         let mut out = Vec::new();
         for &robots in &self.robots {
             for &blocks in &self.blocks {
                 for &moves in &self.moves {
-                    for &scen in &self.scen {
-                        for &seed in &self.seeds {
-                            out.push(Instance {
-                                map: self.map.clone(),
-                                scen_kind: self.scen_kind.clone(),
-                                scen,
-                                robots,
-                                blocks,
-                                seed,
-                                moves,
-                                max_steps: self.max_steps,
-                            });
+                    for &method in &self.methods {
+                        for &scen in &self.scen {
+                            for &seed in &self.seeds {
+                                out.push(Instance {
+                                    map: self.map.clone(),
+                                    scen_kind: self.scen_kind.clone(),
+                                    scen,
+                                    robots,
+                                    blocks,
+                                    seed,
+                                    moves,
+                                    method,
+                                    max_steps: self.max_steps,
+                                });
+                            }
                         }
                     }
                 }
@@ -298,6 +317,18 @@ impl Suite {
                         _ => Err(format!("{}: {x} is neither 4 nor 8", field("moves"))),
                     })
                     .collect::<Result<_, _>>()?,
+                methods: match m.method.as_ref().or(raw.method.as_ref()) {
+                    None => vec!["catswarm"],
+                    Some(Names::One(n)) => vec![n.as_str()],
+                    Some(Names::Many(ns)) => ns.iter().map(String::as_str).collect(),
+                }
+                .into_iter()
+                .map(|n| {
+                    crate::scenario::Method::parse(n).ok_or_else(|| {
+                        format!("{}: `{n}` is neither catswarm nor paper", field("method"))
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?,
                 scen_kind: m
                     .scen_kind
                     .clone()

@@ -138,7 +138,7 @@ pub struct SimParams {
 }
 
 /// Which online phase runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Method {
     /// The paper's Algorithms 2–4 with the safety-by-construction order of decisions, plus the
     /// blocks' foresight and escape, pushes, back-off and joint replans (docs/method.md).
@@ -146,6 +146,25 @@ pub enum Method {
     /// The paper's Algorithms 2–4 only (robots see the blocks' next positions, no deadlock
     /// handling), still checked move by move: to compare with, as the paper describes it.
     Paper,
+}
+
+impl Method {
+    /// The scenario file's spelling (`sim.method`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::Catswarm => "catswarm",
+            Method::Paper => "paper",
+        }
+    }
+
+    /// Reads the scenario file's spelling.
+    pub fn parse(s: &str) -> Option<Method> {
+        match s {
+            "catswarm" => Some(Method::Catswarm),
+            "paper" => Some(Method::Paper),
+            _ => None,
+        }
+    }
 }
 
 impl Default for SimParams {

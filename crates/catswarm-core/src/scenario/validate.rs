@@ -656,10 +656,10 @@ fn build_sim(cx: &Ctx, s: &SimFile) -> Result<SimParams, InputError> {
             "use 8 (the paper) or 4 (the MAPF benchmark)",
         ));
     }
-    let method = match s.method.as_deref() {
-        None | Some("catswarm") => Method::Catswarm,
-        Some("paper") => Method::Paper,
-        Some(other) => {
+    let method = match s.method.as_deref().map(|m| (m, Method::parse(m))) {
+        None => Method::Catswarm,
+        Some((_, Some(m))) => m,
+        Some((other, None)) => {
             return Err(cx.err(
                 cx.key_line("method"),
                 "sim.method",
