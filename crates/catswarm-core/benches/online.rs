@@ -3,8 +3,8 @@
 //! - `demo/whole-process`: the paper's 12 robots, offline phase, online phase and verification
 //!   (target: under 50 ms; every robot on its goal, no violation);
 //! - `berlin-1000-blocks-20/online`: the first 1,000 agents of `Berlin_1_256-random-1.scen` and
-//!   20 moving blocks placed from the seed on free cells at least 3 cells from every start
-//!   (target: under 1 ms per simulated step on average); the per-step figure is printed.
+//!   20 moving blocks placed as `catswarm bench` places them (target: under 1 ms per simulated
+//!   step on average); the per-step figure is printed.
 //!
 //! The MovingAI files are read from `$CATSWARM_DATA` (default: `../../../shared/data/mapf`
 //! relative to this crate); the map bench is skipped, with a note, when it is missing.
@@ -12,12 +12,11 @@
 use std::hint::black_box;
 use std::path::PathBuf;
 
-use catswarm_core::mapf::{parse_scen, GridMap};
-use catswarm_core::scenario::{Format, Scenario, Source};
+use catswarm_core::bench::{build_scenario, Files, Instance};
+use catswarm_core::scenario::Scenario;
 use catswarm_core::verify::{verify, Trajectories};
 use catswarm_core::{offline, sim, Workspace};
 use criterion::{criterion_group, criterion_main, Criterion};
-use rand::{Rng, SeedableRng};
 
 fn data_dir() -> PathBuf {
     match std::env::var_os("CATSWARM_DATA") {
@@ -42,74 +41,40 @@ fn whole_process(sc: &Scenario) -> (usize, usize, usize) {
     )
 }
 
-/// Berlin with 1,000 agents and `blocks` moving blocks placed from `seed`.
+/// Berlin with 1,000 agents and `blocks` moving blocks, built as `catswarm bench` builds an
+/// instance (blocks placed from the seed); `None` (with a note) when the files are missing.
 fn berlin(blocks: usize, seed: u64) -> Option<Scenario> {
+    let inst = Instance {
+        map: "Berlin_1_256".into(),
+        scen_kind: "random".into(),
+        scen: 1,
+        robots: 1000,
+        blocks,
+        seed,
+        moves: 8,
+        method: catswarm_core::scenario::Method::Catswarm,
+        max_steps: Some(3000),
+    };
     let dir = data_dir();
-    let (map, scen) = ("Berlin_1_256.map", "Berlin_1_256-random-1.scen");
-    let (Ok(mtext), Ok(stext)) = (
-        std::fs::read_to_string(dir.join(map)),
-        std::fs::read_to_string(dir.join(scen)),
-    ) else {
+    let (mp, sp) = (dir.join(inst.map_file()), dir.join(inst.scen_file()));
+    let (Ok(map_text), Ok(scen_text)) =
+        (std::fs::read_to_string(&mp), std::fs::read_to_string(&sp))
+    else {
         eprintln!(
-            "note: skipping the Berlin bench: {} has no {map} / {scen} (set CATSWARM_DATA)",
-            dir.display()
+            "note: skipping the Berlin bench: {} has no {} / {} (set CATSWARM_DATA)",
+            dir.display(),
+            inst.map_file(),
+            inst.scen_file()
         );
         return None;
     };
-    let grid = GridMap::parse(&mtext).expect("a valid map");
-    let starts: Vec<(usize, usize)> = parse_scen(&stext)
-        .expect("a valid scen")
-        .iter()
-        .take(1000)
-        .map(|e| e.start)
-        .collect();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let mut text = format!("seed = {seed}\n[workspace]\nmap = \"{map}\"\n[robots_from_scen]\nfile = \"{scen}\"\ncount = 1000\n[sim]\nmax_steps = 3000\n");
-    let mut placed: Vec<(i64, i64)> = Vec::new();
-    let dirs = [
-        (1, 0),
-        (1, 1),
-        (0, 1),
-        (-1, 1),
-        (-1, 0),
-        (-1, -1),
-        (0, -1),
-        (1, -1),
-    ];
-    while placed.len() < blocks {
-        let (x, y) = (
-            rng.gen_range(0..grid.width() as i64),
-            rng.gen_range(0..grid.height() as i64),
-        );
-        let far =
-            |a: (i64, i64), b: (i64, i64), d: i64| (a.0 - b.0).abs().max((a.1 - b.1).abs()) >= d;
-        if grid.is_blocked(x, y)
-            || !starts
-                .iter()
-                .all(|&(sx, sy)| far((x, y), (sx as i64, sy as i64), 3))
-            || !placed.iter().all(|&p| far((x, y), p, 2))
-        {
-            continue;
-        }
-        let (vx, vy) = dirs[rng.gen_range(0..8)];
-        placed.push((x, y));
-        text += &format!("[[moving_obstacles]]\nname = \"M{}\"\ncenter = [{x}.0, {y}.0]\nvelocity = [{vx}.0, {vy}.0]\n", placed.len());
-    }
-    let src = Source {
-        path: "bench.toml",
-        stem: "bench",
-        text: &text,
-        format: Format::Toml,
+    let files = Files {
+        map_path: &mp.display().to_string(),
+        map_text: &map_text,
+        scen_path: &sp.display().to_string(),
+        scen_text: &scen_text,
     };
-    Some(
-        Scenario::load(src, &mut |name: &str| {
-            let p = dir.join(name);
-            std::fs::read_to_string(&p)
-                .map(|t| (p.display().to_string(), t))
-                .map_err(|e| e.to_string())
-        })
-        .expect("the benchmark scenario is valid"),
-    )
+    Some(build_scenario(&inst, files).expect("the Berlin instance is valid"))
 }
 
 fn bench_demo(c: &mut Criterion) {
