@@ -131,22 +131,21 @@ fn antipodal_swap_on_a_circle() {
     assert_success(&sc, &run, &v);
 }
 
-/// The single-lane corridor with one bay: the two robots meet head-on, so one of them must step
-/// into the bay and let the other pass, or they deadlock (which the paper says cannot happen).
-#[test]
-fn corridor_with_one_bay_resolves_head_on_deadlock() {
-    let sc = scenario(
+/// A one-lane corridor (y = 2) with one bay above it at x = 10..11, and two robots sent to
+/// each other's ends.
+fn corridor_with_one_bay(method: &str, max_steps: u32) -> String {
+    format!(
         r#"
 [workspace]
 width = 21.0
 height = 5.0
 spherical = false
 [[obstacles]]
-rect = { min = [0.0, 0.0], max = [21.0, 1.5] }
+rect = {{ min = [0.0, 0.0], max = [21.0, 1.5] }}
 [[obstacles]]
-rect = { min = [0.0, 2.5], max = [9.5, 5.0] }
+rect = {{ min = [0.0, 2.5], max = [9.5, 5.0] }}
 [[obstacles]]
-rect = { min = [11.5, 2.5], max = [21.0, 5.0] }
+rect = {{ min = [11.5, 2.5], max = [21.0, 5.0] }}
 [[robots]]
 name = "east"
 start = [1.0, 2.0]
@@ -156,9 +155,17 @@ name = "west"
 start = [20.0, 2.0]
 goal = [1.0, 2.0]
 [sim]
-max_steps = 400
-"#,
-    );
+max_steps = {max_steps}
+method = "{method}"
+"#
+    )
+}
+
+/// The single-lane corridor with one bay: the two robots meet head-on, so one of them must step
+/// into the bay and let the other pass, or they deadlock (which the paper says cannot happen).
+#[test]
+fn corridor_with_one_bay_resolves_head_on_deadlock() {
+    let sc = scenario(&corridor_with_one_bay("catswarm", 400));
     let (run, v) = run(&sc);
     assert_success(&sc, &run, &v);
     let bay = |p: &Point| p.y > 2.5;
@@ -364,34 +371,7 @@ max_steps = 300
 /// handling is for.
 #[test]
 fn paper_method_alone_deadlocks_in_the_corridor_that_catswarm_clears() {
-    let text = |method: &str| {
-        format!(
-            r#"
-[workspace]
-width = 21.0
-height = 5.0
-spherical = false
-[[obstacles]]
-rect = {{ min = [0.0, 0.0], max = [21.0, 1.5] }}
-[[obstacles]]
-rect = {{ min = [0.0, 2.5], max = [9.5, 5.0] }}
-[[obstacles]]
-rect = {{ min = [11.5, 2.5], max = [21.0, 5.0] }}
-[[robots]]
-name = "east"
-start = [1.0, 2.0]
-goal = [20.0, 2.0]
-[[robots]]
-name = "west"
-start = [20.0, 2.0]
-goal = [1.0, 2.0]
-[sim]
-max_steps = 300
-method = "{method}"
-"#
-        )
-    };
-    let paper = scenario(&text("paper"));
+    let paper = scenario(&corridor_with_one_bay("paper", 300));
     let (run_p, v_p) = run(&paper);
     assert!(
         v_p.violations.is_empty(),
@@ -403,7 +383,7 @@ method = "{method}"
         "the paper's method alone was expected to stay stuck"
     );
     assert_eq!(run_p.deadlocks_resolved, 0);
-    let ours = scenario(&text("catswarm"));
+    let ours = scenario(&corridor_with_one_bay("catswarm", 300));
     let (run_c, v_c) = run(&ours);
     assert_success(&ours, &run_c, &v_c);
 }
