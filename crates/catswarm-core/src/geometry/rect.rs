@@ -1,4 +1,4 @@
-use super::{segment_segment_distance, Point};
+use super::{segment_point_distance, Point};
 
 /// Distance from `p` to the closed box `[min, max]`, 0 inside.
 #[inline]
@@ -6,15 +6,57 @@ pub fn point_rect_distance(p: Point, min: Point, max: Point) -> f64 {
     (p - p.clamp(min, max)).length()
 }
 
+/// Whether segment `a`–`b` meets the closed box `[min, max]` (Liang–Barsky clipping).
+#[inline]
+fn segment_meets_rect(a: Point, b: Point, min: Point, max: Point) -> bool {
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-d.x, a.x - min.x),
+        (d.x, max.x - a.x),
+        (-d.y, a.y - min.y),
+        (d.y, max.y - a.y),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return false;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
 /// Distance from segment `a`–`b` to the closed box `[min, max]`, 0 when they meet.
+///
+/// Apart, the least distance between a segment and a box is reached at a vertex of one of them:
+/// an end of the segment, or a corner of the box.
+///
+/// # Example
+/// ```
+/// use catswarm_core::geometry::{segment_rect_distance, Point};
+/// let (lo, hi) = (Point::new(0.0, 0.0), Point::new(1.0, 1.0));
+/// assert_eq!(segment_rect_distance(Point::new(-1.0, 0.5), Point::new(2.0, 0.5), lo, hi), 0.0);
+/// let d = segment_rect_distance(Point::new(3.0, 0.0), Point::new(0.0, 3.0), lo, hi);
+/// assert!((d - 0.5f64.sqrt()).abs() < 1e-12);
+/// ```
 #[inline]
 pub fn segment_rect_distance(a: Point, b: Point, min: Point, max: Point) -> f64 {
-    let inside = |p: Point| p.x >= min.x && p.x <= max.x && p.y >= min.y && p.y <= max.y;
-    if inside(a) || inside(b) {
+    if segment_meets_rect(a, b, min, max) {
         return 0.0;
     }
-    let c = [min, Point::new(max.x, min.y), max, Point::new(min.x, max.y)];
-    (0..4)
-        .map(|i| segment_segment_distance(a, b, c[i], c[(i + 1) % 4]))
-        .fold(f64::INFINITY, f64::min)
+    let ends = point_rect_distance(a, min, max).min(point_rect_distance(b, min, max));
+    [min, Point::new(max.x, min.y), max, Point::new(min.x, max.y)]
+        .into_iter()
+        .map(|c| segment_point_distance(a, b, c))
+        .fold(ends, f64::min)
 }

@@ -83,3 +83,33 @@ fn circle_closest_point_gives_eq7_direction() {
     assert!((cp - p(0.6, 0.8)).length() < 1e-12);
     assert!((c.distance(q) - 4.0).abs() < 1e-12);
 }
+
+/// The vertex formula for segment–box distance against the edge-by-edge one it replaced.
+#[test]
+fn segment_rect_distance_matches_edge_by_edge_distance() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let (lo, hi) = (p(-0.5, -0.5), p(0.5, 0.5));
+    let c = [lo, p(hi.x, lo.y), hi, p(lo.x, hi.y)];
+    let inside = |q: Point| q.x >= lo.x && q.x <= hi.x && q.y >= lo.y && q.y <= hi.y;
+    for _ in 0..20_000 {
+        let a = p(rng.gen_range(-3.0..3.0), rng.gen_range(-3.0..3.0));
+        let b = if rng.gen_bool(0.2) {
+            a
+        } else {
+            p(rng.gen_range(-3.0..3.0), rng.gen_range(-3.0..3.0))
+        };
+        let old = if inside(a) || inside(b) {
+            0.0
+        } else {
+            (0..4)
+                .map(|i| segment_segment_distance(a, b, c[i], c[(i + 1) % 4]))
+                .fold(f64::INFINITY, f64::min)
+        };
+        let new = segment_rect_distance(a, b, lo, hi);
+        assert!(
+            (old - new).abs() < 1e-12,
+            "{a} {b}: edge by edge {old}, vertex formula {new}"
+        );
+    }
+}

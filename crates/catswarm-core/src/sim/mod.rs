@@ -12,7 +12,7 @@ mod step;
 mod view;
 
 pub(crate) use bot::Bot;
-pub(crate) use view::StepView;
+pub(crate) use view::{BlockIndex, StepView};
 
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
@@ -149,6 +149,10 @@ fn online(
         Point::splat(-1.0),
         Point::new(sc.world.width, sc.world.height) + Point::splat(1.0),
     );
+    let mut near_blocks = BlockIndex::new(
+        Point::splat(-1.0),
+        Point::new(sc.world.width, sc.world.height) + Point::splat(1.0),
+    );
     let mut run = Run::default();
 
     for t in 1..=sc.sim.max_steps as usize {
@@ -181,6 +185,7 @@ fn online(
                 )
             })
             .collect();
+        near_blocks.rebuild(&sweep, &half, clear + 1e-6 + 2.0 * hop);
 
         let remaining: Vec<Option<f64>> = bots
             .iter()
@@ -207,7 +212,7 @@ fn online(
                 hash: &hash,
                 future: &future_now,
                 half: &half,
-                sweep: &sweep,
+                near_blocks: &near_blocks,
                 reach: hop,
             };
             // Robots a block threatens go first, the least threatened (farthest down the lane)
@@ -243,7 +248,7 @@ fn online(
             hash: &hash,
             future: &future_now,
             half: &half,
-            sweep: &sweep,
+            near_blocks: &near_blocks,
             flags: &flags,
             bots: &mut bots,
             committed,

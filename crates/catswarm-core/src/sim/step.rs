@@ -15,7 +15,7 @@ pub(super) struct Step<'a> {
     pub(super) hash: &'a SpatialHash,
     pub(super) future: &'a [Vec<Point>],
     pub(super) half: &'a [Point],
-    pub(super) sweep: &'a [(Point, Point)],
+    pub(super) near_blocks: &'a BlockIndex,
     pub(super) flags: &'a [bool],
     pub(super) bots: &'a mut Vec<Bot>,
     pub(super) committed: Vec<Option<Point>>,
@@ -40,7 +40,7 @@ macro_rules! view {
             hash: $s.hash,
             future: $s.future,
             half: $s.half,
-            sweep: $s.sweep,
+            near_blocks: $s.near_blocks,
             reach: $s.hop,
         }
     };

@@ -18,8 +18,8 @@ pub(crate) struct StepView<'a> {
     pub future: &'a [Vec<Point>],
     /// Half sizes of the blocks.
     pub half: &'a [Point],
-    /// Per block, the box around its centres over the foresight (a quick "nowhere near").
-    pub sweep: &'a [(Point, Point)],
+    /// Which blocks' sweeps pass near each cell of the workspace this step.
+    pub near_blocks: &'a BlockIndex,
     pub reach: f64,
 }
 
@@ -65,13 +65,19 @@ impl StepView<'_> {
     pub fn clear_of_blocks(&self, from: Point, to: Point, s: usize) -> bool {
         let (a, b) = (&self.future[s - 1], &self.future[s]);
         let (lo, hi) = (from.min(to), from.max(to));
-        (0..a.len()).all(|k| {
-            // The boxes around the two motions apart by the clearance on some axis: clear.
-            let reach = self.half[k] + Point::splat(self.clear + 1e-6);
-            let (blo, bhi) = (a[k].min(b[k]) - reach, a[k].max(b[k]) + reach);
-            let apart = lo.x > bhi.x || hi.x < blo.x || lo.y > bhi.y || hi.y < blo.y;
-            apart || robot_block_distance(from, to, a[k], b[k], self.half[k]) >= self.clear + MARGIN
-        })
+        self.near_blocks
+            .at(from)
+            .iter()
+            .map(|&k| k as usize)
+            .all(|k| {
+                // The boxes around the two motions apart by the clearance on some axis: clear.
+                let reach = self.half[k] + Point::splat(self.clear + 1e-6);
+                let (blo, bhi) = (a[k].min(b[k]) - reach, a[k].max(b[k]) + reach);
+                let apart = lo.x > bhi.x || hi.x < blo.x || lo.y > bhi.y || hi.y < blo.y;
+                apart
+                    || robot_block_distance(from, to, a[k], b[k], self.half[k])
+                        >= self.clear + MARGIN
+            })
     }
 
     /// How much the blocks threaten position `p` if the robot stood there from the next step
@@ -79,17 +85,17 @@ impl StepView<'_> {
     /// sooner the more. 0 when no block will come near within the foresight.
     pub fn danger(&self, p: Point) -> f64 {
         let last = self.future.len() - 1;
-        let near = (0..self.half.len()).any(|k| {
-            let r = self.half[k] + Point::splat(self.clear + 1e-6);
-            let (lo, hi) = self.sweep[k];
-            p.x >= lo.x - r.x && p.x <= hi.x + r.x && p.y >= lo.y - r.y && p.y <= hi.y + r.y
-        });
-        if !near {
+        let near = self.near_blocks.at(p);
+        if near.is_empty() {
             return 0.0;
         }
         let mut total = 0.0;
         for s in 2..=last {
-            if !self.clear_of_blocks(p, p, s) {
+            let (a, b) = (&self.future[s - 1], &self.future[s]);
+            let hit = near.iter().map(|&k| k as usize).any(|k| {
+                robot_block_distance(p, p, a[k], b[k], self.half[k]) < self.clear + MARGIN
+            });
+            if hit {
                 total += (last + 2 - s) as f64;
             }
         }
@@ -107,5 +113,60 @@ impl StepView<'_> {
                 .fold(f64::INFINITY, f64::min);
             d - self.clear <= 3.0 * unit
         })
+    }
+}
+
+/// The blocks whose foreseen sweep (grown by their half size, the clearance and two moves)
+/// covers each cell of a coarse grid over the workspace, rebuilt every step: a robot asks only
+/// the few blocks near it.
+#[derive(Debug, Clone)]
+pub(crate) struct BlockIndex {
+    cell: f64,
+    origin: Point,
+    nx: usize,
+    ny: usize,
+    lists: Vec<Vec<u16>>,
+}
+
+impl BlockIndex {
+    pub(crate) fn new(min: Point, max: Point) -> BlockIndex {
+        let cell = 4.0f64.max((max - min).max_element() / 128.0);
+        let nx = (((max.x - min.x) / cell).ceil() as usize).max(1);
+        let ny = (((max.y - min.y) / cell).ceil() as usize).max(1);
+        BlockIndex {
+            cell,
+            origin: min,
+            nx,
+            ny,
+            lists: vec![Vec::new(); nx * ny],
+        }
+    }
+
+    fn key(&self, p: Point) -> (usize, usize) {
+        let c = (p - self.origin) / self.cell;
+        (
+            (c.x.floor().max(0.0) as usize).min(self.nx - 1),
+            (c.y.floor().max(0.0) as usize).min(self.ny - 1),
+        )
+    }
+
+    /// Fills the index from each block's sweep box `(lo, hi)` grown by `half + margin`.
+    pub(crate) fn rebuild(&mut self, sweep: &[(Point, Point)], half: &[Point], margin: f64) {
+        self.lists.iter_mut().for_each(Vec::clear);
+        for (k, &(lo, hi)) in sweep.iter().enumerate() {
+            let r = half[k] + Point::splat(margin);
+            let ((x0, y0), (x1, y1)) = (self.key(lo - r), self.key(hi + r));
+            for y in y0..=y1 {
+                for x in x0..=x1 {
+                    self.lists[y * self.nx + x].push(k as u16);
+                }
+            }
+        }
+    }
+
+    /// The blocks that may come near `p` this step or in the foresight.
+    pub(crate) fn at(&self, p: Point) -> &[u16] {
+        let (x, y) = self.key(p);
+        &self.lists[y * self.nx + x]
     }
 }
