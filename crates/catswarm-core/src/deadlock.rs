@@ -14,7 +14,7 @@ use std::collections::VecDeque;
 use crate::detect::SpatialHash;
 use crate::geometry::Point;
 use crate::navigate::{attach, GoalField};
-use crate::sim::{field, Bot, ROUTE_POINTS};
+use crate::sim::{field, replan, Bot};
 use crate::workspace::Workspace;
 
 /// Steps without progress after which a robot counts as deadlocked.
@@ -66,12 +66,7 @@ pub(crate) fn resolve(
             .all(|p| p.distance(bots[i].pos) > sep + hop);
         if t > e.deadline || (at_refuge && (clear || served.arrived)) {
             bots[i].evade = None;
-            let goal = bots[i].goal;
-            let pos = bots[i].pos;
-            if let Some(route) =
-                field(fields, ws, i, goal, pos).and_then(|f| f.route_within(ws, pos, ROUTE_POINTS))
-            {
-                bots[i].set_route(route);
+            if replan(&mut bots[i], i, ws, fields) {
                 bots[i].arrived = false;
             }
         }
@@ -109,12 +104,7 @@ pub(crate) fn resolve(
         let Some(b) = blocker else {
             // Nothing to move: a fresh plan may find another way.
             if bots[a].stall >= 2 * STALL_STEPS && bots[a].evade.is_none() {
-                let (goal, pos) = (bots[a].goal, bots[a].pos);
-                if let Some(route) = field(fields, ws, a, goal, pos)
-                    .and_then(|f| f.route_within(ws, pos, ROUTE_POINTS))
-                {
-                    bots[a].set_route(route);
-                }
+                replan(&mut bots[a], a, ws, fields);
             }
             continue;
         };
@@ -152,12 +142,7 @@ pub(crate) fn resolve(
             .is_some_and(|e| e.for_robot == mover)
         {
             bots[served].evade = None;
-            let (goal, pos) = (bots[served].goal, bots[served].pos);
-            if let Some(route) = field(fields, ws, served, goal, pos)
-                .and_then(|f| f.route_within(ws, pos, ROUTE_POINTS))
-            {
-                bots[served].set_route(route);
-            }
+            replan(&mut bots[served], served, ws, fields);
         }
         if let Some(way) = refuge(ws, hash, bots, mover, served, sep) {
             let p = priority(&bots[served]);

@@ -342,3 +342,22 @@ pub(crate) fn field<'f>(
         .get_or_insert_with(|| GoalField::toward(ws, goal, from))
         .as_ref()
 }
+
+/// Replans robot `i` from where it stands along its goal field (Step 6.6): the route's first
+/// points and the length of the rest. `false`, the plan unchanged, when the goal cannot be
+/// reached from there.
+pub(crate) fn replan(
+    bot: &mut Bot,
+    i: usize,
+    ws: &Workspace,
+    fields: &mut [Option<Option<GoalField>>],
+) -> bool {
+    let (goal, pos) = (bot.goal, bot.pos);
+    match field(fields, ws, i, goal, pos).and_then(|f| f.route_within(ws, pos, ROUTE_POINTS)) {
+        Some(route) => {
+            bot.set_route(route);
+            true
+        }
+        None => false,
+    }
+}

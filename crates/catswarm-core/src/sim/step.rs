@@ -66,7 +66,7 @@ impl Step<'_> {
         let clock = std::time::Instant::now();
         let here = self.bots[i].pos;
         let (mut next, mut mode, mut replan) = match requester {
-            Some(r) => self.vacate(i, r),
+            Some(_) => self.vacate(i),
             None => {
                 let view = view!(self);
                 decide(
@@ -147,12 +147,8 @@ impl Step<'_> {
                 if go {
                     b.script.pop_front();
                     if b.script.is_empty() {
-                        let (goal, ws) = (b.goal, self.ws);
-                        let f = field(self.fields, ws, k, goal, to);
-                        if let Some(route) = f.and_then(|f| f.route_within(ws, to, ROUTE_POINTS)) {
-                            self.bots[k].set_route(route);
-                        }
-                        self.bots[k].arrived = false;
+                        replan(b, k, self.ws, self.fields);
+                        b.arrived = false;
                     }
                 }
             }
@@ -206,10 +202,9 @@ impl Step<'_> {
         out
     }
 
-    /// Robot `i` was asked by `requester` to leave its place: the best safe move away, else stay.
-    /// (Moves onto the requester's place fail the safety test: it has not moved yet.)
-    fn vacate(&mut self, i: usize, requester: usize) -> (Point, Mode, bool) {
-        let _ = requester;
+    /// Robot `i` was asked to leave its place: the best safe move away, else stay. (Moves onto
+    /// the asking robot's place fail the safety test: it has not moved yet.)
+    fn vacate(&mut self, i: usize) -> (Point, Mode, bool) {
         let here = self.bots[i].pos;
         for (q, _) in self.moves_by_preference(i) {
             if view!(self).safe(i, here, q, &mut self.scratch) {
@@ -297,9 +292,7 @@ impl Step<'_> {
             .is_some_and(|p| p.distance(next) <= 1e-12);
         b.pos = next;
         if replan && b.evade.is_none() {
-            let f = field(self.fields, ws, i, b.goal, b.pos);
-            if let Some(route) = f.and_then(|f| f.route_within(ws, next, ROUTE_POINTS)) {
-                b.set_route(route);
+            if super::replan(b, i, ws, self.fields) {
                 b.arrived = false;
             }
         } else if on_plan {
@@ -318,9 +311,7 @@ impl Step<'_> {
                 b.set_path(p);
             } else {
                 b.evade = None;
-                let f = field(self.fields, ws, i, b.goal, b.pos);
-                if let Some(route) = f.and_then(|f| f.route_within(ws, next, ROUTE_POINTS)) {
-                    b.set_route(route);
+                if super::replan(b, i, ws, self.fields) {
                     b.arrived = false;
                 }
             }
