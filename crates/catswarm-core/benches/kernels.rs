@@ -17,10 +17,11 @@
 //! repository, `../../../shared/data/mapf` from this crate); every bench is skipped, with a note,
 //! when they are missing. Run: `cargo bench -p catswarm-core --bench kernels`.
 
-use std::hint::black_box;
-use std::path::PathBuf;
+mod common;
 
-use catswarm_core::bench::{build_scenario, Bfs, Files, Instance};
+use std::hint::black_box;
+
+use catswarm_core::bench::{Bfs, Instance};
 use catswarm_core::navigate::GoalField;
 use catswarm_core::offline::plan_all;
 use catswarm_core::sim::simulate;
@@ -29,13 +30,6 @@ use catswarm_core::{apf, astar, report, Scenario, Workspace};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 const MAP: &str = "Berlin_1_256";
-
-fn data_dir() -> PathBuf {
-    match std::env::var_os("CATSWARM_DATA") {
-        Some(d) => PathBuf::from(d),
-        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/mapf"),
-    }
-}
 
 /// The Berlin instance with `robots` agents, `blocks` blocks, `moves` and `max_steps`, built as
 /// `catswarm bench` builds it; `None` (with a note) when the files are missing.
@@ -51,26 +45,7 @@ fn berlin(robots: usize, blocks: usize, moves: u8, max_steps: Option<u32>) -> Op
         method: catswarm_core::scenario::Method::Catswarm,
         max_steps,
     };
-    let dir = data_dir();
-    let (mp, sp) = (dir.join(inst.map_file()), dir.join(inst.scen_file()));
-    let (Ok(map_text), Ok(scen_text)) =
-        (std::fs::read_to_string(&mp), std::fs::read_to_string(&sp))
-    else {
-        eprintln!(
-            "note: skipping the kernel benches: {} has no {} / {} (set CATSWARM_DATA to the MovingAI folder)",
-            dir.display(),
-            inst.map_file(),
-            inst.scen_file()
-        );
-        return None;
-    };
-    let files = Files {
-        map_path: &mp.display().to_string(),
-        map_text: &map_text,
-        scen_path: &sp.display().to_string(),
-        scen_text: &scen_text,
-    };
-    Some(build_scenario(&inst, files).expect("the Berlin instance is valid"))
+    common::instance_scenario(&inst, "the kernel benches")
 }
 
 fn kernels(c: &mut Criterion) {

@@ -9,22 +9,16 @@
 //! The MovingAI files are read from `$CATSWARM_DATA` (default: `../../../shared/data/mapf`
 //! relative to this crate); the map benches are skipped, with a note, when it is missing.
 
+mod common;
+
 use std::hint::black_box;
-use std::path::PathBuf;
 
 use catswarm_core::scenario::{Format, Scenario, Source};
 use catswarm_core::{astar, offline, Workspace};
 use criterion::{criterion_group, criterion_main, Criterion};
 
-fn data_dir() -> PathBuf {
-    match std::env::var_os("CATSWARM_DATA") {
-        Some(d) => PathBuf::from(d),
-        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/mapf"),
-    }
-}
-
 fn map_scenario(map: &str, scen: &str, count: usize) -> Option<Scenario> {
-    let dir = data_dir();
+    let dir = common::data_dir();
     if !dir.join(map).is_file() || !dir.join(scen).is_file() {
         eprintln!(
             "note: skipping the {map} benches: {} has no {map} / {scen} (set CATSWARM_DATA to the MovingAI folder)",

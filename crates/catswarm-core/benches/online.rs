@@ -9,21 +9,15 @@
 //! The MovingAI files are read from `$CATSWARM_DATA` (default: `../../../shared/data/mapf`
 //! relative to this crate); the map bench is skipped, with a note, when it is missing.
 
-use std::hint::black_box;
-use std::path::PathBuf;
+mod common;
 
-use catswarm_core::bench::{build_scenario, Files, Instance};
+use std::hint::black_box;
+
+use catswarm_core::bench::Instance;
 use catswarm_core::scenario::Scenario;
 use catswarm_core::verify::{verify, Trajectories};
 use catswarm_core::{offline, sim, Workspace};
 use criterion::{criterion_group, criterion_main, Criterion};
-
-fn data_dir() -> PathBuf {
-    match std::env::var_os("CATSWARM_DATA") {
-        Some(d) => PathBuf::from(d),
-        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/mapf"),
-    }
-}
 
 fn whole_process(sc: &Scenario) -> (usize, usize, usize) {
     let ws = Workspace::new(&sc.world);
@@ -55,26 +49,7 @@ fn berlin(blocks: usize, seed: u64) -> Option<Scenario> {
         method: catswarm_core::scenario::Method::Catswarm,
         max_steps: Some(3000),
     };
-    let dir = data_dir();
-    let (mp, sp) = (dir.join(inst.map_file()), dir.join(inst.scen_file()));
-    let (Ok(map_text), Ok(scen_text)) =
-        (std::fs::read_to_string(&mp), std::fs::read_to_string(&sp))
-    else {
-        eprintln!(
-            "note: skipping the Berlin bench: {} has no {} / {} (set CATSWARM_DATA)",
-            dir.display(),
-            inst.map_file(),
-            inst.scen_file()
-        );
-        return None;
-    };
-    let files = Files {
-        map_path: &mp.display().to_string(),
-        map_text: &map_text,
-        scen_path: &sp.display().to_string(),
-        scen_text: &scen_text,
-    };
-    Some(build_scenario(&inst, files).expect("the Berlin instance is valid"))
+    common::instance_scenario(&inst, "the Berlin bench")
 }
 
 fn bench_demo(c: &mut Criterion) {
