@@ -199,46 +199,6 @@ fn online(
             run.deadlocks_resolved += deadlock::resolve(&mut bots, ws, &hash, sep, t, &mut fields);
         }
 
-        let committed: Vec<Option<Point>> = vec![None; n];
-        // Who decides first: robots a block threatens, then evading, then stalled robots, then the
-        // rest; arrived robots last. Within a class, by rank.
-        let order = {
-            let view = StepView {
-                ws,
-                sep,
-                clear,
-                pos: &pos,
-                committed: &committed,
-                hash: &hash,
-                future: &future_now,
-                half: &half,
-                near_blocks: &near_blocks,
-                reach: hop,
-            };
-            // Robots a block threatens go first, the least threatened (farthest down the lane)
-            // first, so the ones ahead make room for those behind.
-            let mut order: Vec<(u8, u64, u32, usize)> = bots
-                .iter()
-                .enumerate()
-                .map(|(i, b)| {
-                    let danger = view.danger(b.pos);
-                    let class = if danger > 0.0 {
-                        0
-                    } else if b.evade.is_some() {
-                        1
-                    } else if b.stall > 0 {
-                        2
-                    } else if !b.arrived {
-                        3
-                    } else {
-                        4
-                    };
-                    (class, (danger * 1e6) as u64, b.rank, i)
-                })
-                .collect();
-            order.sort_unstable();
-            order
-        };
         let mut step = Step {
             ws,
             sc,
@@ -251,7 +211,7 @@ fn online(
             near_blocks: &near_blocks,
             flags: &flags,
             bots: &mut bots,
-            committed,
+            committed: vec![None; n],
             busy: vec![false; n],
             modes: vec![Mode::Wait; n],
             fields: &mut fields,
@@ -260,7 +220,7 @@ fn online(
             objects: Vec::new(),
             run: &mut run,
         };
-        for &(_, _, _, i) in &order {
+        for i in step.order() {
             step.settle(i, None, 0, 0);
         }
         let modes = std::mem::take(&mut step.modes);

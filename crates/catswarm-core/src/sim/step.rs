@@ -47,6 +47,35 @@ macro_rules! view {
 }
 
 impl Step<'_> {
+    /// Who decides first: robots a block threatens (the least threatened, farthest down the lane,
+    /// first, so the ones ahead make room for those behind), then robots backing off, then
+    /// stalled robots, then the rest; robots on their goals last. Within a class, by rank.
+    pub(super) fn order(&self) -> Vec<usize> {
+        let view = view!(self);
+        let mut order: Vec<(u8, u64, u32, usize)> = self
+            .bots
+            .iter()
+            .enumerate()
+            .map(|(i, b)| {
+                let danger = view.danger(b.pos);
+                let class = if danger > 0.0 {
+                    0
+                } else if b.evade.is_some() {
+                    1
+                } else if b.stall > 0 {
+                    2
+                } else if !b.arrived {
+                    3
+                } else {
+                    4
+                };
+                (class, (danger * 1e6) as u64, b.rank, i)
+            })
+            .collect();
+        order.sort_unstable();
+        order.into_iter().map(|(_, _, _, i)| i).collect()
+    }
+
     /// Decides robot `i`'s move and commits it. `requester`: the robot that asked `i` to vacate.
     /// `inherited`: the push priority of the chain that asked, 0 when none.
     pub(super) fn settle(
