@@ -275,11 +275,7 @@ impl Step<'_> {
                 if j == i {
                     continue;
                 }
-                let d = match self.committed[j] {
-                    Some(nj) => closest_approach(here, q, self.pos[j], nj),
-                    None => segment_point_distance(here, q, self.pos[j]),
-                };
-                if d < sep + MARGIN {
+                if view!(self).too_close(j, here, q) {
                     let bj = &self.bots[j];
                     if self.busy[j]
                         || bj.priority() >= priority

@@ -49,15 +49,21 @@ impl StepView<'_> {
             if j == i || j == except {
                 continue;
             }
-            let d = match self.committed[j] {
-                Some(nj) => closest_approach(from, to, self.pos[j], nj),
-                None => segment_point_distance(from, to, self.pos[j]),
-            };
-            if d < self.sep + MARGIN {
+            if self.too_close(j, from, to) {
                 return false;
             }
         }
         self.clear_of_blocks(from, to, 1)
+    }
+
+    /// Whether the move `from`→`to` comes closer than the separation to robot `j`: to its
+    /// committed move, or, while it is still to decide, to where it stands.
+    pub fn too_close(&self, j: usize, from: Point, to: Point) -> bool {
+        let d = match self.committed[j] {
+            Some(nj) => closest_approach(from, to, self.pos[j], nj),
+            None => segment_point_distance(from, to, self.pos[j]),
+        };
+        d < self.sep + MARGIN
     }
 
     /// Whether the move `from`→`to` over the step that ends `s` steps ahead keeps the clearance
