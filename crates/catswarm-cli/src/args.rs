@@ -111,9 +111,12 @@ pub struct BenchOpts {
     /// Move rules, 8 and/or 4 [default: 8] (with --map)
     #[arg(long, value_name = "LIST", requires = "map")]
     pub moves: Option<String>,
-    /// Online phases, catswarm and/or paper [default: catswarm] (with --map)
+    /// Online phases: catswarm, reactive and/or paper [default: catswarm] (with --map)
     #[arg(long, value_name = "LIST", requires = "map")]
     pub method: Option<String>,
+    /// Robot separations in cells, e.g. 0.7,1.0 [default: 0.7, MAPF's rules] (with --map)
+    #[arg(long, value_name = "LIST", requires = "map")]
+    pub separation: Option<String>,
     /// .scen file numbers, e.g. 1-5 [default: 1] (with --map)
     #[arg(long, value_name = "LIST", requires = "map")]
     pub scen: Option<String>,

@@ -180,12 +180,31 @@ fn suite(opts: &BenchOpts) -> Result<Suite, Fatal> {
         .map(|m| {
             catswarm_core::scenario::Method::parse(m.trim()).ok_or_else(|| {
                 Fatal(format!(
-                    "--method: `{}` is neither catswarm nor paper",
-                    m.trim()
+                    "--method: `{}` is not a method; use {}",
+                    m.trim(),
+                    catswarm_core::scenario::Method::NAMES
                 ))
             })
         })
         .collect::<Result<Vec<_>, _>>()?;
+    let separations = match opts.separation.as_deref() {
+        None => vec![bench::Separation::default()],
+        Some(list) => list
+            .split(',')
+            .map(|v| {
+                v.trim()
+                    .parse::<f64>()
+                    .ok()
+                    .and_then(bench::Separation::new)
+                    .ok_or_else(|| {
+                        Fatal(format!(
+                            "--separation: `{}` is not a separation; give cells above 0, at most 100, e.g. 0.7,1.0",
+                            v.trim()
+                        ))
+                    })
+            })
+            .collect::<Result<Vec<_>, _>>()?,
+    };
     let mut groups = Vec::new();
     for map in &opts.map {
         let g = Group {
@@ -194,6 +213,7 @@ fn suite(opts: &BenchOpts) -> Result<Suite, Fatal> {
             blocks: blocks.iter().map(|&x| x as usize).collect(),
             moves: moves.iter().map(|&x| x as u8).collect(),
             methods: methods.clone(),
+            separations: separations.clone(),
             scen_kind: opts.scen_kind.clone().unwrap_or_else(|| "random".into()),
             scen: scen
                 .iter()

@@ -778,7 +778,7 @@ fn core_data() -> PathBuf {
 const TINY_SUITE: &str = "name = \"tiny\"\nmoves = [8, 4]\nblocks = [0, 2]\n\
     [[maps]]\nname = \"empty-8-8\"\nrobots = [2, 5]\n";
 
-const RESULTS_HEADER: &str = "map,scen,robots,blocks,seed,moves,method,status,reached,violations,deadlocks_resolved,sum_of_costs,makespan,lower_bound,soc_ratio,offline_seconds,online_seconds,peak_rss_mb";
+const RESULTS_HEADER: &str = "map,scen,robots,blocks,seed,moves,method,separation,status,reached,violations,deadlocks_resolved,sum_of_costs,makespan,lower_bound,soc_ratio,offline_seconds,online_seconds,peak_rss_mb";
 
 fn bench(case: &Case, extra: &[&str]) -> Output {
     let data = core_data();
@@ -867,7 +867,7 @@ fn bench_runs_a_suite_and_writes_results_summary_and_figure() {
         8
     );
     let svg = std::fs::read_to_string(dir.join("scaling.svg")).unwrap();
-    assert!(svg.starts_with("<svg") && svg.contains("empty-8-8, 4 moves, 2 blocks"));
+    assert!(svg.starts_with("<svg") && svg.contains("empty-8-8, 4 moves, sep 0.7, 2 blocks"));
     // Not a terminal: no progress bar, one line per instance on stderr.
     assert_eq!(
         stderr(&out).lines().filter(|l| l.starts_with('[')).count(),

@@ -43,6 +43,7 @@ fn berlin(robots: usize, blocks: usize, moves: u8, max_steps: Option<u32>) -> Op
         seed: 1,
         moves,
         method: catswarm_core::scenario::Method::Catswarm,
+        separation: Default::default(),
         max_steps,
     };
     common::instance_scenario(&inst, "the kernel benches")

@@ -47,6 +47,7 @@ fn berlin(blocks: usize, seed: u64) -> Option<Scenario> {
         seed,
         moves: 8,
         method: catswarm_core::scenario::Method::Catswarm,
+        separation: Default::default(),
         max_steps: Some(3000),
     };
     common::instance_scenario(&inst, "the Berlin bench")

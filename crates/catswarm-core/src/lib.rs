@@ -21,6 +21,7 @@
 //! | [`deadlock`] | beyond the paper | stall detection, back-off with priority inheritance |
 //! | [`escape`] | beyond the paper | getting out of a block's foreseen way |
 //! | [`joint`] | beyond the paper | a short joint replan of two robots in each other's way |
+//! | [`lacam`] | beyond the paper | the fleet's joint plan on a grid map: LaCAM over PIBT, complete |
 //! | [`verify`] | — | the independent verifier of the contract's rules |
 //! | [`report`] | Table 1 | `report.json` and `trajectories.csv` as data (the CLI writes them) |
 //! | [`bench`] | — | benchmark suites on MovingAI maps: instances, deadline, results tables, figure |
@@ -44,6 +45,7 @@ pub mod deadlock;
 pub mod detect;
 pub mod escape;
 pub mod joint;
+pub mod lacam;
 pub mod navigate;
 pub mod obstacles;
 pub mod offline;

@@ -30,6 +30,7 @@ fn instance(map: &str, robots: usize, blocks: usize, moves: u8, seed: u64) -> In
         seed,
         moves,
         method: catswarm_core::scenario::Method::Catswarm,
+        separation: Default::default(),
         max_steps: None,
     }
 }
@@ -413,5 +414,5 @@ fn a_suite_runs_the_paper_method_beside_catswarms() {
         "s"
     )
     .unwrap_err()
-    .contains("neither catswarm nor paper"));
+    .contains("is not a method"));
 }

@@ -44,9 +44,10 @@ pub fn scenario_toml(inst: &Instance, blocks: &[MovingBlock]) -> String {
     );
     let _ = writeln!(
         s,
-        "[sim]\nmoves = {}\nmethod = \"{}\"",
+        "[sim]\nmoves = {}\nmethod = \"{}\"\nrobot_separation = {:?}",
         inst.moves,
-        inst.method.as_str()
+        inst.method.as_str(),
+        inst.separation.get()
     );
     if let Some(m) = inst.max_steps {
         let _ = writeln!(s, "max_steps = {m}");

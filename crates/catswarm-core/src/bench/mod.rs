@@ -27,6 +27,7 @@ pub use instance::{
     build_scenario, lower_bound, place_blocks, scenario_toml, Bfs, Files, BLOCK_START_DISTANCE,
 };
 pub use suite::{parse_list, Group, Suite};
+
 pub use svg::scaling_svg;
 pub use table::{results_csv, summary_md, RunInfo, RESULTS_HEADER};
 
@@ -36,6 +37,55 @@ use crate::scenario::Scenario;
 use crate::sim::simulate_until;
 use crate::verify::verify;
 use crate::Workspace;
+
+/// The separation benchmark instances keep between robots unless a suite says otherwise: 0.7
+/// cell. MAPF's rules let a robot follow another into its cell whatever way that one leaves,
+/// and a cycle of robots rotate; two robots doing so come within `1/√2 ≈ 0.707` cell of each
+/// other mid-step. So 0.7 is the benchmark's own rule in continuous time (robots 0.7 cell wide);
+/// with 1.0 (the contract's default, robots as wide as a cell) a robot may follow another only
+/// straight on (or diagonally forward): a harder problem than the one MAPF solvers solve.
+pub const MAPF_SEPARATION: f64 = 0.7;
+
+/// A robot separation for a benchmark axis: finite and positive, so it compares and hashes.
+#[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
+pub struct Separation(f64);
+
+impl Separation {
+    /// `None` unless `v` is finite and within `(0, 100]`.
+    pub fn new(v: f64) -> Option<Separation> {
+        (v.is_finite() && v > 0.0 && v <= 100.0).then_some(Separation(v))
+    }
+
+    pub fn get(self) -> f64 {
+        self.0
+    }
+}
+
+impl Default for Separation {
+    fn default() -> Self {
+        Separation(MAPF_SEPARATION)
+    }
+}
+
+impl Eq for Separation {}
+
+impl Ord for Separation {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0)
+    }
+}
+
+impl std::hash::Hash for Separation {
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        self.0.to_bits().hash(h);
+    }
+}
+
+impl std::fmt::Display for Separation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.0)
+    }
+}
 
 /// One benchmark instance: which map, agents, blocks, move rule and seed.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
@@ -53,8 +103,10 @@ pub struct Instance {
     pub seed: u64,
     /// 8 or 4.
     pub moves: u8,
-    /// The online phase: catswarm's, or the paper's alone.
+    /// The online phase: catswarm's, catswarm's without the joint plan, or the paper's alone.
     pub method: crate::scenario::Method,
+    /// The scenario's `sim.robot_separation`, in cells.
+    pub separation: Separation,
     /// The scenario's `sim.max_steps`; `None`: its default.
     pub max_steps: Option<u32>,
 }
@@ -85,10 +137,14 @@ impl Instance {
             self.blocks,
             self.moves,
             self.seed
-        ) + if self.method == crate::scenario::Method::Paper {
-            "/paper"
+        ) + match self.method {
+            crate::scenario::Method::Catswarm => "",
+            crate::scenario::Method::Reactive => "/reactive",
+            crate::scenario::Method::Paper => "/paper",
+        } + &if self.separation == Separation::default() {
+            String::new()
         } else {
-            ""
+            format!("/sep{}", self.separation)
         }
     }
 }

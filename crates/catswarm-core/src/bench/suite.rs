@@ -6,7 +6,8 @@
 //! # Axes for every [[maps]] entry; an entry may set its own.
 //! blocks = [0, 10]        # moving 1x1 blocks placed from the seed
 //! moves = [8, 4]          # 8: the paper's eight directions; 4: the MAPF benchmark's moves
-//! method = ["catswarm", "paper"]   # the online phase: catswarm's (default), the paper's alone
+//! method = ["catswarm", "paper"]   # the online phase: catswarm's (default), "reactive", the paper's alone
+//! separation = [0.7, 1.0] # robot separation in cells; default 0.7, MAPF's rules (see MAPF_SEPARATION)
 //! scen = "1-5"            # .scen files {map}-{scen_kind}-{k}.scen: a list [1, 2] or "1-3,5"
 //! scen_kind = "random"    # or "even"
 //! seeds = [1]
@@ -19,7 +20,7 @@
 //!
 //! Every list may also be written as one number or a string of numbers and ranges (`"25,50"`,
 //! `"1-5"`). Instances come in suite order: each `[[maps]]` entry in turn, then robots, blocks,
-//! moves, methods, scen files and seeds, each in the order written.
+//! moves, methods, separations, scen files and seeds, each in the order written.
 
 use serde::Deserialize;
 
@@ -43,6 +44,7 @@ struct SuiteFile {
     blocks: Option<ListFile>,
     moves: Option<ListFile>,
     method: Option<Names>,
+    separation: Option<Numbers>,
     scen: Option<ListFile>,
     scen_kind: Option<String>,
     seeds: Option<ListFile>,
@@ -59,10 +61,19 @@ struct MapFile {
     blocks: Option<ListFile>,
     moves: Option<ListFile>,
     method: Option<Names>,
+    separation: Option<Numbers>,
     scen: Option<ListFile>,
     scen_kind: Option<String>,
     seeds: Option<ListFile>,
     max_steps: Option<i64>,
+}
+
+/// Decimal numbers as a suite file may write them: `0.7` or `[0.7, 1.0]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+enum Numbers {
+    One(f64),
+    Many(Vec<f64>),
 }
 
 /// Names as a suite file may write them: `"paper"` or `["catswarm", "paper"]`.
@@ -84,6 +95,8 @@ pub struct Group {
     pub moves: Vec<u8>,
     /// The online phases to run.
     pub methods: Vec<crate::scenario::Method>,
+    /// The robot separations to run (`sim.robot_separation`).
+    pub separations: Vec<super::Separation>,
     /// `random` or `even`.
     pub scen_kind: String,
     pub scen: Vec<u32>,
@@ -196,7 +209,14 @@ impl Group {
             return Err(at(&format!("moves: {m} is neither 4 nor 8")));
         }
         if self.methods.is_empty() {
-            return Err(at("method: is empty; give catswarm and/or paper"));
+            return Err(at(
+                "method: is empty; give one or more of catswarm, reactive, paper",
+            ));
+        }
+        if self.separations.is_empty() {
+            return Err(at(
+                "separation: is empty; give at least one value, e.g. 0.7",
+            ));
         }
         if self.scen_kind != "random" && self.scen_kind != "even" {
             return Err(at(&format!(
@@ -210,26 +230,30 @@ impl Group {
         Ok(())
     }
 
-    /// The group's instances in suite order: robots, blocks, moves, methods, scen files, seeds.
+    /// The group's instances in suite order: robots, blocks, moves, methods, separations, scen
+    /// files, seeds.
     pub fn instances(&self) -> Vec<Instance> {
         let mut out = Vec::new();
         for &robots in &self.robots {
             for &blocks in &self.blocks {
                 for &moves in &self.moves {
                     for &method in &self.methods {
-                        for &scen in &self.scen {
-                            for &seed in &self.seeds {
-                                out.push(Instance {
-                                    map: self.map.clone(),
-                                    scen_kind: self.scen_kind.clone(),
-                                    scen,
-                                    robots,
-                                    blocks,
-                                    seed,
-                                    moves,
-                                    method,
-                                    max_steps: self.max_steps,
-                                });
+                        for &separation in &self.separations {
+                            for &scen in &self.scen {
+                                for &seed in &self.seeds {
+                                    out.push(Instance {
+                                        map: self.map.clone(),
+                                        scen_kind: self.scen_kind.clone(),
+                                        scen,
+                                        robots,
+                                        blocks,
+                                        seed,
+                                        moves,
+                                        method,
+                                        separation,
+                                        max_steps: self.max_steps,
+                                    });
+                                }
                             }
                         }
                     }
@@ -325,7 +349,26 @@ impl Suite {
                 .into_iter()
                 .map(|n| {
                     crate::scenario::Method::parse(n).ok_or_else(|| {
-                        format!("{}: `{n}` is neither catswarm nor paper", field("method"))
+                        format!(
+                            "{}: `{n}` is not a method; use {}",
+                            field("method"),
+                            crate::scenario::Method::NAMES
+                        )
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+                separations: match m.separation.as_ref().or(raw.separation.as_ref()) {
+                    None => vec![super::MAPF_SEPARATION],
+                    Some(Numbers::One(v)) => vec![*v],
+                    Some(Numbers::Many(vs)) => vs.clone(),
+                }
+                .into_iter()
+                .map(|v| {
+                    super::Separation::new(v).ok_or_else(|| {
+                        format!(
+                            "{}: {v} is not a separation; give a number of cells above 0, at most 100",
+                            field("separation")
+                        )
                     })
                 })
                 .collect::<Result<Vec<_>, _>>()?,

@@ -49,26 +49,26 @@ fn esc(s: &str) -> String {
 
 fn series(rows: &[Row]) -> Vec<Series> {
     let mut maps: Vec<String> = Vec::new();
-    let mut variants: Vec<(u8, crate::scenario::Method, usize)> = Vec::new();
+    let mut variants: Vec<(u8, crate::scenario::Method, super::Separation, usize)> = Vec::new();
     let mut out: Vec<Series> = Vec::new();
-    for ((map, moves, method, blocks, robots), g) in groups(rows) {
+    for ((map, moves, method, sep, blocks, robots), g) in groups(rows) {
         if !maps.contains(&map) {
             maps.push(map.clone());
         }
-        if !variants.contains(&(moves, method, blocks)) {
-            variants.push((moves, method, blocks));
+        if !variants.contains(&(moves, method, sep, blocks)) {
+            variants.push((moves, method, sep, blocks));
         }
         let mi = maps.iter().position(|m| *m == map).unwrap_or(0);
         let vi = variants
             .iter()
-            .position(|v| *v == (moves, method, blocks))
+            .position(|v| *v == (moves, method, sep, blocks))
             .unwrap_or(0);
-        let paper = if method == crate::scenario::Method::Paper {
-            ", paper"
-        } else {
-            ""
+        let how = match method {
+            crate::scenario::Method::Catswarm => "",
+            crate::scenario::Method::Reactive => ", reactive",
+            crate::scenario::Method::Paper => ", paper",
         };
-        let label = format!("{map}, {moves} moves, {blocks} blocks{paper}");
+        let label = format!("{map}, {moves} moves, sep {sep}, {blocks} blocks{how}");
         let secs = median(g.iter().map(|r| r.seconds()).collect()).unwrap_or(0.0);
         let ok = g.iter().filter(|r| r.status == Status::Solved).count();
         let rate = 100.0 * ok as f64 / g.len() as f64;

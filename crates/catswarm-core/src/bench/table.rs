@@ -5,7 +5,7 @@ use std::fmt::Write;
 use super::Row;
 
 /// The header of `results.csv`.
-pub const RESULTS_HEADER: &str = "map,scen,robots,blocks,seed,moves,method,status,reached,violations,deadlocks_resolved,sum_of_costs,makespan,lower_bound,soc_ratio,offline_seconds,online_seconds,peak_rss_mb";
+pub const RESULTS_HEADER: &str = "map,scen,robots,blocks,seed,moves,method,separation,status,reached,violations,deadlocks_resolved,sum_of_costs,makespan,lower_bound,soc_ratio,offline_seconds,online_seconds,peak_rss_mb";
 
 /// A CSV field, quoted when it holds a comma, a quote or a line break.
 fn field(s: &str) -> String {
@@ -31,7 +31,7 @@ pub fn results_csv(rows: &[Row]) -> String {
         let i = &r.instance;
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.6},{:.6},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.6},{:.6},{}",
             field(&i.map),
             field(&i.scen_label()),
             i.robots,
@@ -39,6 +39,7 @@ pub fn results_csv(rows: &[Row]) -> String {
             i.seed,
             i.moves,
             i.method.as_str(),
+            i.separation,
             r.status.as_str(),
             r.reached,
             r.violations,
@@ -69,8 +70,15 @@ pub(crate) fn median(mut v: Vec<f64>) -> Option<f64> {
     })
 }
 
-/// A summary line's key: map, moves, method, blocks, robots.
-pub(crate) type Key = (String, u8, crate::scenario::Method, usize, usize);
+/// A summary line's key: map, moves, method, separation, blocks, robots.
+pub(crate) type Key = (
+    String,
+    u8,
+    crate::scenario::Method,
+    super::Separation,
+    usize,
+    usize,
+);
 
 /// Rows grouped by (map, moves, blocks, robots): maps and move rules in the order they first
 /// appear, then blocks and robots ascending.
@@ -94,13 +102,20 @@ pub(crate) fn groups(rows: &[Row]) -> Vec<(Key, Vec<&Row>)> {
     let mut out: Vec<(Key, Vec<&Row>)> = Vec::new();
     for r in rows {
         let i = &r.instance;
-        let key = (i.map.clone(), i.moves, i.method, i.blocks, i.robots);
+        let key = (
+            i.map.clone(),
+            i.moves,
+            i.method,
+            i.separation,
+            i.blocks,
+            i.robots,
+        );
         match out.iter_mut().find(|(k, _)| *k == key) {
             Some((_, v)) => v.push(r),
             None => out.push((key, vec![r])),
         }
     }
-    out.sort_by_key(|(k, _)| (rank(&k.0, k.1), k.2, k.3, k.4));
+    out.sort_by_key(|(k, _)| (rank(&k.0, k.1), k.2, k.3, k.4, k.5));
     out
 }
 
@@ -143,9 +158,9 @@ pub fn summary_md(rows: &[Row], info: RunInfo<'_>) -> String {
          - *peak MiB*: the process's peak resident memory (VmHWM) when the instance ended: a \
          peak so far over every instance before and beside it, not the instance's own.\n\n",
     );
-    s.push_str("| map | moves | method | blocks | robots | instances | solved | success | timeouts | reached | SoC / LB | makespan | offline s | online s | peak MiB |\n");
-    s.push_str("| --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
-    for ((map, moves, method, blocks, robots), g) in groups(rows) {
+    s.push_str("| map | moves | method | sep | blocks | robots | instances | solved | success | timeouts | reached | SoC / LB | makespan | offline s | online s | peak MiB |\n");
+    s.push_str("| --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+    for ((map, moves, method, sep, blocks, robots), g) in groups(rows) {
         let n = g.len();
         let ok = g
             .iter()
@@ -174,7 +189,7 @@ pub fn summary_md(rows: &[Row], info: RunInfo<'_>) -> String {
             .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))));
         let _ = writeln!(
             s,
-            "| {map} | {moves} | {} | {blocks} | {robots} | {n} | {ok} | {:.0}% | {timeouts} | {}% | {} | {} | {} | {} | {} |",
+            "| {map} | {moves} | {} | {sep} | {blocks} | {robots} | {n} | {ok} | {:.0}% | {timeouts} | {}% | {} | {} | {} | {} | {} |",
             method.as_str(),
             100.0 * ok as f64 / n as f64,
             cell(reached, 1),

@@ -133,26 +133,34 @@ pub struct SimParams {
     /// 8 (default: the paper's eight directions) or 4 (the MAPF benchmark's moves).
     pub moves: u8,
     /// `Method::Catswarm` (default): the paper's online phase with what catswarm adds beyond it;
-    /// `Method::Paper`: the paper's alone.
+    /// `Method::Reactive`: the same without the fleet's joint plan; `Method::Paper`: the paper's
+    /// alone.
     pub method: Method,
 }
 
 /// Which online phase runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Method {
-    /// The paper's Algorithms 2–4 with the safety-by-construction order of decisions, plus the
-    /// blocks' foresight and escape, pushes, back-off and joint replans (docs/method.md).
+    /// [`Method::Reactive`], and on a grid map first a joint plan of the whole fleet
+    /// ([`crate::lacam`]), followed while the blocks leave it clear (docs/method.md).
     Catswarm,
+    /// The paper's Algorithms 2–4 with the safety-by-construction order of decisions, plus the
+    /// blocks' foresight and escape, pushes, back-off and joint replans of two robots.
+    Reactive,
     /// The paper's Algorithms 2–4 only (robots see the blocks' next positions, no deadlock
     /// handling), still checked move by move: to compare with, as the paper describes it.
     Paper,
 }
 
 impl Method {
+    /// Every method, as a message lists them.
+    pub const NAMES: &'static str = "catswarm, reactive or paper";
+
     /// The scenario file's spelling (`sim.method`).
     pub fn as_str(self) -> &'static str {
         match self {
             Method::Catswarm => "catswarm",
+            Method::Reactive => "reactive",
             Method::Paper => "paper",
         }
     }
@@ -161,6 +169,7 @@ impl Method {
     pub fn parse(s: &str) -> Option<Method> {
         match s {
             "catswarm" => Some(Method::Catswarm),
+            "reactive" => Some(Method::Reactive),
             "paper" => Some(Method::Paper),
             _ => None,
         }

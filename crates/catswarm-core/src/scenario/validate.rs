@@ -664,7 +664,7 @@ fn build_sim(cx: &Ctx, s: &SimFile) -> Result<SimParams, InputError> {
                 cx.key_line("method"),
                 "sim.method",
                 format!("`{other}` is not a method"),
-                "use \"catswarm\" (the default) or \"paper\" (the paper's online phase alone)",
+                "use \"catswarm\" (the default), \"reactive\" (without the fleet's joint plan) or \"paper\" (the paper's online phase alone)",
             ))
         }
     };

@@ -8,6 +8,7 @@
 
 mod bot;
 mod decide;
+mod plan;
 mod step;
 mod view;
 
@@ -27,7 +28,7 @@ use crate::obstacles::{robot_block_distance, Blocks};
 use crate::offline::OfflinePath;
 use crate::run::{Mode, RobotTrack, Run};
 use crate::scenario::{Method, Scenario};
-use crate::workspace::Workspace;
+use crate::workspace::{Node, Workspace};
 use decide::decide;
 use step::Step;
 
@@ -128,7 +129,7 @@ fn online(
     let mut future: std::collections::VecDeque<Vec<Point>> = std::collections::VecDeque::new();
     future.push_back(blocks.centers.clone());
     // The paper's robots know the blocks' next positions only (Algorithm 2).
-    let extended = sc.sim.method == Method::Catswarm;
+    let extended = sc.sim.method != Method::Paper;
     let lookahead = if extended { LOOKAHEAD } else { 0 };
     for _ in 0..=lookahead {
         blocks.advance(&sc.world, &mut block_rng);
@@ -154,6 +155,8 @@ fn online(
         Point::new(sc.world.width, sc.world.height) + Point::splat(1.0),
     );
     let mut run = Run::default();
+    let mut planner = plan::Planner::new(sc);
+    let mut fleet: Option<plan::FleetPlan> = None;
 
     for t in 1..=sc.sim.max_steps as usize {
         if bots
@@ -187,43 +190,97 @@ fn online(
             .collect();
         near_blocks.rebuild(&sweep, &half, clear + 1e-6 + 2.0 * hop);
 
-        let remaining: Vec<Option<f64>> = bots
-            .iter()
-            .map(|b| (!b.arrived).then(|| b.remaining()))
-            .collect();
-        let flags = csa::assign_flags(&remaining, sc.csa.mixture_ratio, &mut rng);
-
         let pos: Vec<Point> = bots.iter().map(|b| b.pos).collect();
         hash.rebuild(&pos);
-        if extended {
-            run.deadlocks_resolved += deadlock::resolve(&mut bots, ws, &hash, sep, t, &mut fields);
+        if fleet.is_none() {
+            fleet = planner.search(t, sc, ws, &bots, deadline);
+            if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+                timed_out = true;
+                break;
+            }
         }
+        let follow = fleet.as_ref().is_some_and(|f| {
+            let committed = vec![None; n];
+            f.clear(&StepView {
+                ws,
+                sep,
+                clear,
+                pos: &pos,
+                committed: &committed,
+                hash: &hash,
+                future: &future_now,
+                half: &half,
+                near_blocks: &near_blocks,
+                reach: hop,
+            })
+        });
+        if fleet.is_some() && !follow {
+            // A block comes near the plan: the robots go on alone, each from its goal field.
+            fleet = None;
+            for (i, b) in bots.iter_mut().enumerate() {
+                b.arrived = b.pos == b.goal;
+                replan(b, i, ws, &mut fields);
+            }
+        }
+        let modes = if let Some(f) = fleet.as_mut() {
+            let next = f.advance();
+            let modes = bots
+                .iter_mut()
+                .zip(next)
+                .map(|(b, &q)| {
+                    let moved = q != b.pos;
+                    b.pos = q;
+                    // On the plan a robot may cross its goal and leave it again.
+                    b.arrived = false;
+                    if moved {
+                        Mode::Path
+                    } else {
+                        Mode::Wait
+                    }
+                })
+                .collect();
+            if f.done() {
+                fleet = None;
+            }
+            modes
+        } else {
+            let remaining: Vec<Option<f64>> = bots
+                .iter()
+                .map(|b| (!b.arrived).then(|| b.remaining()))
+                .collect();
+            let flags = csa::assign_flags(&remaining, sc.csa.mixture_ratio, &mut rng);
 
-        let mut step = Step {
-            ws,
-            sc,
-            unit,
-            hop,
-            pos: &pos,
-            hash: &hash,
-            future: &future_now,
-            half: &half,
-            near_blocks: &near_blocks,
-            flags: &flags,
-            bots: &mut bots,
-            committed: vec![None; n],
-            busy: vec![false; n],
-            modes: vec![Mode::Wait; n],
-            fields: &mut fields,
-            rng: &mut rng,
-            scratch: Vec::new(),
-            objects: Vec::new(),
-            run: &mut run,
+            if extended {
+                run.deadlocks_resolved +=
+                    deadlock::resolve(&mut bots, ws, &hash, sep, t, &mut fields);
+            }
+
+            let mut step = Step {
+                ws,
+                sc,
+                unit,
+                hop,
+                pos: &pos,
+                hash: &hash,
+                future: &future_now,
+                half: &half,
+                near_blocks: &near_blocks,
+                flags: &flags,
+                bots: &mut bots,
+                committed: vec![None; n],
+                busy: vec![false; n],
+                modes: vec![Mode::Wait; n],
+                fields: &mut fields,
+                rng: &mut rng,
+                scratch: Vec::new(),
+                objects: Vec::new(),
+                run: &mut run,
+            };
+            for i in step.order() {
+                step.settle(i, None, 0, 0);
+            }
+            std::mem::take(&mut step.modes)
         };
-        for i in step.order() {
-            step.settle(i, None, 0, 0);
-        }
-        let modes = std::mem::take(&mut step.modes);
         for (i, b) in bots.iter_mut().enumerate() {
             let rem = b.remaining();
             let holding = b

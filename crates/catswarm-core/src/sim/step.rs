@@ -191,7 +191,7 @@ impl Step<'_> {
 
     fn wants_push(&self, i: usize, requester: Option<usize>) -> bool {
         let b = &self.bots[i];
-        self.sc.sim.method == crate::scenario::Method::Catswarm
+        self.sc.sim.method != crate::scenario::Method::Paper
             && b.script.is_empty()
             && (requester.is_some() || b.stall >= PUSH_STALL || view!(self).danger(b.pos) > 0.0)
     }

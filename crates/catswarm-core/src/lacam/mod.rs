@@ -1,0 +1,266 @@
+//! A configuration-level search for the whole fleet, beyond the paper: LaCAM (Okumura, AAAI
+//! 2023) with PIBT as its successor generator, on the planning grid, under the contract's
+//! continuous separation rule (see [`pibt`]).
+//!
+//! The search walks configurations (every robot's node at once) depth first. Each configuration
+//! keeps a queue of *constraints* (some robots' next nodes fixed), grown one robot at a time
+//! each time the configuration is visited again; PIBT fills in the rest. So a configuration that
+//! PIBT alone would leave in a knot is left another way the next time, and the search over
+//! constraints, in the end over every successor, makes the method complete: on a finite grid it
+//! finds a plan whenever one exists, given the budget. Seeded: the same input, the same plan.
+
+mod graph;
+mod pibt;
+
+use std::collections::{HashMap, VecDeque};
+use std::rc::Rc;
+
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::workspace::{Node, Workspace};
+use graph::{Graph, FAR};
+use pibt::Pibt;
+
+/// How much a search may do: configurations generated times robots (deterministic: the same
+/// budget stops the same search at the same place on any machine), and a wall-clock deadline
+/// (the benchmark's time limit), checked now and then.
+#[derive(Debug, Clone, Copy)]
+pub struct Budget {
+    pub robot_moves: u64,
+    pub deadline: Option<std::time::Instant>,
+}
+
+/// How a search ended.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Outcome {
+    /// The configurations from the start (first) to the goals (last), one per step.
+    Solved(Vec<Vec<Node>>),
+    /// No plan exists (the search space was exhausted) or a goal cannot be reached.
+    NoPlan,
+    /// The budget ran out first.
+    Budget,
+    /// The deadline passed first.
+    Deadline,
+}
+
+/// One visited configuration.
+struct Visit {
+    config: Rc<[u32]>,
+    parent: u32,
+    /// PIBT's priorities: they grow with every step a robot spends off its goal.
+    priority: Vec<f32>,
+    order: Vec<u32>,
+    /// Constraints still to try from here (indices into the constraint arena).
+    tree: VecDeque<u32>,
+}
+
+/// One constraint: robot `who` goes to `node`, on top of its parent's constraints.
+struct Constraint {
+    parent: u32,
+    who: u32,
+    node: u32,
+    depth: u32,
+}
+
+const ROOT: u32 = u32::MAX;
+
+/// Searches a joint plan that takes robots from `starts` to `goals` (workspace nodes, all
+/// distinct) keeping `sep` between every two robots at every instant; with the robot moves the
+/// search spent.
+pub fn solve(
+    ws: &Workspace,
+    starts: &[Node],
+    goals: &[Node],
+    sep: f64,
+    seed: u64,
+    budget: Budget,
+) -> (Outcome, u64) {
+    let mut spent: u64 = 0;
+    let first = search(ws, starts, goals, sep, seed, 2, budget, &mut spent);
+    let Outcome::Solved(mut best) = first else {
+        return (first, spent);
+    };
+    // PIBT's ties are broken at random, and the sums of costs of differently drawn plans spread
+    // by a few percent: search again with other draws, within a small share of the budget, and
+    // keep the cheapest plan. Each retry gets at most what the first search spent.
+    let once = spent;
+    let cap = spent + (RETRIES as u64 * once).min(RETRY_BUDGET);
+    let mut best_cost = cost(&best, goals);
+    for k in 0..RETRIES as u64 {
+        if spent + once > cap.min(budget.robot_moves) {
+            break;
+        }
+        let retry = Budget {
+            robot_moves: spent + once,
+            ..budget
+        };
+        match search(ws, starts, goals, sep, seed, 3 + k, retry, &mut spent) {
+            Outcome::Solved(plan) => {
+                let c = cost(&plan, goals);
+                if c < best_cost {
+                    (best, best_cost) = (plan, c);
+                }
+            }
+            Outcome::Deadline => break,
+            _ => {}
+        }
+    }
+    (Outcome::Solved(best), spent)
+}
+
+/// Searches made after the first plan is found, each with its own random draws.
+pub const RETRIES: usize = 8;
+/// Robot moves all retries of one solve may spend together.
+pub const RETRY_BUDGET: u64 = 1_000_000;
+
+/// A plan's sum of costs as the report counts it: each robot's arrival, the first step from
+/// which it stays on its goal.
+pub fn cost(plan: &[Vec<Node>], goals: &[Node]) -> u64 {
+    (0..goals.len())
+        .map(|i| {
+            plan.iter()
+                .rposition(|c| c[i] != goals[i])
+                .map_or(0, |t| t as u64 + 1)
+        })
+        .sum()
+}
+
+fn search(
+    ws: &Workspace,
+    starts: &[Node],
+    goals: &[Node],
+    sep: f64,
+    seed: u64,
+    stream: u64,
+    budget: Budget,
+    spent: &mut u64,
+) -> Outcome {
+    let n = starts.len();
+    let g = Graph::new(ws, sep);
+    let dist: Vec<Vec<u32>> = goals.iter().map(|&v| g.distances(v as u32)).collect();
+    if (0..n).any(|i| dist[i][starts[i]] == FAR) {
+        return Outcome::NoPlan;
+    }
+    let goal: Vec<u32> = goals.iter().map(|&v| v as u32).collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(stream);
+    let mut pibt = Pibt::new(&g, &dist);
+    let mut visits: Vec<Visit> = Vec::new();
+    let mut constraints: Vec<Constraint> = vec![Constraint {
+        parent: ROOT,
+        who: 0,
+        node: 0,
+        depth: 0,
+    }];
+    let mut seen: HashMap<Rc<[u32]>, u32> = HashMap::new();
+
+    let start: Rc<[u32]> = starts.iter().map(|&v| v as u32).collect();
+    let priority: Vec<f32> = (0..n)
+        .map(|i| dist[i][starts[i]] as f32 / (ws.len() as f32 + 1.0))
+        .collect();
+    visits.push(visit(start.clone(), ROOT, priority));
+    seen.insert(start, 0);
+    let mut open: Vec<u32> = vec![0];
+    let mut fixed: Vec<(u32, u32)> = Vec::new();
+    let mut rounds: u64 = 0;
+
+    while let Some(&top) = open.last() {
+        rounds += 1;
+        if rounds % 64 == 0
+            && budget
+                .deadline
+                .is_some_and(|d| std::time::Instant::now() >= d)
+        {
+            return Outcome::Deadline;
+        }
+        if *spent >= budget.robot_moves {
+            return Outcome::Budget;
+        }
+        let v = &mut visits[top as usize];
+        if *v.config == *goal {
+            return Outcome::Solved(backtrack(&visits, top));
+        }
+        let Some(c) = v.tree.pop_front() else {
+            open.pop();
+            continue;
+        };
+        // Grow the constraint tree below `c` by the next robot in order: every node it may take.
+        let depth = constraints[c as usize].depth as usize;
+        if depth < n {
+            let who = v.order[depth];
+            let at = v.config[who as usize];
+            let mut next: Vec<u32> = g.neighbors(at).to_vec();
+            next.push(at);
+            next.shuffle(&mut rng);
+            for node in next {
+                v.tree.push_back(constraints.len() as u32);
+                constraints.push(Constraint {
+                    parent: c,
+                    who,
+                    node,
+                    depth: depth as u32 + 1,
+                });
+            }
+        }
+        fixed.clear();
+        let mut k = c;
+        while constraints[k as usize].parent != ROOT {
+            let x = &constraints[k as usize];
+            fixed.push((x.who, x.node));
+            k = x.parent;
+        }
+        let config = visits[top as usize].config.clone();
+        let order = std::mem::take(&mut visits[top as usize].order);
+        let next = pibt.generate(&config, &order, &fixed, &mut rng);
+        visits[top as usize].order = order;
+        *spent += n as u64;
+        let Some(next) = next else { continue };
+        if let Some(&id) = seen.get(&next[..]) {
+            open.push(id);
+            continue;
+        }
+        let parent = &visits[top as usize];
+        let priority: Vec<f32> = (0..n)
+            .map(|i| {
+                let p = parent.priority[i];
+                if next[i] == goal[i] {
+                    p.fract()
+                } else {
+                    p + 1.0
+                }
+            })
+            .collect();
+        let next: Rc<[u32]> = next.into();
+        let id = visits.len() as u32;
+        visits.push(visit(next.clone(), top, priority));
+        seen.insert(next, id);
+        open.push(id);
+    }
+    Outcome::NoPlan
+}
+
+/// A new visit with its root constraint (none fixed) and its order: highest priority first.
+fn visit(config: Rc<[u32]>, parent: u32, priority: Vec<f32>) -> Visit {
+    let mut order: Vec<u32> = (0..config.len() as u32).collect();
+    order.sort_by(|&a, &b| priority[b as usize].total_cmp(&priority[a as usize]));
+    Visit {
+        config,
+        parent,
+        priority,
+        order,
+        tree: VecDeque::from([0]),
+    }
+}
+
+fn backtrack(visits: &[Visit], mut at: u32) -> Vec<Vec<Node>> {
+    let mut out = Vec::new();
+    while at != ROOT {
+        let v = &visits[at as usize];
+        out.push(v.config.iter().map(|&x| x as Node).collect());
+        at = v.parent;
+    }
+    out.reverse();
+    out
+}

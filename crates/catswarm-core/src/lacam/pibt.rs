@@ -1,0 +1,159 @@
+//! PIBT (Okumura et al., 2022) as LaCAM's successor generator: from one configuration, every
+//! robot picks its next node in priority order, the nearest to its goal first; a robot that wants
+//! a node another robot stands on asks it to move first (priority inheritance), and takes another
+//! node when that one cannot.
+//!
+//! Beyond the grid rules MAPF solvers use (no shared node, no swap), every move is checked
+//! against the contract's continuous rule: two robots never closer than the separation at any
+//! instant of the step. On a unit grid with separation 1 this forbids following a robot that
+//! turns away at right angles, and rotating a cycle of robots; a robot may still follow one that
+//! goes straight on (or, with 8 moves, diagonally forward).
+
+use rand::seq::SliceRandom;
+use rand_chacha::ChaCha8Rng;
+
+use super::graph::Graph;
+
+const NONE: u32 = u32::MAX;
+
+/// The generator's working arrays, reused from call to call.
+pub(crate) struct Pibt<'g> {
+    g: &'g Graph<'g>,
+    dist: &'g [Vec<u32>],
+    /// Who stands on each node now / has taken it for the next step.
+    occ_now: Vec<u32>,
+    occ_next: Vec<u32>,
+    cur: Vec<u32>,
+    next: Vec<u32>,
+}
+
+impl<'g> Pibt<'g> {
+    pub fn new(g: &'g Graph<'g>, dist: &'g [Vec<u32>]) -> Pibt<'g> {
+        let n = dist.len();
+        Pibt {
+            g,
+            dist,
+            occ_now: vec![NONE; g.ws.len()],
+            occ_next: vec![NONE; g.ws.len()],
+            cur: vec![NONE; n],
+            next: vec![NONE; n],
+        }
+    }
+
+    /// The next configuration from `cur`, robots deciding in `order`, with `fixed` robots' next
+    /// nodes given (LaCAM's constraints); `None` when no valid one was found this way.
+    pub fn generate(
+        &mut self,
+        cur: &[u32],
+        order: &[u32],
+        fixed: &[(u32, u32)],
+        rng: &mut ChaCha8Rng,
+    ) -> Option<Vec<u32>> {
+        self.cur.copy_from_slice(cur);
+        self.next.fill(NONE);
+        for (i, &v) in cur.iter().enumerate() {
+            self.occ_now[v as usize] = i as u32;
+        }
+        let ok = self.fill(order, fixed, rng) && self.valid();
+        let out = ok.then(|| self.next.clone());
+        for &v in cur {
+            self.occ_now[v as usize] = NONE;
+        }
+        for &v in &self.next {
+            if v != NONE {
+                self.occ_next[v as usize] = NONE;
+            }
+        }
+        out
+    }
+
+    fn fill(&mut self, order: &[u32], fixed: &[(u32, u32)], rng: &mut ChaCha8Rng) -> bool {
+        for &(i, v) in fixed {
+            if self.occ_next[v as usize] != NONE || self.next[i as usize] != NONE {
+                return false;
+            }
+            self.next[i as usize] = v;
+            self.occ_next[v as usize] = i;
+        }
+        for &i in order {
+            if self.next[i as usize] == NONE {
+                // A robot that cannot move stays; whether that is allowed is checked at the end.
+                self.push(i, NONE, rng);
+            }
+        }
+        true
+    }
+
+    /// Robot `i` picks its next node; `pusher` is the robot that wants `i`'s node.
+    fn push(&mut self, i: u32, pusher: u32, rng: &mut ChaCha8Rng) -> bool {
+        let here = self.cur[i as usize];
+        let mut cands = [0u32; 9];
+        let nb = self.g.neighbors(here);
+        cands[..nb.len()].copy_from_slice(nb);
+        cands[nb.len()] = here;
+        let cands = &mut cands[..nb.len() + 1];
+        // Ties (common: many moves are equally good on a grid) are broken at random, and a free
+        // node before one another robot stands on.
+        cands.shuffle(rng);
+        let d = &self.dist[i as usize];
+        let occ = &self.occ_now;
+        cands.sort_by_key(|&v| {
+            (
+                d[v as usize],
+                (occ[v as usize] != NONE && occ[v as usize] != i) as u8,
+            )
+        });
+        for &v in cands.iter() {
+            if self.occ_next[v as usize] != NONE
+                || (pusher != NONE && v == self.cur[pusher as usize])
+                || !self.compatible(i, here, v)
+            {
+                continue;
+            }
+            self.next[i as usize] = v;
+            self.occ_next[v as usize] = i;
+            let k = self.occ_now[v as usize];
+            if k != NONE && k != i && self.next[k as usize] == NONE && !self.push(k, i, rng) {
+                continue;
+            }
+            return true;
+        }
+        self.next[i as usize] = here;
+        self.occ_next[here as usize] = i;
+        false
+    }
+
+    /// Whether robot `i`'s move `from`→`to` keeps the separation from the robots around: from
+    /// the moves already chosen, and from where the others still to choose stand (so each of
+    /// them can always stay), except the one on `to`, which is asked to move.
+    fn compatible(&self, i: u32, from: u32, to: u32) -> bool {
+        self.g.around(from, |w| {
+            let j = self.occ_now[w as usize];
+            if j == NONE || j == i {
+                return true;
+            }
+            let (cj, nj) = (self.cur[j as usize], self.next[j as usize]);
+            if nj != NONE {
+                !self.g.conflict(from, to, cj, nj)
+            } else {
+                cj == to || !self.g.conflict(from, to, cj, cj)
+            }
+        })
+    }
+
+    /// Every pair of moves of the configuration keeps the separation: the generator's checks
+    /// made again, whole, so that no plan ever holds an unsafe step.
+    fn valid(&self) -> bool {
+        (0..self.cur.len()).all(|i| {
+            let (a0, a1) = (self.cur[i], self.next[i]);
+            self.g.around(a0, |w| {
+                let j = self.occ_now[w as usize];
+                j == NONE
+                    || j as usize <= i
+                    || !self
+                        .g
+                        .conflict(a0, a1, self.cur[j as usize], self.next[j as usize])
+            })
+        })
+    }
+}
