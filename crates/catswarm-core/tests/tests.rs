@@ -2,6 +2,7 @@
 //! subject.
 
 mod bench;
+mod lacam;
 mod online;
 mod suite;
 mod verify;

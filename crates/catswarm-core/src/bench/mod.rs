@@ -47,7 +47,7 @@ use crate::Workspace;
 pub const MAPF_SEPARATION: f64 = 0.7;
 
 /// A robot separation for a benchmark axis: finite and positive, so it compares and hashes.
-#[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Separation(f64);
 
 impl Separation {
@@ -68,6 +68,12 @@ impl Default for Separation {
 }
 
 impl Eq for Separation {}
+
+impl PartialOrd for Separation {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
 
 impl Ord for Separation {
     fn cmp(&self, other: &Self) -> std::cmp::Ordering {

@@ -78,7 +78,7 @@ pub fn solve(
     budget: Budget,
 ) -> (Outcome, u64) {
     let mut spent: u64 = 0;
-    let first = search(ws, starts, goals, sep, seed, 2, budget, &mut spent);
+    let first = search(ws, starts, goals, sep, (seed, 2), budget, &mut spent);
     let Outcome::Solved(mut best) = first else {
         return (first, spent);
     };
@@ -96,7 +96,7 @@ pub fn solve(
             robot_moves: spent + once,
             ..budget
         };
-        match search(ws, starts, goals, sep, seed, 3 + k, retry, &mut spent) {
+        match search(ws, starts, goals, sep, (seed, 3 + k), retry, &mut spent) {
             Outcome::Solved(plan) => {
                 let c = cost(&plan, goals);
                 if c < best_cost {
@@ -132,8 +132,7 @@ fn search(
     starts: &[Node],
     goals: &[Node],
     sep: f64,
-    seed: u64,
-    stream: u64,
+    (seed, stream): (u64, u64),
     budget: Budget,
     spent: &mut u64,
 ) -> Outcome {

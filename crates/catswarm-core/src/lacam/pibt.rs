@@ -103,7 +103,23 @@ impl<'g> Pibt<'g> {
                 (occ[v as usize] != NONE && occ[v as usize] != i) as u8,
             )
         });
-        for &v in cands.iter() {
+        // Head-on in a corridor: neither robot can make way where it stands, so `i` backs off
+        // (its preferences reversed) and pulls the other after it, until a side way opens.
+        let best = cands[0];
+        let mut swap = NONE;
+        if best != here {
+            let j = self.occ_now[best as usize];
+            if j != NONE
+                && j != i
+                && self.next[j as usize] == NONE
+                && self.swap_required(i, j, here, best)
+                && self.swap_possible(best, here)
+            {
+                swap = j;
+                cands.reverse();
+            }
+        }
+        for (rank, &v) in cands.iter().enumerate() {
             if self.occ_next[v as usize] != NONE
                 || (pusher != NONE && v == self.cur[pusher as usize])
                 || !self.compatible(i, here, v)
@@ -116,10 +132,78 @@ impl<'g> Pibt<'g> {
             if k != NONE && k != i && self.next[k as usize] == NONE && !self.push(k, i, rng) {
                 continue;
             }
+            if rank == 0
+                && swap != NONE
+                && self.next[swap as usize] == NONE
+                && self.occ_next[here as usize] == NONE
+                && self.compatible(swap, best, here)
+            {
+                self.next[swap as usize] = here;
+                self.occ_next[here as usize] = swap;
+            }
             return true;
         }
         self.next[i as usize] = here;
         self.occ_next[here as usize] = i;
+        false
+    }
+
+    /// The ways on from `v` other than back to `from`, not counting dead ends where a robot
+    /// sits on its goal (it need not move).
+    fn exits(&self, v: u32, from: u32) -> impl Iterator<Item = u32> + '_ {
+        self.g.neighbors(v).iter().copied().filter(move |&u| {
+            let k = self.occ_now[u as usize];
+            u != from
+                && !(self.g.neighbors(u).len() == 1
+                    && k != NONE
+                    && self.dist[k as usize][u as usize] == 0)
+        })
+    }
+
+    /// Whether `pusher` (at `v_pusher`) and `puller` (at `v_puller`, where the pusher wants to
+    /// go) must trade places in a corridor: walking on from the puller towards the pusher's goal
+    /// meets no side way before the corridor ends, and the puller wants to go the other way.
+    /// (The swap operation of LaCAM3, Okumura 2023.)
+    fn swap_required(
+        &self,
+        pusher: u32,
+        puller: u32,
+        mut v_pusher: u32,
+        mut v_puller: u32,
+    ) -> bool {
+        let (dp, dq) = (&self.dist[pusher as usize], &self.dist[puller as usize]);
+        for _ in 0..self.g.ws.len() {
+            if dp[v_puller as usize] >= dp[v_pusher as usize] {
+                break;
+            }
+            let mut ways = self.exits(v_puller, v_pusher);
+            let (Some(on), None) = (ways.next(), ways.next()) else {
+                if self.exits(v_puller, v_pusher).next().is_some() {
+                    return false; // a side way: the puller can step aside there
+                }
+                break; // a dead end
+            };
+            (v_pusher, v_puller) = (v_puller, on);
+        }
+        dq[v_pusher as usize] < dq[v_puller as usize]
+            && (dp[v_pusher as usize] == 0 || dp[v_puller as usize] < dp[v_pusher as usize])
+    }
+
+    /// Whether backing off from `v_puller` away from `v_pusher` reaches a side way (where the
+    /// two can then pass) before a dead end.
+    fn swap_possible(&self, v_pusher: u32, v_puller: u32) -> bool {
+        let (origin, mut back, mut at) = (v_pusher, v_pusher, v_puller);
+        for _ in 0..self.g.ws.len() {
+            if at == origin {
+                return false;
+            }
+            let mut ways = self.exits(at, back);
+            match (ways.next(), ways.next()) {
+                (Some(_), Some(_)) => return true,
+                (None, _) => return false,
+                (Some(on), None) => (back, at) = (at, on),
+            }
+        }
         false
     }
 

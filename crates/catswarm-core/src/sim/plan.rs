@@ -115,18 +115,13 @@ impl Planner {
         let (outcome, spent) =
             lacam::solve(ws, &starts, &goals, sc.sim.robot_separation, seed, budget);
         self.left = self.left.saturating_sub(spent);
-        if std::env::var_os("CATSWARM_DEBUG_PLAN").is_some() {
-            let len = match &outcome {
-                Outcome::Solved(c) => c.len() as i64,
-                _ => -1,
-            };
-            eprintln!(
-                "t={t} search: spent {spent} ({:.0} configs) len {len} {:?}",
-                spent as f64 / bots.len() as f64,
-                std::mem::discriminant(&outcome)
-            );
-        }
         match outcome {
+            // A plan that cannot end within the run's steps would leave robots short for sure.
+            Outcome::Solved(configs)
+                if configs.len() > (sc.sim.max_steps as usize + 2).saturating_sub(t) =>
+            {
+                None
+            }
             Outcome::Solved(configs) => {
                 self.plans += 1;
                 Some(FleetPlan {

@@ -1,0 +1,240 @@
+//! The fleet's joint plan (`lacam`) and the simulation following it: every plan checked pair by
+//! pair by brute force, every run by the independent verifier.
+
+use catswarm_core::geometry::closest_approach;
+use catswarm_core::lacam::{cost, solve, Budget, Outcome};
+use catswarm_core::offline::plan_all;
+use catswarm_core::run::{Mode, Run};
+use catswarm_core::scenario::{Format, Scenario, Source};
+use catswarm_core::sim::simulate;
+use catswarm_core::verify::{verify, Trajectories, Verdict};
+use catswarm_core::workspace::Node;
+use catswarm_core::Workspace;
+
+/// A scenario whose files come from tests/data, or from `extra` (name, text) pairs.
+fn load(text: &str, extra: &[(&str, &str)]) -> Scenario {
+    let src = Source {
+        path: "test.toml",
+        stem: "test",
+        text,
+        format: Format::Toml,
+    };
+    let mut resolve = |name: &str| -> Result<(String, String), String> {
+        if let Some((_, t)) = extra.iter().find(|(n, _)| *n == name) {
+            return Ok((name.to_string(), t.to_string()));
+        }
+        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data")
+            .join(name);
+        std::fs::read_to_string(&p)
+            .map(|t| (p.display().to_string(), t))
+            .map_err(|e| e.to_string())
+    };
+    Scenario::load(src, &mut resolve).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The first `robots` agents of `{map}-random-1.scen` on `{map}.map`.
+fn on_map(map: &str, robots: usize, moves: u8, sep: f64, method: &str) -> Scenario {
+    load(
+        &format!(
+            "seed = 1\n[workspace]\nmap = \"{map}.map\"\n[robots_from_scen]\n\
+             file = \"{map}-random-1.scen\"\ncount = {robots}\n\
+             [sim]\nmoves = {moves}\nrobot_separation = {sep}\nmethod = \"{method}\"\n"
+        ),
+        &[],
+    )
+}
+
+fn nodes(ws: &Workspace, sc: &Scenario) -> (Vec<Node>, Vec<Node>) {
+    let at = |p| ws.node_at(p).expect("on a node");
+    (
+        sc.robots.iter().map(|r| at(r.start)).collect(),
+        sc.robots.iter().map(|r| at(r.goal)).collect(),
+    )
+}
+
+fn budget(robot_moves: u64) -> Budget {
+    Budget {
+        robot_moves,
+        deadline: None,
+    }
+}
+
+/// From the starts to the goals, one grid move (or none) per robot per step, and no two robots
+/// closer than `sep` at any instant: every pair, every step, by brute force.
+fn assert_plan_safe(ws: &Workspace, plan: &[Vec<Node>], starts: &[Node], goals: &[Node], sep: f64) {
+    assert_eq!(plan.first().map(Vec::as_slice), Some(starts));
+    assert_eq!(plan.last().map(Vec::as_slice), Some(goals));
+    for (t, w) in plan.windows(2).enumerate() {
+        let (a, b) = (&w[0], &w[1]);
+        for i in 0..a.len() {
+            assert!(
+                a[i] == b[i] || ws.neighbors(a[i]).any(|(m, _)| m == b[i]),
+                "step {}: robot {i} jumps",
+                t + 1
+            );
+            for j in i + 1..a.len() {
+                let d = closest_approach(
+                    ws.node_point(a[i]),
+                    ws.node_point(b[i]),
+                    ws.node_point(a[j]),
+                    ws.node_point(b[j]),
+                );
+                assert!(
+                    d >= sep - 1e-9,
+                    "step {}: robots {i} and {j} come within {d}",
+                    t + 1
+                );
+            }
+        }
+    }
+}
+
+fn run(sc: &Scenario) -> (Run, Verdict) {
+    let ws = Workspace::for_scenario(sc);
+    let paths = plan_all(&ws, &sc.robots, &sc.apf).unwrap_or_else(|e| panic!("{e}"));
+    let run = simulate(sc, &ws, &paths);
+    let t = Trajectories {
+        robots: run.robots.iter().map(|r| r.positions.clone()).collect(),
+        blocks: run.blocks.clone(),
+    };
+    let v = verify(sc, &t);
+    (run, v)
+}
+
+#[test]
+fn joint_plan_keeps_the_separation_at_every_instant_in_both_move_rules() {
+    for (moves, sep) in [(4, 0.7), (8, 0.7), (4, 1.0), (8, 1.0)] {
+        let sc = on_map("random-32-32-10", 60, moves, sep, "catswarm");
+        let ws = Workspace::for_scenario(&sc);
+        let (starts, goals) = nodes(&ws, &sc);
+        match solve(&ws, &starts, &goals, sep, 1, budget(50_000_000)).0 {
+            Outcome::Solved(plan) => assert_plan_safe(&ws, &plan, &starts, &goals, sep),
+            other => panic!("moves {moves}, separation {sep}: {other:?}"),
+        }
+    }
+}
+
+/// With separation 1 a robot may not follow another that turns away, so the rule must be the
+/// continuous one: a plan valid under MAPF's cell rules alone would fail this check.
+#[test]
+fn joint_plan_at_separation_one_never_follows_a_robot_that_turns() {
+    let sc = on_map("room-32-32-4", 40, 4, 1.0, "catswarm");
+    let ws = Workspace::for_scenario(&sc);
+    let (starts, goals) = nodes(&ws, &sc);
+    let Outcome::Solved(plan) = solve(&ws, &starts, &goals, 1.0, 1, budget(50_000_000)).0 else {
+        panic!("no plan");
+    };
+    for w in plan.windows(2) {
+        for i in 0..w[0].len() {
+            // Robot i moves into the node robot j leaves: j must go on in i's direction.
+            if let Some(j) = (0..w[0].len()).find(|&j| j != i && w[0][j] == w[1][i]) {
+                let d = |v: &[Node], k: usize| ws.node_point(v[k]);
+                let (di, dj) = (d(&w[1], i) - d(&w[0], i), d(&w[1], j) - d(&w[0], j));
+                assert_eq!(di, dj, "robot {i} follows robot {j} round a corner");
+            }
+        }
+    }
+}
+
+#[test]
+fn joint_plan_is_the_same_for_the_same_seed_and_differs_for_another() {
+    let sc = on_map("random-32-32-10", 80, 8, 0.7, "catswarm");
+    let ws = Workspace::for_scenario(&sc);
+    let (starts, goals) = nodes(&ws, &sc);
+    let plan = |seed| solve(&ws, &starts, &goals, 0.7, seed, budget(u64::MAX)).0;
+    assert_eq!(plan(3), plan(3));
+    assert_ne!(plan(3), plan(4));
+}
+
+#[test]
+fn no_plan_when_a_goal_is_walled_off() {
+    let map = "type octile\nheight 3\nwidth 5\nmap\n..@..\n..@..\n..@..\n";
+    let sc = load(
+        "[workspace]\nmap = \"wall.map\"\n\
+         [[robots]]\nname = \"a\"\nstart = [0.0, 0.0]\ngoal = [1.0, 1.0]\n\
+         [[robots]]\nname = \"b\"\nstart = [1.0, 0.0]\ngoal = [0.0, 1.0]\n",
+        &[("wall.map", map)],
+    );
+    let ws = Workspace::for_scenario(&sc);
+    let (starts, _) = nodes(&ws, &sc);
+    let across = ws.node_at(catswarm_core::Point::new(4.0, 1.0)).unwrap();
+    let goals = vec![across, ws.node_at(sc.robots[1].goal).unwrap()];
+    assert_eq!(
+        solve(&ws, &starts, &goals, 1.0, 1, budget(u64::MAX)).0,
+        Outcome::NoPlan
+    );
+    // Two robots that must trade places in a 2 x 3 pocket: a plan exists and is found.
+    let goals = vec![starts[1], starts[0]];
+    match solve(&ws, &starts, &goals, 0.7, 1, budget(u64::MAX)).0 {
+        Outcome::Solved(plan) => assert_plan_safe(&ws, &plan, &starts, &goals, 0.7),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn search_stops_at_its_budget() {
+    let sc = on_map("random-32-32-10", 100, 4, 0.7, "catswarm");
+    let ws = Workspace::for_scenario(&sc);
+    let (starts, goals) = nodes(&ws, &sc);
+    let (outcome, spent) = solve(&ws, &starts, &goals, 0.7, 1, budget(1_000));
+    assert_eq!(outcome, Outcome::Budget);
+    assert!(spent <= 1_000 + 100, "spent {spent}");
+}
+
+#[test]
+fn plan_cost_counts_each_robot_from_its_last_arrival() {
+    // Robot 0 reaches its goal (node 5) at step 1, leaves at 2, is back at 3; robot 1 stays home.
+    let plan = vec![vec![4, 9], vec![5, 9], vec![6, 9], vec![5, 9]];
+    assert_eq!(cost(&plan, &[5, 9]), 3);
+}
+
+/// 200 robots on random-32-32-10 (22% of its free cells) with MAPF's rules: every robot home,
+/// no violation, the sum of costs within 1.5 times the lower bound, and the robots only ever
+/// followed the plan.
+#[test]
+fn catswarm_plans_a_dense_map_jointly_within_half_again_the_lower_bound() {
+    let sc = on_map("random-32-32-10", 200, 4, 0.7, "catswarm");
+    let (run, v) = run(&sc);
+    assert!(v.violations.is_empty(), "{:?}", v.violations);
+    assert!(
+        v.reached.iter().all(|&r| r),
+        "not every robot reached its goal"
+    );
+    let ws = Workspace::for_scenario(&sc);
+    let lb = catswarm_core::bench::lower_bound(&ws, &sc.robots).unwrap();
+    let soc: usize = run
+        .robots
+        .iter()
+        .zip(&sc.robots)
+        .map(|(t, r)| t.arrival_step(r.goal).unwrap())
+        .sum();
+    assert!(
+        (soc as f64) <= 1.5 * lb as f64,
+        "sum of costs {soc} against the lower bound {lb}"
+    );
+    let planned = |m: &Mode| matches!(m, Mode::Start | Mode::Path | Mode::Wait | Mode::Arrived);
+    assert!(run.robots.iter().all(|t| t.modes.iter().all(planned)));
+}
+
+/// A block crosses the fleet's plan: the plan is dropped before the block comes near, the
+/// robots get out of its way on their own, and still arrive; the verifier finds nothing.
+#[test]
+fn plan_is_dropped_when_a_block_comes_near_and_the_run_stays_safe() {
+    let sc = load(
+        "seed = 2\n[workspace]\nmap = \"empty-8-8.map\"\n\
+         [[robots]]\nname = \"a\"\nstart = [0.0, 3.0]\ngoal = [7.0, 3.0]\n\
+         [[robots]]\nname = \"b\"\nstart = [7.0, 4.0]\ngoal = [0.0, 4.0]\n\
+         [[moving_obstacles]]\nname = \"m\"\ncenter = [3.0, 0.0]\nsize = [1.0, 1.0]\nvelocity = [0.0, 1.0]\n\
+         [sim]\nmax_steps = 200\nmoves = 4\n",
+        &[],
+    );
+    let (run, v) = run(&sc);
+    assert!(v.violations.is_empty(), "{:?}", v.violations);
+    assert!(v.reached.iter().all(|&r| r));
+    let reactive = |m: &Mode| matches!(m, Mode::Seek | Mode::Track);
+    assert!(
+        run.robots.iter().any(|t| t.modes.iter().any(reactive)),
+        "the block should have sent some robot off the plan"
+    );
+}
