@@ -56,6 +56,7 @@ fn nodes(ws: &Workspace, sc: &Scenario) -> (Vec<Node>, Vec<Node>) {
 fn budget(robot_moves: u64) -> Budget {
     Budget {
         robot_moves,
+        retries: 0,
         deadline: None,
     }
 }

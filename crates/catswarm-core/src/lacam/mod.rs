@@ -29,6 +29,9 @@ use pibt::Pibt;
 #[derive(Debug, Clone, Copy)]
 pub struct Budget {
     pub robot_moves: u64,
+    /// Searches to make after the first plan is found, each with other random draws (at most
+    /// [`RETRIES`]; the cheapest plan is kept).
+    pub retries: usize,
     pub deadline: Option<std::time::Instant>,
 }
 
@@ -66,9 +69,67 @@ struct Constraint {
 
 const ROOT: u32 = u32::MAX;
 
+/// The grid and every robot's distances to its goal, made once for the searches of a run (a
+/// breadth-first search per robot: on Berlin_1_256 with 1,000 robots, a third of a second).
+pub struct Fleet<'w> {
+    g: Graph<'w>,
+    dist: Vec<Vec<u32>>,
+    goals: Vec<Node>,
+}
+
+impl<'w> Fleet<'w> {
+    /// Robots bound for `goals` (workspace nodes, all distinct), kept `sep` apart at every instant.
+    pub fn new(ws: &'w Workspace, goals: &[Node], sep: f64) -> Fleet<'w> {
+        let g = Graph::new(ws, sep);
+        let dist = goals.iter().map(|&v| g.distances(v as u32)).collect();
+        Fleet {
+            g,
+            dist,
+            goals: goals.to_vec(),
+        }
+    }
+
+    /// Searches a joint plan from `starts`; with the robot moves the search spent.
+    pub fn solve(&self, starts: &[Node], seed: u64, budget: Budget) -> (Outcome, u64) {
+        let goals = &self.goals[..];
+        let mut spent: u64 = 0;
+        let first = search(self, starts, (seed, 2), budget, &mut spent);
+        let Outcome::Solved(mut best) = first else {
+            return (first, spent);
+        };
+        // PIBT's ties are broken at random, and the sums of costs of differently drawn plans
+        // spread by a few percent: search again with other draws, within a small share of the
+        // budget, and keep the cheapest plan. Each retry gets at most what the first one spent.
+        let once = spent;
+        let retries = budget.retries.min(RETRIES) as u64;
+        let cap = spent + (retries * once).min(RETRY_BUDGET);
+        let mut best_cost = cost(&best, goals);
+        for k in 0..retries {
+            if spent + once > cap.min(budget.robot_moves) {
+                break;
+            }
+            let retry = Budget {
+                robot_moves: spent + once,
+                ..budget
+            };
+            match search(self, starts, (seed, 3 + k), retry, &mut spent) {
+                Outcome::Solved(plan) => {
+                    let c = cost(&plan, goals);
+                    if c < best_cost {
+                        (best, best_cost) = (plan, c);
+                    }
+                }
+                Outcome::Deadline => break,
+                _ => {}
+            }
+        }
+        (Outcome::Solved(best), spent)
+    }
+}
+
 /// Searches a joint plan that takes robots from `starts` to `goals` (workspace nodes, all
 /// distinct) keeping `sep` between every two robots at every instant; with the robot moves the
-/// search spent.
+/// search spent. (A [`Fleet`] made for one search.)
 pub fn solve(
     ws: &Workspace,
     starts: &[Node],
@@ -77,37 +138,7 @@ pub fn solve(
     seed: u64,
     budget: Budget,
 ) -> (Outcome, u64) {
-    let mut spent: u64 = 0;
-    let first = search(ws, starts, goals, sep, (seed, 2), budget, &mut spent);
-    let Outcome::Solved(mut best) = first else {
-        return (first, spent);
-    };
-    // PIBT's ties are broken at random, and the sums of costs of differently drawn plans spread
-    // by a few percent: search again with other draws, within a small share of the budget, and
-    // keep the cheapest plan. Each retry gets at most what the first search spent.
-    let once = spent;
-    let cap = spent + (RETRIES as u64 * once).min(RETRY_BUDGET);
-    let mut best_cost = cost(&best, goals);
-    for k in 0..RETRIES as u64 {
-        if spent + once > cap.min(budget.robot_moves) {
-            break;
-        }
-        let retry = Budget {
-            robot_moves: spent + once,
-            ..budget
-        };
-        match search(ws, starts, goals, sep, (seed, 3 + k), retry, &mut spent) {
-            Outcome::Solved(plan) => {
-                let c = cost(&plan, goals);
-                if c < best_cost {
-                    (best, best_cost) = (plan, c);
-                }
-            }
-            Outcome::Deadline => break,
-            _ => {}
-        }
-    }
-    (Outcome::Solved(best), spent)
+    Fleet::new(ws, goals, sep).solve(starts, seed, budget)
 }
 
 /// Searches made after the first plan is found, each with its own random draws.
@@ -128,24 +159,21 @@ pub fn cost(plan: &[Vec<Node>], goals: &[Node]) -> u64 {
 }
 
 fn search(
-    ws: &Workspace,
+    fleet: &Fleet<'_>,
     starts: &[Node],
-    goals: &[Node],
-    sep: f64,
     (seed, stream): (u64, u64),
     budget: Budget,
     spent: &mut u64,
 ) -> Outcome {
     let n = starts.len();
-    let g = Graph::new(ws, sep);
-    let dist: Vec<Vec<u32>> = goals.iter().map(|&v| g.distances(v as u32)).collect();
+    let (g, dist, ws) = (&fleet.g, &fleet.dist[..], fleet.g.ws);
     if (0..n).any(|i| dist[i][starts[i]] == FAR) {
         return Outcome::NoPlan;
     }
-    let goal: Vec<u32> = goals.iter().map(|&v| v as u32).collect();
+    let goal: Vec<u32> = fleet.goals.iter().map(|&v| v as u32).collect();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(stream);
-    let mut pibt = Pibt::new(&g, &dist);
+    let mut pibt = Pibt::new(g, dist);
     let mut visits: Vec<Visit> = Vec::new();
     let mut constraints: Vec<Constraint> = vec![Constraint {
         parent: ROOT,

@@ -6,7 +6,7 @@
 //! takes over; once every robot stands on a node again, the fleet is planned anew from there.
 
 use super::*;
-use crate::lacam::{self, Budget, Outcome};
+use crate::lacam::{self, Budget, Fleet, Outcome};
 
 /// Steps ahead a followed plan must be clear of the blocks (the reactive layer then has these
 /// steps to get a robot out of a block's way).
@@ -51,7 +51,9 @@ impl FleetPlan {
 }
 
 /// When the fleet is planned, and what is left to spend on it.
-pub(super) struct Planner {
+pub(super) struct Planner<'w> {
+    /// The grid and the robots' distances to their goals, made at the first search.
+    fleet: Option<Fleet<'w>>,
     enabled: bool,
     left: u64,
     next_try: usize,
@@ -60,10 +62,11 @@ pub(super) struct Planner {
     pub plans: usize,
 }
 
-impl Planner {
+impl<'w> Planner<'w> {
     /// Joint plans are made for `method = "catswarm"` on a grid map.
-    pub(super) fn new(sc: &Scenario) -> Planner {
+    pub(super) fn new(sc: &Scenario) -> Planner<'w> {
         Planner {
+            fleet: None,
             enabled: sc.sim.method == Method::Catswarm && sc.world.map.is_some(),
             left: SEARCH_BUDGET,
             next_try: 0,
@@ -78,7 +81,7 @@ impl Planner {
         &mut self,
         t: usize,
         sc: &Scenario,
-        ws: &Workspace,
+        ws: &'w Workspace,
         bots: &[Bot],
         deadline: Option<std::time::Instant>,
     ) -> Option<FleetPlan> {
@@ -109,11 +112,20 @@ impl Planner {
         self.searches += 1;
         let budget = Budget {
             robot_moves: self.left,
+            // Only the first plan is worth the retries: a later one is likely cut short by a block.
+            retries: if self.searches == 1 {
+                lacam::RETRIES
+            } else {
+                0
+            },
             deadline,
         };
         let seed = sc.seed ^ (t as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-        let (outcome, spent) =
-            lacam::solve(ws, &starts, &goals, sc.sim.robot_separation, seed, budget);
+        let sep = sc.sim.robot_separation;
+        let fleet = self
+            .fleet
+            .get_or_insert_with(|| Fleet::new(ws, &goals, sep));
+        let (outcome, spent) = fleet.solve(&starts, seed, budget);
         self.left = self.left.saturating_sub(spent);
         match outcome {
             // A plan that cannot end within the run's steps would leave robots short for sure.
