@@ -192,16 +192,11 @@ fn suite(opts: &BenchOpts) -> Result<Suite, Fatal> {
         Some(list) => list
             .split(',')
             .map(|v| {
-                v.trim()
-                    .parse::<f64>()
-                    .ok()
-                    .and_then(bench::Separation::new)
-                    .ok_or_else(|| {
-                        Fatal(format!(
-                            "--separation: `{}` is not a separation; give cells above 0, at most 100, e.g. 0.7,1.0",
-                            v.trim()
-                        ))
-                    })
+                let v = v.trim();
+                v.parse::<f64>()
+                    .map_err(|_| format!("`{v}` is not a number"))
+                    .and_then(bench::Separation::checked)
+                    .map_err(|e| Fatal(format!("--separation: {e}, e.g. 0.7,1.0")))
             })
             .collect::<Result<Vec<_>, _>>()?,
     };

@@ -27,7 +27,6 @@ pub use instance::{
     build_scenario, lower_bound, place_blocks, scenario_toml, Bfs, Files, BLOCK_START_DISTANCE,
 };
 pub use suite::{parse_list, Group, Suite};
-
 pub use svg::scaling_svg;
 pub use table::{results_csv, summary_md, RunInfo, RESULTS_HEADER};
 
@@ -54,6 +53,13 @@ impl Separation {
     /// `None` unless `v` is finite and within `(0, 100]`.
     pub fn new(v: f64) -> Option<Separation> {
         (v.is_finite() && v > 0.0 && v <= 100.0).then_some(Separation(v))
+    }
+
+    /// [`Separation::new`], or the message a suite file or the command line shows.
+    pub fn checked(v: f64) -> Result<Separation, String> {
+        Separation::new(v).ok_or_else(|| {
+            format!("{v} is not a separation; give a number of cells above 0, at most 100")
+        })
     }
 
     pub fn get(self) -> f64 {
@@ -143,10 +149,10 @@ impl Instance {
             self.blocks,
             self.moves,
             self.seed
-        ) + match self.method {
-            crate::scenario::Method::Catswarm => "",
-            crate::scenario::Method::Reactive => "/reactive",
-            crate::scenario::Method::Paper => "/paper",
+        ) + &if self.method == crate::scenario::Method::Catswarm {
+            String::new()
+        } else {
+            format!("/{}", self.method.as_str())
         } + &if self.separation == Separation::default() {
             String::new()
         } else {

@@ -364,12 +364,8 @@ impl Suite {
                 }
                 .into_iter()
                 .map(|v| {
-                    super::Separation::new(v).ok_or_else(|| {
-                        format!(
-                            "{}: {v} is not a separation; give a number of cells above 0, at most 100",
-                            field("separation")
-                        )
-                    })
+                    super::Separation::checked(v)
+                        .map_err(|e| format!("{}: {e}", field("separation")))
                 })
                 .collect::<Result<Vec<_>, _>>()?,
                 scen_kind: m

@@ -63,10 +63,10 @@ fn series(rows: &[Row]) -> Vec<Series> {
             .iter()
             .position(|v| *v == (moves, method, sep, blocks))
             .unwrap_or(0);
-        let how = match method {
-            crate::scenario::Method::Catswarm => "",
-            crate::scenario::Method::Reactive => ", reactive",
-            crate::scenario::Method::Paper => ", paper",
+        let how = if method == crate::scenario::Method::Catswarm {
+            String::new()
+        } else {
+            format!(", {}", method.as_str())
         };
         let label = format!("{map}, {moves} moves, sep {sep}, {blocks} blocks{how}");
         let secs = median(g.iter().map(|r| r.seconds()).collect()).unwrap_or(0.0);

@@ -177,13 +177,13 @@ impl<'g> Pibt<'g> {
                 break;
             }
             let mut ways = self.exits(v_puller, v_pusher);
-            let (Some(on), None) = (ways.next(), ways.next()) else {
-                if self.exits(v_puller, v_pusher).next().is_some() {
-                    return false; // a side way: the puller can step aside there
-                }
-                break; // a dead end
-            };
-            (v_pusher, v_puller) = (v_puller, on);
+            match (ways.next(), ways.next()) {
+                // A side way: the puller can step aside there.
+                (Some(_), Some(_)) => return false,
+                // A dead end.
+                (None, _) => break,
+                (Some(on), None) => (v_pusher, v_puller) = (v_puller, on),
+            }
         }
         dq[v_pusher as usize] < dq[v_puller as usize]
             && (dp[v_pusher as usize] == 0 || dp[v_puller as usize] < dp[v_pusher as usize])

@@ -157,6 +157,8 @@ fn online(
     let mut run = Run::default();
     let mut planner = plan::Planner::new(sc);
     let mut fleet: Option<plan::FleetPlan> = None;
+    // A followed plan is checked against the blocks only, before anyone commits.
+    let uncommitted: Vec<Option<Point>> = vec![None; n];
 
     for t in 1..=sc.sim.max_steps as usize {
         if bots
@@ -200,13 +202,12 @@ fn online(
             }
         }
         let follow = fleet.as_ref().is_some_and(|f| {
-            let committed = vec![None; n];
             f.clear(&StepView {
                 ws,
                 sep,
                 clear,
                 pos: &pos,
-                committed: &committed,
+                committed: &uncommitted,
                 hash: &hash,
                 future: &future_now,
                 half: &half,

@@ -57,9 +57,8 @@ pub(super) struct Planner<'w> {
     enabled: bool,
     left: u64,
     next_try: usize,
-    /// Searches made, and plans they found.
-    pub searches: usize,
-    pub plans: usize,
+    /// Searches made so far.
+    searches: usize,
 }
 
 impl<'w> Planner<'w> {
@@ -71,7 +70,6 @@ impl<'w> Planner<'w> {
             left: SEARCH_BUDGET,
             next_try: 0,
             searches: 0,
-            plans: 0,
         }
     }
 
@@ -99,15 +97,19 @@ impl<'w> Planner<'w> {
             .iter()
             .map(|b| ws.node_at(b.pos))
             .collect::<Option<_>>()?;
-        let Some(goals) = bots
-            .iter()
-            .map(|b| ws.node_at(b.goal))
-            .collect::<Option<Vec<Node>>>()
-        else {
-            // A goal off the grid's nodes (possible on a map only when written by hand).
-            self.enabled = false;
-            return None;
-        };
+        if self.fleet.is_none() {
+            let Some(goals) = bots
+                .iter()
+                .map(|b| ws.node_at(b.goal))
+                .collect::<Option<Vec<Node>>>()
+            else {
+                // A goal off the grid's nodes (possible on a map only when written by hand).
+                self.enabled = false;
+                return None;
+            };
+            self.fleet = Some(Fleet::new(ws, &goals, sc.sim.robot_separation));
+        }
+        let fleet = self.fleet.as_ref()?;
         self.next_try = t + REPLAN_EVERY;
         self.searches += 1;
         let budget = Budget {
@@ -121,10 +123,6 @@ impl<'w> Planner<'w> {
             deadline,
         };
         let seed = sc.seed ^ (t as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-        let sep = sc.sim.robot_separation;
-        let fleet = self
-            .fleet
-            .get_or_insert_with(|| Fleet::new(ws, &goals, sep));
         let (outcome, spent) = fleet.solve(&starts, seed, budget);
         self.left = self.left.saturating_sub(spent);
         match outcome {
@@ -134,16 +132,13 @@ impl<'w> Planner<'w> {
             {
                 None
             }
-            Outcome::Solved(configs) => {
-                self.plans += 1;
-                Some(FleetPlan {
-                    configs: configs
-                        .iter()
-                        .map(|c| c.iter().map(|&v| ws.node_point(v)).collect())
-                        .collect(),
-                    at: 0,
-                })
-            }
+            Outcome::Solved(configs) => Some(FleetPlan {
+                configs: configs
+                    .iter()
+                    .map(|c| c.iter().map(|&v| ws.node_point(v)).collect())
+                    .collect(),
+                at: 0,
+            }),
             // No plan from here means none from anywhere the robots could reach: stop asking.
             Outcome::NoPlan => {
                 self.enabled = false;
