@@ -2,6 +2,7 @@
 //! contract (and the faults only a continuous check sees), `parse_csv`'s errors, and agreement
 //! with the outside checker `shared/tools/check.py`.
 
+mod boundary;
 mod checkpy;
 mod csv;
 
