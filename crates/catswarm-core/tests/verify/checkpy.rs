@@ -1,8 +1,9 @@
 //! Agreement with the outside checker, `shared/tools/check.py`, on the planted-fault cases.
 //!
 //! The shared folder is looked for beside the repository (`../../../shared` from this crate), or
-//! wherever `CATSWARM_SHARED` says; without it (or without `python3`) the test prints why and
-//! passes.
+//! wherever `CATSWARM_SHARED` says. Without it (or without `python3`) a test prints why and
+//! passes on a developer's machine, but fails when the environment variable `CI` is set: CI must
+//! never count a comparison it did not make as agreement.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -18,17 +19,25 @@ fn checker() -> Option<PathBuf> {
     let shared = shared();
     let path = shared.join("tools/check.py");
     if !path.is_file() {
-        println!(
-            "skipped: no check.py at {} (set CATSWARM_SHARED)",
+        return skip(&format!(
+            "no check.py at {} (set CATSWARM_SHARED)",
             path.display()
-        );
-        return None;
+        ));
     }
     if Command::new("python3").arg("--version").output().is_err() {
-        println!("skipped: python3 is not available");
-        return None;
+        return skip("python3 is not available");
     }
     Some(path)
+}
+
+/// A comparison that cannot be made: skipped with a note, except under CI, where it fails.
+fn skip<T>(why: &str) -> Option<T> {
+    assert!(
+        std::env::var_os("CI").is_none(),
+        "CI is set, and the comparison with check.py cannot run: {why}"
+    );
+    println!("skipped: {why}");
+    None
 }
 
 /// The shared folder: `CATSWARM_SHARED`, or `shared/` beside the repository.
@@ -214,7 +223,7 @@ fn check_py_agrees_on_a_movingai_map_driven_straight() {
         std::fs::read_to_string(data.join(map)),
         std::fs::read_to_string(data.join(scen)),
     ) else {
-        println!("skipped: no {map} / {scen} in {}", data.display());
+        let _: Option<()> = skip(&format!("no {map} / {scen} in {}", data.display()));
         return;
     };
     let toml = format!(
