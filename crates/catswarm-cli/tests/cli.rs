@@ -1,5 +1,9 @@
 //! The command line against CONTRACT.md: outputs, exit codes, and the messages for bad input.
 //! One test binary for the crate (faster to link); each test is named after what it guards.
+//! Exit codes are the ones the contract requires for the input, never read back from the run's
+//! own report, and the report's numbers are recomputed from trajectories.csv ([`oracle`]).
+
+mod oracle;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -41,14 +45,23 @@ fn read_report(dir: &Path) -> Value {
     serde_json::from_str(&text).expect("report.json is JSON")
 }
 
-/// The exit status the contract asks for, given what the report says.
-fn expected_code(report: &Value) -> i32 {
-    let s = &report["summary"];
-    if s["reached"] == s["robots"] && s["collisions"] == 0 {
-        0
-    } else {
-        1
+/// The paper scenario's distances and its two 1 x 1 blocks.
+fn paper_rules() -> oracle::Rules {
+    rules(1.0, 0.5, &[("M1", (1.0, 1.0)), ("M2", (1.0, 1.0))])
+}
+
+fn rules(separation: f64, clearance: f64, blocks: &[(&str, (f64, f64))]) -> oracle::Rules {
+    oracle::Rules {
+        separation,
+        clearance,
+        resolution: 1.0,
+        sizes: blocks.iter().map(|(n, s)| (n.to_string(), *s)).collect(),
     }
+}
+
+/// The report in `dir` checked against `dir/trajectories.csv`; the violations found there.
+fn check_outputs(dir: &Path, rules: &oracle::Rules) -> Vec<oracle::Found> {
+    oracle::check_report(&read_report(dir), &oracle::read_csv(dir), rules)
 }
 
 /// A folder holding scenario files; every run writes into `out/` under it.
@@ -115,16 +128,15 @@ const ONE_AGENT_SCEN: &str = "version 1\n0\topen.map\t4\t4\t0\t0\t3\t3\t4.242640
 // ---- the outputs -------------------------------------------------------------------------------
 
 #[test]
-fn demo_writes_the_contract_report_and_trajectories() {
+fn demo_exits_0_and_writes_the_contract_report_and_trajectories() {
     let case = Case::new();
     let out = catswarm(case.path(), &["demo", "--out", "out"]);
+    // The paper's scenario is solved without a violation: the contract's exit 0.
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let report = read_report(&case.out());
-    assert_eq!(
-        out.status.code(),
-        Some(expected_code(&report)),
-        "{}",
-        stderr(&out)
-    );
+    let found = check_outputs(&case.out(), &paper_rules());
+    assert!(found.is_empty(), "{found:?}");
+    assert_eq!(report["summary"]["reached"], 12);
 
     assert_eq!(report["format"], "catswarm-report/1");
     assert_eq!(report["scenario"], "paper-12");
@@ -419,13 +431,10 @@ fn a_json_scenario_with_the_same_fields_runs() {
 "#,
     );
     let out = case.run("s.json");
+    // Two robots crossing an open 10 x 10 room: solvable, so exit 0.
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let report = read_report(&case.out());
-    assert_eq!(
-        out.status.code(),
-        Some(expected_code(&report)),
-        "{}",
-        stderr(&out)
-    );
+    check_outputs(&case.out(), &rules(1.0, 0.5, &[]));
     assert_eq!(report["scenario"], "json-two");
     assert_eq!(report["seed"], 7);
     assert_eq!(report["robots"][1]["goal"], serde_json::json!([8.0, 1.0]));
@@ -440,13 +449,10 @@ fn a_map_and_scen_are_read_relative_to_the_scenario_file() {
         "[workspace]\nmap = \"open.map\"\n[robots_from_scen]\nfile = \"open.scen\"\ncount = 1\n",
     );
     let out = case.run("maps/s.toml");
+    // One agent on an open 4 x 4 map: solvable, so exit 0.
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let report = read_report(&case.out());
-    assert_eq!(
-        out.status.code(),
-        Some(expected_code(&report)),
-        "{}",
-        stderr(&out)
-    );
+    check_outputs(&case.out(), &rules(1.0, 0.5, &[]));
     assert_eq!(
         report["scenario"], "s",
         "the default name is the file's stem"
@@ -469,28 +475,148 @@ fn a_closed_stdout_pipe_is_not_an_error() {
     let out = child.wait_with_output().unwrap();
     let err = stderr(&out);
     assert!(!err.contains("panicked") && !err.contains("error"), "{err}");
+    // The demo still succeeds, and says so in its status.
+    assert_eq!(out.status.code(), Some(0));
+    assert!(case.out().join("trajectories.csv").is_file());
+}
+
+// ---- exit codes the contract requires, and the report against trajectories.csv ----------------
+
+#[test]
+fn small_solvable_scenarios_exit_0_with_every_robot_home() {
+    let case = Case::new();
+    let circle = "[workspace]\nwidth = 12.0\nheight = 12.0\nboundary = \"circle\"\n\
+        [[obstacles]]\nrect = { min = [5.0, 5.0], max = [7.0, 7.0] }\n\
+        [[robots]]\nname = \"A\"\nstart = [2.0, 6.0]\ngoal = [10.0, 6.0]\n\
+        [[robots]]\nname = \"B\"\nstart = [6.0, 2.0]\ngoal = [6.0, 10.0]\n";
+    case.file("rect.toml", &format!("{WS}{R1}"))
+        .file("circle.toml", circle)
+        .file("open.map", OPEN_MAP)
+        .file("open.scen", ONE_AGENT_SCEN)
+        .file(
+            "map.toml",
+            "[workspace]\nmap = \"open.map\"\n[robots_from_scen]\nfile = \"open.scen\"\ncount = 1\n",
+        );
+    for f in ["rect.toml", "circle.toml", "map.toml"] {
+        let out = case.run(f);
+        assert_eq!(out.status.code(), Some(0), "{f}: {}", stderr(&out));
+        let found = check_outputs(&case.out(), &rules(1.0, 0.5, &[]));
+        assert!(found.is_empty(), "{f}: {found:?}");
+        let s = &read_report(&case.out())["summary"];
+        assert_eq!(s["reached"], s["robots"], "{f}");
+        std::fs::remove_dir_all(case.out()).unwrap();
+    }
+}
+
+#[test]
+fn a_run_cut_short_by_max_steps_exits_1_and_still_writes_its_outputs() {
+    let case = Case::new();
+    case.file("s.toml", &format!("{WS}{R1}[sim]\nmax_steps = 1\n"));
+    let out = case.run("s.toml");
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    let report = read_report(&case.out());
+    check_outputs(&case.out(), &rules(1.0, 0.5, &[]));
+    let s = &report["summary"];
     assert_eq!(
-        out.status.code(),
-        Some(expected_code(&read_report(&case.out())))
+        (s["steps"].as_u64(), s["reached"].as_u64()),
+        (Some(1), Some(0))
+    );
+    assert!(s["makespan"].is_null() && report["robots"][0]["arrival_step"].is_null());
+    assert_eq!(s["sum_of_costs"], 0);
+    assert!(
+        stdout(&out).contains("0/1 robots reached"),
+        "{}",
+        stdout(&out)
     );
 }
+
+#[test]
+fn an_unreachable_goal_exits_2_writes_nothing_and_names_the_robot() {
+    let case = Case::new();
+    // The goal (2, 2) is walled in by blocked cells.
+    case.file(
+        "walled.map",
+        "type octile\nheight 4\nwidth 4\nmap\n....\n.@@@\n.@.@\n.@@@\n",
+    )
+    .file(
+        "s.toml",
+        "[workspace]\nmap = \"walled.map\"\n\
+         [[robots]]\nname = \"R1\"\nstart = [0.0, 0.0]\ngoal = [2.0, 2.0]\n",
+    );
+    case.refuses("s.toml", &["s.toml:", "R1", "unreachable"]);
+}
+
+/// In a one-cell-wide corridor a block comes at R, which starts on its goal: R steps towards it
+/// and back (1 from the block at each step, the clearance 0.5 kept), and the run ends when R is
+/// home again. Its arrival is the step it came back, not step 0 when it first stood there.
+#[test]
+fn arrival_step_is_the_return_of_a_robot_that_left_its_goal() {
+    let case = Case::new();
+    case.file("corridor.map", "type octile\nheight 1\nwidth 5\nmap\n.....\n")
+        .file(
+            "s.toml",
+            "[workspace]\nmap = \"corridor.map\"\n\
+             [[moving_obstacles]]\nname = \"M\"\ncenter = [1.0, 0.0]\nsize = [1.0, 1.0]\nvelocity = [1.0, 0.0]\n\
+             [[robots]]\nname = \"R\"\nstart = [4.0, 0.0]\ngoal = [4.0, 0.0]\n",
+        );
+    let out = case.run("s.toml");
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let csv = oracle::read_csv(&case.out());
+    let r = &csv.robots[0];
+    let left = r.pos.iter().position(|p| *p != (4.0, 0.0));
+    assert!(left.is_some(), "R should leave its goal: {:?}", r.pos);
+    let report = read_report(&case.out());
+    let back = report["robots"][0]["arrival_step"]
+        .as_u64()
+        .expect("R arrives");
+    assert!(
+        back as usize > left.unwrap(),
+        "arrival {back}, left at {left:?}"
+    );
+    assert_eq!(back, oracle::arrival(r, (4.0, 0.0)).unwrap() as u64);
+    check_outputs(&case.out(), &rules(1.0, 0.5, &[("M", (1.0, 1.0))]));
+}
+
+/// A world the randomized safety property found (tests/props in the core crate): a 1.5 x 0.5
+/// block at half speed sweeps R1 in a small circular room. The run must exit 1, and its
+/// report must list each violation at its step with the distance measured here.
+#[test]
+fn a_run_with_a_violation_exits_1_and_reports_each_at_its_step_and_distance() {
+    let case = Case::new();
+    case.file("s.toml", SWEPT_BY_A_BLOCK);
+    let out = case.run("s.toml");
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    let found = check_outputs(&case.out(), &rules(1.0, 0.5, &[("M0", (1.5, 0.5))]));
+    assert!(!found.is_empty(), "the block should reach R1");
+    assert!(found
+        .iter()
+        .all(|f| f.0 == "robot-moving-obstacle" && f.2 == ["R1", "M0"]));
+    let report = read_report(&case.out());
+    let v = &report["violations"][0];
+    assert!(v["step"].as_u64().unwrap() > 0 && v["distance"].as_f64().unwrap() < 0.5);
+}
+
+const SWEPT_BY_A_BLOCK: &str = "name = \"prop\"\nseed = 108553369\n\
+    [workspace]\nwidth = 8.0\nheight = 8.0\nboundary = \"circle\"\nspherical = true\n\
+    [[obstacles]]\nrect = { min = [7.0, 2.0], max = [8.0, 5.0] }\n\
+    [[moving_obstacles]]\nname = \"M0\"\ncenter = [4.5, 3.5]\nsize = [1.5, 0.5]\nvelocity = [0.5, 0.0]\n\
+    [[robots]]\nname = \"R0\"\nstart = [3.0, 1.0]\ngoal = [5.0, 3.0]\n\
+    [[robots]]\nname = \"R1\"\nstart = [2.0, 2.0]\ngoal = [5.0, 6.0]\n\
+    [[robots]]\nname = \"R2\"\nstart = [2.0, 4.0]\ngoal = [5.0, 2.0]\n\
+    [sim]\nmax_steps = 40\nrobot_separation = 1.0\nmoves = 8\nmethod = \"catswarm\"\n";
 
 // ---- verify ------------------------------------------------------------------------------------
 
 #[test]
-fn verify_on_a_demos_output_exits_as_the_report_says() {
+fn verify_on_a_demos_output_exits_0_and_repeats_the_reports_counts() {
     let case = Case::new();
     let paper = paper_toml();
     let paper = paper.to_str().unwrap();
     catswarm(case.path(), &["demo", "--out", "out"]);
     let report = read_report(&case.out());
     let out = catswarm(case.path(), &["verify", paper, "out"]);
-    assert_eq!(
-        out.status.code(),
-        Some(expected_code(&report)),
-        "{}",
-        stderr(&out)
-    );
+    // The demo's trajectories break no rule and bring every robot home: exit 0.
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let text = stdout(&out);
     let s = &report["summary"];
     let want = format!("verifier: {} violation", s["collisions"]);
@@ -808,8 +934,8 @@ fn bench_runs_a_suite_and_writes_results_summary_and_figure() {
     let case = Case::new();
     case.file("tiny.toml", TINY_SUITE);
     let out = bench(&case, &["tiny.toml", "--out", "b", "--jobs", "2"]);
-    let code = out.status.code();
-    assert!(code == Some(0) || code == Some(1), "{}", stderr(&out));
+    // Every instance of this suite is solved (checked row by row below): exit 0.
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert!(
         stdout(&out).contains("bench tiny: 8 instances"),
         "{}",
@@ -840,7 +966,7 @@ fn bench_runs_a_suite_and_writes_results_summary_and_figure() {
     for r in &rows {
         assert_eq!(r.len(), RESULTS_HEADER.split(',').count());
         assert_eq!((r[0].as_str(), r[1].as_str()), ("empty-8-8", "random-1"));
-        assert!(["solved", "incomplete", "timeout"].contains(&r[column("status")].as_str()));
+        assert_eq!(r[column("status")], "solved", "{r:?}");
         let lb: u64 = r[column("lower_bound")].parse().expect("a lower bound");
         assert!(lb > 0);
         if r[column("status")] == "solved" {
@@ -854,9 +980,6 @@ fn bench_runs_a_suite_and_writes_results_summary_and_figure() {
         let rss: f64 = r[column("peak_rss_mb")].parse().expect("VmHWM is read");
         assert!(rss > 0.0);
     }
-    // Without blocks an open 8 x 8 map with 2 robots is solved.
-    assert_eq!(rows[0][column("status")], "solved");
-    assert_eq!(rows[1][column("status")], "solved");
     let summary = std::fs::read_to_string(dir.join("summary.md")).unwrap();
     assert!(summary.starts_with("# Benchmark: tiny"));
     assert_eq!(
@@ -899,7 +1022,8 @@ fn bench_with_flags_runs_the_same_instances_as_a_suite_file() {
             "b",
         ],
     );
-    assert!(out.status.code() != Some(2), "{}", stderr(&out));
+    // The same 8 instances, all solved: exit 0.
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let strip = |rows: Vec<Vec<String>>| -> Vec<Vec<String>> {
         rows.into_iter()
             .map(|r| r[..column("offline_seconds")].to_vec())
@@ -1038,7 +1162,10 @@ fn run_with_moves_4_drives_only_axis_aligned_unit_moves() {
         ),
     );
     let out = case.run("four.toml");
-    assert!(out.status.code() != Some(2), "{}", stderr(&out));
+    // 30 robots of random-32-32-10 with MAPF's moves are all brought home: exit 0.
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let found = check_outputs(&case.out(), &rules(1.0, 0.5, &[]));
+    assert!(found.is_empty(), "{found:?}");
     let text = std::fs::read_to_string(case.out().join("trajectories.csv")).unwrap();
     let mut last: std::collections::HashMap<String, (f64, f64)> = Default::default();
     let mut moves = 0;

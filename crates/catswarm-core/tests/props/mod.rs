@@ -19,9 +19,14 @@ use catswarm_core::Workspace;
 
 use world::{world, World};
 
-/// `cases` cases, failures kept in `file` (relative to the crate: `cargo test` runs there). The
-/// default place, beside the source, cannot be found for an integration test's module.
+/// `cases` cases (or `PROPTEST_CASES`, for a quicker run such as mutation testing's), failures
+/// kept in `file` (relative to the crate: `cargo test` runs there). The default place, beside the
+/// source, cannot be found for an integration test's module.
 pub fn config(cases: u32, file: &'static str) -> ProptestConfig {
+    let cases = std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(cases);
     ProptestConfig {
         cases,
         max_global_rejects: cases,
