@@ -120,7 +120,8 @@ async function main() {
     const reached = report.robots.filter((r) => r.reached).length;
     if (atGoal === reached) pass(`${atGoal}/${reached} robots that reached their goals are drawn there`);
 
-    // The toggles redraw without errors; the field changes what is drawn.
+    // The toggles redraw without a page error, and the canvas can still be read afterwards (the
+    // corner pixel before them is printed; what they draw is not compared).
     const before = await page.evaluate(() => catswarmReplay.pixel(10, 10).join(","));
     for (const id of ["#field", "#paths", "#trails", "#labels"]) await page.click(id);
     const after = await page.evaluate(() => {

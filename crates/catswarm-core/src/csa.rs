@@ -178,7 +178,7 @@ mod tests {
     }
 
     #[test]
-    fn eq13_prefers_the_forward_path_among_equal_lengths() {
+    fn eq13_as_written_prefers_the_folded_path_among_equal_lengths() {
         // Both paths have 3 points; the straight one spreads its points wider (D larger) than the
         // folded one, so eq. 13 as written picks the folded one. Worked by hand:
         // straight (0,0),(1,0),(2,0): D = 1 + 2 + 1 = 4, D/L = 4/3;

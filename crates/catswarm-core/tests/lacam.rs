@@ -191,8 +191,9 @@ fn plan_cost_counts_each_robot_from_its_last_arrival() {
 }
 
 /// 200 robots on random-32-32-10 (22% of its free cells) with MAPF's rules: every robot home,
-/// no violation, the sum of costs within 1.5 times the lower bound, and the robots only ever
-/// followed the plan.
+/// no violation, the sum of costs within 1.5 times the lower bound, and no robot ever in seek or
+/// track mode (the reactive layer's own moves; its waits look like the plan's, so this does not
+/// prove that every move was the plan's).
 #[test]
 fn catswarm_plans_a_dense_map_jointly_within_half_again_the_lower_bound() {
     let sc = on_map("random-32-32-10", 200, 4, 0.7, "catswarm");

@@ -258,8 +258,10 @@ max_steps = 500
     assert_success(&sc, &run, &v);
 }
 
+/// Every random choice comes from the scenario's seed: the same seed gives the same tracks,
+/// modes and blocks, and another seed (2) drives the paper's robots differently.
 #[test]
-fn same_seed_gives_the_same_run_and_another_seed_may_not() {
+fn same_seed_gives_the_same_run_and_seed_2_another() {
     let sc = Scenario::paper();
     let (a, _) = run(&sc);
     let (b, _) = run(&sc);
@@ -272,6 +274,10 @@ fn same_seed_gives_the_same_run_and_another_seed_may_not() {
             .collect::<Vec<Vec<Mode>>>()
     };
     assert_eq!(modes(&a), modes(&b));
+    let mut other = sc.clone();
+    other.seed = 2;
+    let (c, _) = run(&other);
+    assert_ne!(a.robots, c.robots, "seed 2 gives the same tracks as seed 1");
 }
 
 /// The lazy, heuristic-guided distance-to-goal field must give exactly the eager Dijkstra's

@@ -5,5 +5,6 @@ mod bench;
 mod lacam;
 mod online;
 mod props;
+mod report;
 mod suite;
 mod verify;

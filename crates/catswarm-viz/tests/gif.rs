@@ -22,14 +22,18 @@ fn the_paper_demo_gif_has_a_frame_per_step_and_stays_under_2_mb() {
         frames += 1;
     }
     assert_eq!(frames, p.run.steps + 1, "every step is a frame");
-    // At step 0 every robot is drawn in the path/start colour.
+    // At step 0 the start colour covers more than 20 pixels per robot: a count over the whole
+    // frame (robots are drawn in it), not a check that each robot is.
     let first = first.unwrap();
     let c = style::mode_color(catswarm_core::run::Mode::Start);
     let hits = first
         .chunks_exact(4)
         .filter(|px| px[0] == c.0 && px[1] == c.1 && px[2] == c.2)
         .count();
-    assert!(hits > 12 * 20, "robots are drawn ({hits} pixels)");
+    assert!(
+        hits > 12 * 20,
+        "{hits} pixels of the start colour at step 0"
+    );
 }
 
 #[test]
