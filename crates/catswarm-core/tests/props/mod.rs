@@ -5,6 +5,7 @@
 //! per property) and replayed first on every run.
 
 mod joint;
+mod kernels;
 mod planted;
 pub mod world;
 
