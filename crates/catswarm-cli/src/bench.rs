@@ -83,7 +83,7 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
         &[
             ("results.csv", bench::results_csv(&rows).into_bytes()),
             ("summary.md", bench::summary_md(&rows, info).into_bytes()),
-            ("scaling.svg", bench::scaling_svg(&rows).into_bytes()),
+            ("scaling.svg", catswarm_viz::scaling_svg(&rows).into_bytes()),
         ],
     )?;
     let count = |s: Status| rows.iter().filter(|r| r.status == s).count();

@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use catswarm_core::offline::{plan_all, OfflinePath};
 use catswarm_core::report::{self, PlanReport, RunReport, Timings};
-use catswarm_core::{sim, verify, Workspace};
+use catswarm_core::{online, verify, Workspace};
 use catswarm_viz::Scene;
 
 use crate::args::{Command, OutOpts, RunOpts};
@@ -63,7 +63,7 @@ fn run(mut loaded: Loaded, opts: &RunOpts) -> Result<Outcome, Fatal> {
 
     let t = Instant::now();
     let mut bar = Progress::new("online phase", u64::from(sc.sim.max_steps));
-    let run = sim::simulate_with(sc, &ws, &paths, &mut |step| bar.set(step as u64));
+    let run = online::simulate_with(sc, &ws, &paths, &mut |step| bar.set(step as u64));
     bar.finish();
     let online_seconds = t.elapsed().as_secs_f64();
 

@@ -22,11 +22,12 @@ mod common;
 use std::hint::black_box;
 
 use catswarm_core::bench::{Bfs, Instance};
-use catswarm_core::navigate::GoalField;
 use catswarm_core::offline::plan_all;
-use catswarm_core::sim::simulate;
+use catswarm_core::offline::{apf, astar};
+use catswarm_core::online::navigate::GoalField;
+use catswarm_core::online::simulate;
 use catswarm_core::verify::verify;
-use catswarm_core::{apf, astar, report, Scenario, Workspace};
+use catswarm_core::{report, Scenario, Workspace};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 const MAP: &str = "Berlin_1_256";

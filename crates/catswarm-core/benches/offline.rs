@@ -13,8 +13,9 @@ mod common;
 
 use std::hint::black_box;
 
+use catswarm_core::offline::{self, astar};
 use catswarm_core::scenario::{Format, Scenario, Source};
-use catswarm_core::{astar, offline, Workspace};
+use catswarm_core::Workspace;
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn map_scenario(map: &str, scen: &str, count: usize) -> Option<Scenario> {

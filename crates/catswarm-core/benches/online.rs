@@ -16,13 +16,13 @@ use std::hint::black_box;
 use catswarm_core::bench::Instance;
 use catswarm_core::scenario::Scenario;
 use catswarm_core::verify::{verify, Trajectories};
-use catswarm_core::{offline, sim, Workspace};
+use catswarm_core::{offline, online, Workspace};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn whole_process(sc: &Scenario) -> (usize, usize, usize) {
     let ws = Workspace::new(&sc.world);
     let paths = offline::plan_all(&ws, &sc.robots, &sc.apf).expect("plannable");
-    let run = sim::simulate(sc, &ws, &paths);
+    let run = online::simulate(sc, &ws, &paths);
     let t = Trajectories {
         robots: run.robots.iter().map(|r| r.positions.clone()).collect(),
         blocks: run.blocks.clone(),
@@ -71,7 +71,7 @@ fn bench_berlin(c: &mut Criterion) {
     let ws = Workspace::new(&sc.world);
     let paths = offline::plan_all(&ws, &sc.robots, &sc.apf).expect("plannable");
     let t0 = std::time::Instant::now();
-    let run = sim::simulate(&sc, &ws, &paths);
+    let run = online::simulate(&sc, &ws, &paths);
     let secs = t0.elapsed().as_secs_f64();
     let goals = sc
         .robots
@@ -96,7 +96,7 @@ fn bench_berlin(c: &mut Criterion) {
     let mut group = c.benchmark_group("berlin-1000-blocks-20");
     group.sample_size(10);
     group.bench_function("online", |b| {
-        b.iter(|| black_box(sim::simulate(&sc, &ws, &paths).steps))
+        b.iter(|| black_box(online::simulate(&sc, &ws, &paths).steps))
     });
     group.finish();
 }

@@ -8,9 +8,9 @@ use catswarm_core::bench::{
     self, build_scenario, lower_bound, place_blocks, run_instance, run_suite, Files, Instance, Row,
     Status, Suite, BLOCK_START_DISTANCE,
 };
-use catswarm_core::navigate::GoalField;
 use catswarm_core::offline::plan_all;
-use catswarm_core::sim::{simulate, simulate_until};
+use catswarm_core::online::navigate::GoalField;
+use catswarm_core::online::{simulate, simulate_until};
 use catswarm_core::{Point, Scenario, Workspace};
 
 fn data(name: &str) -> String {
@@ -335,13 +335,6 @@ fn suite_results_come_in_suite_order_whatever_the_threads() {
     let csv = bench::results_csv(&one);
     assert_eq!(csv.lines().next(), Some(bench::RESULTS_HEADER));
     assert_eq!(csv.lines().count(), 9);
-    let svg = bench::scaling_svg(&one);
-    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
-    assert_eq!(
-        svg.matches("<polyline").count(),
-        2 * 4,
-        "4 variants, 2 panels"
-    );
     let md = bench::summary_md(
         &one,
         bench::RunInfo {

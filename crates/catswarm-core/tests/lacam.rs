@@ -4,9 +4,9 @@
 use catswarm_core::geometry::closest_approach;
 use catswarm_core::lacam::{cost, solve, Budget, Outcome};
 use catswarm_core::offline::plan_all;
+use catswarm_core::online::simulate;
 use catswarm_core::run::{Mode, Run};
 use catswarm_core::scenario::{Format, Scenario, Source};
-use catswarm_core::sim::simulate;
 use catswarm_core::verify::{verify, Trajectories, Verdict};
 use catswarm_core::workspace::Node;
 use catswarm_core::Workspace;

@@ -2,9 +2,9 @@
 //! the independent verifier.
 
 use catswarm_core::offline::plan_all;
+use catswarm_core::online::simulate;
 use catswarm_core::run::{Mode, Run};
 use catswarm_core::scenario::{Format, Scenario, Source};
-use catswarm_core::sim::simulate;
 use catswarm_core::verify::{verify, Trajectories, Verdict};
 use catswarm_core::{Point, Workspace};
 
@@ -278,8 +278,8 @@ fn same_seed_gives_the_same_run_and_another_seed_may_not() {
 /// lengths (the oracle in `astar::distance_field`), whichever node is asked first.
 #[test]
 fn lazy_goal_field_equals_eager_dijkstra_on_maps() {
-    use catswarm_core::astar::distance_field;
-    use catswarm_core::navigate::GoalField;
+    use catswarm_core::offline::astar::distance_field;
+    use catswarm_core::online::navigate::GoalField;
     for (map, scen) in [
         ("maze-32-32-2.map", "maze-32-32-2-random-1.scen"),
         ("room-32-32-4.map", "room-32-32-4-random-1.scen"),

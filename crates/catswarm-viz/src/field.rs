@@ -4,8 +4,8 @@
 
 use std::fmt::Write;
 
-use catswarm_core::apf;
 use catswarm_core::geometry::Point;
+use catswarm_core::offline::apf;
 use catswarm_core::scenario::Boundary;
 use catswarm_core::{Scenario, Workspace};
 

@@ -8,6 +8,7 @@
 //! | [`field_svg`] | `field.svg` | Fig. 2: total potential (eq. 4) and the force (eq. 8) for one robot's goal |
 //! | [`replay_gif`] | `replay.gif` | Fig. 7: the online phase, robots coloured by mode, moving blocks |
 //! | [`replay_html`] | `replay.html` | all of it, interactive, in one self-contained file |
+//! | [`scaling_svg`] | `scaling.svg` (`catswarm bench`) | — : runtime and success against the number of robots |
 //!
 //! Every figure draws a MovingAI map with row 0 at the top (y down), as the map's text does;
 //! every other workspace with y up.
@@ -22,6 +23,7 @@ mod layers;
 mod paths;
 mod raster;
 mod replay_gif;
+mod scaling;
 pub mod style;
 mod svg;
 pub mod transform;
@@ -35,6 +37,7 @@ pub use field::Field;
 pub use html::replay_html;
 pub use paths::paths_svg;
 pub use replay_gif::{frame_steps, replay_gif, replay_gif_with, MAX_FRAMES};
+pub use scaling::scaling_svg;
 
 /// Everything a figure may show: the scenario, its prepared workspace, the offline paths, the
 /// online run and the verifier's findings (one path and one track per scenario robot).

@@ -6,7 +6,7 @@ use catswarm_core::offline::{plan_all, OfflinePath};
 use catswarm_core::run::Run;
 use catswarm_core::scenario::{Format, Source};
 use catswarm_core::verify::{self, Verdict};
-use catswarm_core::{report, sim, Scenario, Workspace};
+use catswarm_core::{online, report, Scenario, Workspace};
 use catswarm_viz::Scene;
 
 /// Everything a scene borrows.
@@ -22,7 +22,7 @@ impl Owned {
     pub fn of(sc: Scenario) -> Owned {
         let ws = Workspace::new(&sc.world);
         let paths = plan_all(&ws, &sc.robots, &sc.apf).expect("the scenario plans");
-        let run = sim::simulate(&sc, &ws, &paths);
+        let run = online::simulate(&sc, &ws, &paths);
         let verdict = verify::verify(&sc, &report::trajectories(&sc, &run));
         Owned {
             sc,

@@ -167,3 +167,60 @@ fn names_are_escaped_in_svg() {
     let doc = Document::parse(&svg).expect("still XML");
     assert!(start_y(&doc, "<b>&\"x") > 0.0);
 }
+
+/// A bench row as `catswarm bench` makes it, with made-up measurements.
+fn bench_row(robots: usize, blocks: usize, moves: u8, seconds: f64) -> catswarm_core::bench::Row {
+    use catswarm_core::bench::{Instance, Row, Separation, Status};
+    Row {
+        instance: Instance {
+            map: "empty-8-8".into(),
+            scen_kind: "random".into(),
+            scen: 1,
+            robots,
+            blocks,
+            seed: 1,
+            moves,
+            method: catswarm_core::scenario::Method::Catswarm,
+            separation: Separation::default(),
+            max_steps: None,
+        },
+        status: Status::Solved,
+        reached: robots,
+        violations: 0,
+        deadlocks_resolved: 0,
+        sum_of_costs: 10 * robots,
+        makespan: Some(10),
+        lower_bound: Some(8 * robots as u64),
+        steps: 10,
+        offline_seconds: 0.0,
+        online_seconds: seconds,
+        peak_rss_mb: None,
+    }
+}
+
+#[test]
+fn scaling_svg_draws_one_line_per_variant_in_each_of_its_two_panels() {
+    let mut rows = Vec::new();
+    for moves in [8, 4] {
+        for blocks in [0, 2] {
+            for robots in [3, 6] {
+                rows.push(bench_row(robots, blocks, moves, robots as f64 * 0.01));
+            }
+        }
+    }
+    let text = catswarm_viz::scaling_svg(&rows);
+    let doc = Document::parse(&text).expect("scaling.svg is XML");
+    let lines = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline"))
+        .count();
+    assert_eq!(lines, 2 * 4, "4 variants (moves x blocks), 2 panels");
+    // One variant alone: one line a panel.
+    let one: Vec<_> = rows
+        .iter()
+        .filter(|r| r.instance.moves == 8 && r.instance.blocks == 0)
+        .cloned()
+        .collect();
+    let text = catswarm_viz::scaling_svg(&one);
+    assert_eq!(text.matches("<polyline").count(), 2);
+}

@@ -3,8 +3,8 @@
 //! phase with a deadline, verification — and the tables and figure of what they did.
 //!
 //! No I/O here: the caller reads the map and `.scen` texts ([`Files`]), builds the scenarios with
-//! [`build_scenario`], runs them with [`run_suite`], and writes [`results_csv`], [`summary_md`]
-//! and [`scaling_svg`].
+//! [`build_scenario`], runs them with [`run_suite`], and writes [`results_csv`] and
+//! [`summary_md`] (and catswarm-viz's `scaling_svg` draws the figure from the same rows).
 //!
 //! | part | what |
 //! | --- | --- |
@@ -12,11 +12,11 @@
 //! | [`build_scenario`], [`place_blocks`] | an instance as a validated scenario, its blocks from the seed |
 //! | [`lower_bound`] | the sum of each robot's own shortest path, in steps, under the same move rule |
 //! | [`run_instance`], [`run_suite`] | one instance with a deadline; many in parallel, results in suite order |
-//! | [`results_csv`], [`summary_md`], [`scaling_svg`] | `results.csv`, `summary.md`, `scaling.svg` |
+//! | [`results_csv`], [`summary_md`] | `results.csv`, `summary.md` |
+//! | [`groups`], [`median`] | the rows a summary line (or a figure's point) stands for |
 
 mod instance;
 mod suite;
-mod svg;
 mod table;
 
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -27,13 +27,12 @@ pub use instance::{
     build_scenario, lower_bound, place_blocks, scenario_toml, Bfs, Files, BLOCK_START_DISTANCE,
 };
 pub use suite::{parse_list, Group, Suite};
-pub use svg::scaling_svg;
-pub use table::{results_csv, summary_md, RunInfo, RESULTS_HEADER};
+pub use table::{groups, median, results_csv, summary_md, Key, RunInfo, RESULTS_HEADER};
 
 use crate::offline::plan_all;
+use crate::online::simulate_until;
 use crate::report::{self, RunReport, Timings};
 use crate::scenario::Scenario;
-use crate::sim::simulate_until;
 use crate::verify::verify;
 use crate::Workspace;
 

@@ -57,7 +57,7 @@ pub fn results_csv(rows: &[Row]) -> String {
 }
 
 /// The median of `v` (the mean of the middle two for an even count); `None` when empty.
-pub(crate) fn median(mut v: Vec<f64>) -> Option<f64> {
+pub fn median(mut v: Vec<f64>) -> Option<f64> {
     if v.is_empty() {
         return None;
     }
@@ -71,7 +71,7 @@ pub(crate) fn median(mut v: Vec<f64>) -> Option<f64> {
 }
 
 /// A summary line's key: map, moves, method, separation, blocks, robots.
-pub(crate) type Key = (
+pub type Key = (
     String,
     u8,
     crate::scenario::Method,
@@ -82,7 +82,7 @@ pub(crate) type Key = (
 
 /// Rows grouped by (map, moves, blocks, robots): maps and move rules in the order they first
 /// appear, then blocks and robots ascending.
-pub(crate) fn groups(rows: &[Row]) -> Vec<(Key, Vec<&Row>)> {
+pub fn groups(rows: &[Row]) -> Vec<(Key, Vec<&Row>)> {
     let mut maps: Vec<&str> = Vec::new();
     let mut moves: Vec<u8> = Vec::new();
     for r in rows {

@@ -11,6 +11,15 @@ pub use polygon::{point_in_polygon, polygon_distance, segment_enters_polygon};
 pub use rect::{point_rect_distance, segment_rect_distance};
 pub use segment::{closest_approach, segment_point_distance, segment_segment_distance};
 
+/// Tolerance on the contract's distances. The verifier flags a distance below `limit - 1e-7`;
+/// the planners allow down to `limit - 1e-9` (`limit + MARGIN`), so robots on neighbouring cells
+/// of a unit grid (exactly one separation apart) are allowed, and rounding can never make a
+/// violation.
+pub const MARGIN: f64 = -1e-9;
+
+/// Two positions this close are the same point (a robot on its goal, on its refuge).
+pub const SAME_POINT: f64 = 1e-9;
+
 /// A position or displacement in the plane (world units).
 pub type Point = glam::DVec2;
 

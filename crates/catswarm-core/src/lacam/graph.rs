@@ -56,7 +56,7 @@ impl<'w> Graph<'w> {
         // The node and swap rules first: they hold whatever the separation (even 0).
         a1 == b1
             || (a0 == b1 && a1 == b0)
-            || closest_approach(p(a0), p(a1), p(b0), p(b1)) < self.sep + crate::sim::MARGIN
+            || closest_approach(p(a0), p(a1), p(b0), p(b1)) < self.sep + crate::geometry::MARGIN
     }
 
     /// Calls `f` for every node within [`Self::reach`] cells of `n` on both axes.

@@ -1,6 +1,6 @@
 //! Eq. 1–8 against values worked by hand, and the descent's stopping rules.
 
-use catswarm_core::apf::{self, StallReason};
+use catswarm_core::offline::apf::{self, StallReason};
 use catswarm_core::scenario::ApfParams;
 use catswarm_core::{Point, Workspace};
 

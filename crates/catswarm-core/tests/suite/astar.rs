@@ -3,7 +3,7 @@
 
 use std::ops::Add;
 
-use catswarm_core::astar::{self, Search};
+use catswarm_core::offline::astar::{self, Search};
 use catswarm_core::workspace::DIRS;
 use catswarm_core::{Point, Workspace};
 use pathfinding::num_traits::Zero;

@@ -1,6 +1,6 @@
 //! The clamped B-spline: end points, convex hull, pinning.
 
-use catswarm_core::bspline::BSpline;
+use catswarm_core::offline::bspline::BSpline;
 use catswarm_core::Point;
 use proptest::prelude::*;
 

@@ -1,6 +1,9 @@
 //! What a robot knows when it decides: the safety test and the blocks' threat.
 
-use super::*;
+use crate::geometry::{closest_approach, segment_point_distance, Point, MARGIN};
+use crate::online::detect::SpatialHash;
+use crate::online::obstacles::robot_block_distance;
+use crate::workspace::Workspace;
 
 /// What the robots know this step: everyone's current position, the commitments so far, and the
 /// blocks' positions now, next step (what Algorithm 2 uses) and a few steps further.

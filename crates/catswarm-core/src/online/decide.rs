@@ -1,7 +1,20 @@
 //! One robot's decision: collision detection (Algorithms 2–3), then track or seek mode
 //! (Algorithm 4).
 
-use super::*;
+use rand_chacha::ChaCha8Rng;
+
+use crate::geometry::Point;
+use crate::online::bot::Bot;
+use crate::online::csa;
+use crate::online::detect::detect;
+use crate::online::navigate::GoalFields;
+use crate::online::view::StepView;
+use crate::run::Mode;
+use crate::scenario::Scenario;
+
+/// Eq. 13 sums the distances between every pair of a copy's path points, O(N²): we score the
+/// first points of each path only, where tied copies differ (their ways soon merge).
+const TIE_BREAK_POINTS: usize = 48;
 
 /// One robot's decision: its next position, how it got there, and whether to replan from there
 /// (Step 6.6, after a seek move).
@@ -14,7 +27,7 @@ pub(super) fn decide(
     sc: &Scenario,
     unit: f64,
     rng: &mut ChaCha8Rng,
-    fields: &mut [Option<Option<GoalField>>],
+    fields: &mut GoalFields,
     scratch: &mut Vec<usize>,
     objects: &mut Vec<(usize, Point, Point)>,
 ) -> (Point, Mode, bool) {
@@ -24,7 +37,8 @@ pub(super) fn decide(
     if !stay_ok && view.danger(here) > 0.0 {
         // A block will come where the robot stands: escape through its foreseen positions.
         let target = b.evade.as_ref().map_or(b.goal, |e| e.refuge);
-        if let Some(q) = crate::escape::escape(i, here, target, sc.sim.moves, view, scratch) {
+        if let Some(q) = crate::online::escape::escape(i, here, target, sc.sim.moves, view, scratch)
+        {
             if q == here {
                 return (here, Mode::Wait, false);
             }
@@ -54,7 +68,7 @@ pub(super) fn decide(
     let intent_ok = intent != here
         && view.safe(i, here, intent, scratch)
         && (view.danger(intent) == 0.0
-            || may_cross && crate::escape::can_clear(i, intent, sc.sim.moves, view));
+            || may_cross && crate::online::escape::can_clear(i, intent, sc.sim.moves, view));
     if !det.collision() && !block_near && intent_ok {
         return (intent, Mode::Path, false);
     }
@@ -76,7 +90,7 @@ pub(super) fn decide(
 }
 
 /// Whether robot `i` may step into a block's lane while the block is still some steps off: only
-/// when it has waited at the lane for a while ([`crate::deadlock::STALL_STEPS`]; a lane swept
+/// when it has waited at the lane for a while ([`crate::online::deadlock::STALL_STEPS`]; a lane swept
 /// every few steps would otherwise stop it for good) and no robot stands within two separations
 /// (a crowd may close the way out it counted on).
 fn may_cross_lanes(
@@ -86,7 +100,7 @@ fn may_cross_lanes(
     unit: f64,
     scratch: &mut Vec<usize>,
 ) -> bool {
-    if b.stall < crate::deadlock::STALL_STEPS {
+    if b.stall < crate::online::deadlock::STALL_STEPS {
         return false;
     }
     view.hash.near(b.pos, 2.0 * unit, scratch);
@@ -104,7 +118,7 @@ fn seek(
     view: &StepView<'_>,
     sc: &Scenario,
     rng: &mut ChaCha8Rng,
-    fields: &mut [Option<Option<GoalField>>],
+    fields: &mut GoalFields,
     scratch: &mut Vec<usize>,
     replan: bool,
 ) -> (Point, Mode, bool) {
@@ -113,7 +127,7 @@ fn seek(
     let copies = csa::seek_copies(here, ws.resolution, &sc.csa, sc.sim.moves, rng);
     let target = b.evade.as_ref().map_or(b.goal, |e| e.refuge);
     let f = if b.evade.is_none() {
-        field(fields, ws, i, b.goal, b.pos)
+        fields.field(ws, i, b.goal, b.pos)
     } else {
         None
     };
@@ -131,8 +145,9 @@ fn seek(
             // A place a block will reach costs heavily, unless the robot may cross and can still
             // get clear.
             let danger = view.danger(c);
-            let cross =
-                danger > 0.0 && may_cross && crate::escape::can_clear(i, c, sc.sim.moves, view);
+            let cross = danger > 0.0
+                && may_cross
+                && crate::online::escape::can_clear(i, c, sc.sim.moves, view);
             let threat = if cross { 0.0 } else { danger };
             let fit = fitness(c) + 1e3 * threat;
             if fit.is_finite() {

@@ -21,7 +21,7 @@ use crate::workspace::{Node, Workspace, DIRS};
 ///
 /// # Example
 /// ```
-/// use catswarm_core::{astar, scenario::{Format, Scenario, Source}, Workspace};
+/// use catswarm_core::{offline::astar, scenario::{Format, Scenario, Source}, Workspace};
 /// let text = "[workspace]\nwidth = 4.0\nheight = 4.0\n[[robots]]\nname = \"R\"\nstart = [0.5, 0.5]\ngoal = [3.0, 3.0]\n";
 /// let sc = Scenario::load(Source { path: "s.toml", stem: "s", text, format: Format::Toml }, &mut |_| Err("".into())).unwrap();
 /// let ws = Workspace::new(&sc.world);

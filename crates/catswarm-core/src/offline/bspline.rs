@@ -18,7 +18,7 @@ use crate::geometry::Point;
 ///
 /// # Example
 /// ```
-/// use catswarm_core::{bspline::BSpline, Point};
+/// use catswarm_core::{offline::bspline::BSpline, Point};
 /// let ctrl = [Point::new(0.0, 0.0), Point::new(1.0, 2.0), Point::new(3.0, 2.0), Point::new(4.0, 0.0)];
 /// let s = BSpline::new(&ctrl);
 /// let pts = s.sample(8);

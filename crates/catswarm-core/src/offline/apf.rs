@@ -23,7 +23,7 @@ const SINGULAR: f64 = 1e-12;
 ///
 /// # Example
 /// ```
-/// use catswarm_core::{apf, scenario::ApfParams, Point};
+/// use catswarm_core::{offline::apf, scenario::ApfParams, Point};
 /// // ζ = 0.5, d = 5 ≤ d*goal = 15: ½ · 0.5 · 5² = 6.25
 /// let u = apf::attractive_potential(Point::new(3.0, 4.0), Point::ZERO, &ApfParams::default());
 /// assert!((u - 6.25).abs() < 1e-12);
@@ -42,7 +42,7 @@ pub fn attractive_potential(q: Point, goal: Point, p: &ApfParams) -> f64 {
 ///
 /// # Example
 /// ```
-/// use catswarm_core::{apf, scenario::ApfParams, Point};
+/// use catswarm_core::{offline::apf, scenario::ApfParams, Point};
 /// // d = 50 > 15: 15 · 0.5 · (30, 40) / 50 = (4.5, 6)
 /// let g = apf::attractive_gradient(Point::new(30.0, 40.0), Point::ZERO, &ApfParams::default());
 /// assert!((g - Point::new(4.5, 6.0)).length() < 1e-12);
@@ -62,7 +62,7 @@ pub fn attractive_gradient(q: Point, goal: Point, p: &ApfParams) -> Point {
 ///
 /// # Example
 /// ```
-/// use catswarm_core::{apf, scenario::ApfParams};
+/// use catswarm_core::{offline::apf, scenario::ApfParams};
 /// // η = 1, Q* = 1, d = 0.5: ½ · (1/0.5 − 1/1)² = 0.5
 /// assert!((apf::repulsive_potential(0.5, &ApfParams::default()) - 0.5).abs() < 1e-12);
 /// assert_eq!(apf::repulsive_potential(1.5, &ApfParams::default()), 0.0);
@@ -93,7 +93,7 @@ pub fn repulsive_potential(d: f64, p: &ApfParams) -> f64 {
 ///
 /// # Example
 /// ```
-/// use catswarm_core::{apf, scenario::ApfParams, Point};
+/// use catswarm_core::{offline::apf, scenario::ApfParams, Point};
 /// // Unit disc at the origin, q = (0, 1.5): c = (0, 1), d = 0.5, ∇d = (0, 1);
 /// // η (1/1 − 1/0.5) (1/0.25) ∇d = −4 ∇d = (0, −4): its negative pushes q away, up.
 /// let g = apf::repulsive_gradient(Point::new(0.0, 1.5), Point::new(0.0, 1.0), 0.5, &ApfParams::default());

@@ -278,3 +278,43 @@ impl GoalField {
         step
     }
 }
+
+/// Every robot's distance-to-goal field, each made on first use (`Some(None)`: made, and the goal
+/// cannot be reached from where the robot stood).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct GoalFields(Vec<Option<Option<GoalField>>>);
+
+impl GoalFields {
+    /// No field made yet, for `n` robots.
+    pub(crate) fn new(n: usize) -> GoalFields {
+        GoalFields(vec![None; n])
+    }
+
+    /// Robot `i`'s field, made on first use with its search aimed at `from`.
+    pub(crate) fn field(
+        &mut self,
+        ws: &Workspace,
+        i: usize,
+        goal: Point,
+        from: Point,
+    ) -> Option<&GoalField> {
+        self.0[i]
+            .get_or_insert_with(|| GoalField::toward(ws, goal, from))
+            .as_ref()
+    }
+
+    /// Robot `i`'s field if it has been made and reaches the goal.
+    pub(crate) fn made(&self, i: usize) -> Option<&GoalField> {
+        self.0[i].as_ref().and_then(|f| f.as_ref())
+    }
+
+    /// How many nodes each made field has settled (for `CATSWARM_DEBUG_FIELDS`).
+    pub(crate) fn settled(&self) -> Vec<usize> {
+        self.0
+            .iter()
+            .flatten()
+            .flatten()
+            .map(|f| f.settled())
+            .collect()
+    }
+}

@@ -5,8 +5,12 @@
 //! reactive layer (collision detection, the cat swarm's seek and track modes, escapes, pushes)
 //! takes over; once every robot stands on a node again, the fleet is planned anew from there.
 
-use super::*;
+use crate::geometry::Point;
 use crate::lacam::{self, Budget, Fleet, Outcome};
+use crate::online::bot::Bot;
+use crate::online::view::StepView;
+use crate::scenario::{Method, Scenario};
+use crate::workspace::{Node, Workspace};
 
 /// Steps ahead a followed plan must be clear of the blocks (the reactive layer then has these
 /// steps to get a robot out of a block's way).

@@ -1,14 +1,14 @@
 //! Getting out of a block's way, beyond the paper. The paper's robots see the blocks' current
 //! and next positions only (Algorithm 2), which is too late in a corridor: a robot that waits for
 //! a block to pass is run over. Blocks do not react to robots, so their future is known exactly
-//! (see `sim::StepView`); a robot that a block will reach searches the moves it could make over
+//! (see `online::view::StepView`); a robot that a block will reach searches the moves it could make over
 //! the foreseen steps (breadth-first over positions and time, waiting allowed) for the nearest
 //! place out of every block's way, and takes the first move of that escape.
 
 use std::collections::HashSet;
 
-use crate::geometry::Point;
-use crate::sim::StepView;
+use crate::geometry::{Point, MARGIN};
+use crate::online::view::StepView;
 use crate::workspace::unit_moves;
 
 /// What the search over the foreseen steps found.
@@ -37,7 +37,7 @@ fn search(
         let Some(i) = robot else { return true };
         view.hash.near(q, view.sep, &mut near);
         near.iter()
-            .all(|&j| j == i || view.pos[j].distance(q) >= view.sep - 1e-9)
+            .all(|&j| j == i || view.pos[j].distance(q) >= view.sep + MARGIN)
     };
     let horizon = view.future.len() - 1;
     let res = view.ws.resolution;

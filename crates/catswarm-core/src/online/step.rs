@@ -1,7 +1,22 @@
 //! One step's decisions: robots settle in order, push the robots in their way, scripted pairs
 //! move in lockstep.
 
-use super::*;
+use rand_chacha::ChaCha8Rng;
+
+use crate::geometry::{closest_approach, Point, MARGIN};
+use crate::online::bot::Bot;
+use crate::online::decide::decide;
+use crate::online::detect::SpatialHash;
+use crate::online::navigate::GoalFields;
+use crate::online::view::{BlockIndex, StepView};
+use crate::run::{Mode, Run};
+use crate::scenario::Scenario;
+use crate::workspace::Workspace;
+
+/// How many robots deep one robot may push others out of its way in a step.
+const PUSH_DEPTH: usize = 3;
+/// Steps without progress after which a robot starts pushing.
+const PUSH_STALL: u32 = 2;
 
 /// One step's decisions. Robots settle one after another; a robot that cannot move may first
 /// make the robot in its way settle, asking it to vacate its place (priority inheritance, as in
@@ -22,7 +37,7 @@ pub(super) struct Step<'a> {
     /// Robots settled or being settled (on the chain of pushes) this step.
     pub(super) busy: Vec<bool>,
     pub(super) modes: Vec<Mode>,
-    pub(super) fields: &'a mut Vec<Option<Option<GoalField>>>,
+    pub(super) fields: &'a mut GoalFields,
     pub(super) rng: &'a mut ChaCha8Rng,
     pub(super) scratch: Vec<usize>,
     pub(super) objects: Vec<(usize, Point, Point)>,
@@ -176,7 +191,7 @@ impl Step<'_> {
                 if go {
                     b.script.pop_front();
                     if b.script.is_empty() {
-                        replan(b, k, self.ws, self.fields);
+                        b.replan(k, self.ws, self.fields);
                         b.arrived = false;
                     }
                 }
@@ -204,7 +219,9 @@ impl Step<'_> {
         let danger = view!(self).danger(q);
         let base = match &self.bots[i].evade {
             Some(e) => q.distance(e.refuge),
-            None => field(self.fields, self.ws, i, goal, pos)
+            None => self
+                .fields
+                .field(self.ws, i, goal, pos)
                 .map_or_else(|| q.distance(goal), |f| f.value_at(self.ws, q)),
         };
         base + 1e3 * danger
@@ -317,7 +334,7 @@ impl Step<'_> {
             .is_some_and(|p| p.distance(next) <= 1e-12);
         b.pos = next;
         if replan && b.evade.is_none() {
-            if super::replan(b, i, ws, self.fields) {
+            if b.replan(i, ws, self.fields) {
                 b.arrived = false;
             }
         } else if on_plan {
@@ -336,7 +353,7 @@ impl Step<'_> {
                 b.set_path(p);
             } else {
                 b.evade = None;
-                if super::replan(b, i, ws, self.fields) {
+                if b.replan(i, ws, self.fields) {
                     b.arrived = false;
                 }
             }

@@ -11,10 +11,11 @@
 
 use std::collections::VecDeque;
 
-use crate::detect::SpatialHash;
-use crate::geometry::Point;
-use crate::navigate::{attach, GoalField};
-use crate::sim::{field, replan, Bot};
+use crate::geometry::{Point, SAME_POINT};
+use crate::online::bot::{Bot, Evade};
+use crate::online::detect::SpatialHash;
+use crate::online::navigate::attach;
+use crate::online::navigate::GoalFields;
 use crate::workspace::Workspace;
 
 /// Steps without progress after which a robot counts as deadlocked.
@@ -25,18 +26,6 @@ const PATH_HORIZON: usize = 48;
 const CROWD: usize = 12;
 /// How many nodes the search for a refuge may visit.
 const SEARCH_LIMIT: usize = 4096;
-
-/// An order to back off for another robot.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Evade {
-    /// The robot served.
-    pub for_robot: usize,
-    /// The priority of the order: that of the root of the chain (lower wins).
-    pub priority: u32,
-    pub refuge: Point,
-    /// The step after which the order lapses in any case.
-    pub deadline: usize,
-}
 
 fn priority(b: &Bot) -> u32 {
     b.evade.as_ref().map_or(b.rank, |e| e.priority.min(b.rank))
@@ -49,16 +38,22 @@ pub(crate) fn resolve(
     hash: &SpatialHash,
     sep: f64,
     t: usize,
-    fields: &mut [Option<Option<GoalField>>],
+    fields: &mut GoalFields,
 ) -> usize {
+    release(bots, ws, sep, t, fields);
+    issue(bots, ws, hash, sep, t, fields)
+}
+
+/// Ends the orders that are done: the served robot has passed (its way ahead keeps clear of
+/// us), arrived, or time is up.
+fn release(bots: &mut [Bot], ws: &Workspace, sep: f64, t: usize, fields: &mut GoalFields) {
     let hop = ws.resolution * std::f64::consts::SQRT_2;
-    // Release: the served robot has passed (its way ahead keeps clear of us), arrived, or time is up.
     for i in 0..bots.len() {
         let Some(e) = bots[i].evade.clone() else {
             continue;
         };
         let served = &bots[e.for_robot];
-        let at_refuge = bots[i].pos.distance(e.refuge) <= 1e-9;
+        let at_refuge = bots[i].pos.distance(e.refuge) <= SAME_POINT;
         let clear = served
             .ahead(PATH_HORIZON)
             .iter()
@@ -66,11 +61,24 @@ pub(crate) fn resolve(
             .all(|p| p.distance(bots[i].pos) > sep + hop);
         if t > e.deadline || (at_refuge && (clear || served.arrived)) {
             bots[i].evade = None;
-            if replan(&mut bots[i], i, ws, fields) {
+            if bots[i].replan(i, ws, fields) {
                 bots[i].arrived = false;
             }
         }
     }
+}
+
+/// New orders for the robots stalled longest: a back-off to a refuge or a joint replan of the
+/// pair; returns how many it issued.
+fn issue(
+    bots: &mut [Bot],
+    ws: &Workspace,
+    hash: &SpatialHash,
+    sep: f64,
+    t: usize,
+    fields: &mut GoalFields,
+) -> usize {
+    let hop = ws.resolution * std::f64::consts::SQRT_2;
     let mut resolved = 0;
     let mut order: Vec<usize> = (0..bots.len())
         .filter(|&i| !bots[i].arrived && bots[i].stall >= STALL_STEPS && bots[i].script.is_empty())
@@ -81,30 +89,10 @@ pub(crate) fn resolve(
         if bots[a].stall < STALL_STEPS {
             continue;
         }
-        // The robot in the way: the nearest one close to the next few points of a's plan.
-        let ahead: Vec<Point> = bots[a].ahead(3).to_vec();
-        hash.near(bots[a].pos, sep + 4.0 * hop, &mut near);
-        let blocker = near
-            .iter()
-            .copied()
-            .filter(|&j| j != a)
-            .filter(|&j| {
-                ahead
-                    .iter()
-                    .any(|p| p.distance(bots[j].pos) < sep + hop * 0.5)
-            })
-            .filter(|&j| bots[j].stall > 0 || bots[j].arrived || bots[j].evade.is_some())
-            .min_by(|&x, &y| {
-                bots[x]
-                    .pos
-                    .distance(bots[a].pos)
-                    .total_cmp(&bots[y].pos.distance(bots[a].pos))
-                    .then(x.cmp(&y))
-            });
-        let Some(b) = blocker else {
+        let Some(b) = blocker(bots, a, hash, sep, hop, &mut near) else {
             // Nothing to move: a fresh plan may find another way.
             if bots[a].stall >= 2 * STALL_STEPS && bots[a].evade.is_none() {
-                replan(&mut bots[a], a, ws, fields);
+                bots[a].replan(a, ws, fields);
             }
             continue;
         };
@@ -128,7 +116,7 @@ pub(crate) fn resolve(
         // way): the pair's joint replan first; else a back-off first, and the joint replan when
         // there is no way out for one robot alone.
         let mid = (bots[a].pos + bots[b].pos) * 0.5;
-        let window = crate::joint::WINDOW as f64 * ws.resolution;
+        let window = crate::online::joint::WINDOW as f64 * ws.resolution;
         let near_goal = |k: usize| (bots[k].goal - mid).abs().max_element() <= window;
         let goal_in_way = near_goal(a) || near_goal(b);
         if goal_in_way && self_plan(ws, hash, bots, (a, b), sep, fields, &mut resolved) {
@@ -142,7 +130,7 @@ pub(crate) fn resolve(
             .is_some_and(|e| e.for_robot == mover)
         {
             bots[served].evade = None;
-            replan(&mut bots[served], served, ws, fields);
+            bots[served].replan(served, ws, fields);
         }
         if let Some(way) = refuge(ws, hash, bots, mover, served, sep) {
             let p = priority(&bots[served]);
@@ -167,6 +155,36 @@ pub(crate) fn resolve(
     resolved
 }
 
+/// The robot in `a`'s way: the nearest one close to the next few points of its plan that is
+/// not moving on either (stalled, home, or backing off).
+fn blocker(
+    bots: &[Bot],
+    a: usize,
+    hash: &SpatialHash,
+    sep: f64,
+    hop: f64,
+    near: &mut Vec<usize>,
+) -> Option<usize> {
+    let ahead: Vec<Point> = bots[a].ahead(3).to_vec();
+    hash.near(bots[a].pos, sep + 4.0 * hop, near);
+    near.iter()
+        .copied()
+        .filter(|&j| j != a)
+        .filter(|&j| {
+            ahead
+                .iter()
+                .any(|p| p.distance(bots[j].pos) < sep + hop * 0.5)
+        })
+        .filter(|&j| bots[j].stall > 0 || bots[j].arrived || bots[j].evade.is_some())
+        .min_by(|&x, &y| {
+            bots[x]
+                .pos
+                .distance(bots[a].pos)
+                .total_cmp(&bots[y].pos.distance(bots[a].pos))
+                .then(x.cmp(&y))
+        })
+}
+
 /// Gives robots `a` and `b` the scripts of their joint replan, if the window holds one.
 fn self_plan(
     ws: &Workspace,
@@ -174,7 +192,7 @@ fn self_plan(
     bots: &mut [Bot],
     (a, b): (usize, usize),
     sep: f64,
-    fields: &mut [Option<Option<GoalField>>],
+    fields: &mut GoalFields,
     resolved: &mut usize,
 ) -> bool {
     let Some((sa, sb)) = pair_plan(ws, hash, bots, (a, b), sep, fields) else {
@@ -200,11 +218,11 @@ fn pair_plan(
     bots: &[Bot],
     (a, b): (usize, usize),
     sep: f64,
-    fields: &mut [Option<Option<GoalField>>],
+    fields: &mut GoalFields,
 ) -> Option<(Vec<Point>, Vec<Point>)> {
     let (pa, pb) = (bots[a].pos, bots[b].pos);
     let mut near = Vec::new();
-    let reach = (crate::joint::WINDOW as f64 + 2.0) * ws.resolution;
+    let reach = (crate::online::joint::WINDOW as f64 + 2.0) * ws.resolution;
     hash.near((pa + pb) * 0.5, reach, &mut near);
     let others: Vec<Point> = near
         .iter()
@@ -216,11 +234,11 @@ fn pair_plan(
     if others.len() > CROWD {
         return None;
     }
-    field(fields, ws, a, bots[a].goal, pa)?;
-    field(fields, ws, b, bots[b].goal, pb)?;
-    let fa = fields[a].as_ref().and_then(|f| f.as_ref())?;
-    let fb = fields[b].as_ref().and_then(|f| f.as_ref())?;
-    crate::joint::plan_pair(
+    fields.field(ws, a, bots[a].goal, pa)?;
+    fields.field(ws, b, bots[b].goal, pb)?;
+    let fa = fields.made(a)?;
+    let fb = fields.made(b)?;
+    crate::online::joint::plan_pair(
         ws,
         (pa, pb),
         &|n| fa.dist(ws, n),

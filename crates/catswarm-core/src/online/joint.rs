@@ -4,7 +4,7 @@
 //! It finds the manoeuvres that no single robot's plan can: a robot parked on its goal in a
 //! dead-end corridor leaves it entirely, lets the other in, and comes back.
 
-use crate::geometry::{closest_approach, Point};
+use crate::geometry::{closest_approach, Point, MARGIN};
 use crate::workspace::{Node, Workspace};
 
 /// How far (in cells, each way) the window reaches from the pair's midpoint.
@@ -27,7 +27,7 @@ pub(crate) fn plan_pair(
     let (ci, cj) = ((ia + ib) as i64 / 2, (ja + jb) as i64 / 2);
     let clear = |n: Node| {
         let q = ws.node_point(n);
-        others.iter().all(|o| o.distance(q) >= sep - 1e-9)
+        others.iter().all(|o| o.distance(q) >= sep + MARGIN)
     };
     // The window's free nodes, numbered; `slot` maps a window cell to its number (dense arrays:
     // this search runs in the simulation's inner loop, hashing would dominate it).
@@ -101,7 +101,7 @@ pub(crate) fn plan_pair(
                         continue;
                     }
                     let (qx, qy) = (ws.node_point(nodes[x2]), ws.node_point(nodes[y2]));
-                    if closest_approach(px, qx, py, qy) < sep - 1e-9 {
+                    if closest_approach(px, qx, py, qy) < sep + MARGIN {
                         continue;
                     }
                     parent[k] = key(x, y) as u32;

@@ -1,6 +1,23 @@
 //! One robot's state during the run: its plan and how it is getting on.
 
-use super::*;
+use crate::geometry::{Point, SAME_POINT};
+use crate::online::navigate::{GoalField, GoalFields};
+use crate::workspace::Workspace;
+
+/// How many points of a replanned route a robot holds at a time (Step 6.6 replans often).
+const ROUTE_POINTS: usize = 48;
+
+/// An order to back off for another robot (see [`super::deadlock`]).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Evade {
+    /// The robot served.
+    pub for_robot: usize,
+    /// The priority of the order: that of the root of the chain (lower wins).
+    pub priority: u32,
+    pub refuge: Point,
+    /// The step after which the order lapses in any case.
+    pub deadline: usize,
+}
 
 /// One robot's state during the run.
 #[derive(Debug, Clone)]
@@ -38,6 +55,28 @@ impl Bot {
 }
 
 impl Bot {
+    /// A robot on its start with its offline path, before step 1.
+    pub(crate) fn at_start(start: Point, goal: Point, rank: u32, path: Vec<Point>) -> Bot {
+        let mut b = Bot {
+            pos: start,
+            goal,
+            path: Vec::new(),
+            cursor: 0,
+            suffix: Vec::new(),
+            tail: 0.0,
+            arrived: start.distance(goal) <= SAME_POINT,
+            best: 0.0,
+            stall: 0,
+            evade: None,
+            rank,
+            age: 0,
+            script: std::collections::VecDeque::new(),
+            partner: usize::MAX,
+        };
+        b.set_path(path);
+        b
+    }
+
     pub fn set_path(&mut self, path: Vec<Point>) {
         let mut suffix = vec![0.0; path.len()];
         for k in (0..path.len().saturating_sub(1)).rev() {
@@ -95,5 +134,24 @@ impl Bot {
     pub fn ahead(&self, n: usize) -> &[Point] {
         let end = (self.cursor + n).min(self.path.len());
         &self.path[self.cursor.min(end)..end]
+    }
+}
+
+impl Bot {
+    /// Replans robot `i` from where it stands along its goal field (Step 6.6): the route's first
+    /// points and the length of the rest. `false`, the plan unchanged, when the goal cannot be
+    /// reached from there.
+    pub(crate) fn replan(&mut self, i: usize, ws: &Workspace, fields: &mut GoalFields) -> bool {
+        let (goal, pos) = (self.goal, self.pos);
+        match fields
+            .field(ws, i, goal, pos)
+            .and_then(|f| f.route_within(ws, pos, ROUTE_POINTS))
+        {
+            Some(route) => {
+                self.set_route(route);
+                true
+            }
+            None => false,
+        }
     }
 }

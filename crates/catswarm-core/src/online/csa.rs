@@ -15,8 +15,8 @@ use crate::workspace::unit_moves;
 ///
 /// # Example
 /// ```
-/// assert_eq!(catswarm_core::csa::seek_count(0.4, 12), 5);
-/// assert_eq!(catswarm_core::csa::track_count(0.4, 12), 7);
+/// assert_eq!(catswarm_core::online::csa::seek_count(0.4, 12), 5);
+/// assert_eq!(catswarm_core::online::csa::track_count(0.4, 12), 7);
 /// ```
 pub fn seek_count(mixture_ratio: f64, robots: usize) -> usize {
     ((mixture_ratio * robots as f64).round() as usize).min(robots)

@@ -23,7 +23,7 @@ pub enum DistanceClass {
 ///
 /// # Example
 /// ```
-/// use catswarm_core::detect::{classify, DistanceClass};
+/// use catswarm_core::online::detect::{classify, DistanceClass};
 /// assert_eq!(classify(1.5, 1.0), DistanceClass::Short);
 /// assert_eq!(classify(2.5, 1.0), DistanceClass::Medium);
 /// assert_eq!(classify(9.0, 1.0), DistanceClass::VeryLong);

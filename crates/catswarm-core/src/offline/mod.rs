@@ -5,10 +5,10 @@
 //! grid, nor what happens where the B-spline cuts a corner through an obstacle. Here:
 //! 1. SS (and the goal) join the grid by a free straight segment to a nearby node
 //!    ([`connect_candidates`]: rings of nodes around the point, nearest first);
-//! 2. A* runs between those nodes ([`crate::astar`]); the A* search is the only grid-sized work,
+//! 2. A* runs between those nodes ([`crate::offline::astar`]); the A* search is the only grid-sized work,
 //!    and its arrays are kept per thread between robots;
 //! 3. the control polygon `SS, nodes…, G` is smoothed by a clamped cubic B-spline
-//!    ([`crate::bspline`]); where a span of the curve is not free, the control points shaping it
+//!    ([`crate::offline::bspline`]); where a span of the curve is not free, the control points shaping it
 //!    are repeated three times, which pulls the curve onto the (free) polygon there, and the
 //!    curve is rebuilt, until every span is free (at worst the raw polygon);
 //! 4. the curve is resampled so that consecutive points are at most `resolution` apart (one
@@ -17,14 +17,18 @@
 //! Under the MAPF benchmark's move rule (`moves = 4`) the path is the 4-connected A* path itself
 //! (see `plan_on_axes`): APF descent and smoothing leave the grid's axes.
 
+pub mod apf;
+pub mod astar;
+pub mod bspline;
+
 use std::cell::RefCell;
 
-use crate::apf::{self, StallReason};
-use crate::astar::Search;
-use crate::bspline::BSpline;
 use crate::geometry::Point;
 use crate::scenario::{ApfParams, Robot};
 use crate::workspace::{Node, Workspace};
+use apf::StallReason;
+use astar::Search;
+use bspline::BSpline;
 
 /// One robot's offline path.
 #[derive(Debug, Clone, PartialEq)]

@@ -3,8 +3,8 @@
 
 use std::fmt::Write;
 
-use super::table::{groups, median};
-use super::{Row, Status};
+use catswarm_core::bench::{groups, median, Row, Separation, Status};
+use catswarm_core::scenario::Method;
 
 const PANEL_W: f64 = 420.0;
 const PANEL_H: f64 = 280.0;
@@ -49,7 +49,7 @@ fn esc(s: &str) -> String {
 
 fn series(rows: &[Row]) -> Vec<Series> {
     let mut maps: Vec<String> = Vec::new();
-    let mut variants: Vec<(u8, crate::scenario::Method, super::Separation, usize)> = Vec::new();
+    let mut variants: Vec<(u8, Method, Separation, usize)> = Vec::new();
     let mut out: Vec<Series> = Vec::new();
     for ((map, moves, method, sep, blocks, robots), g) in groups(rows) {
         if !maps.contains(&map) {
@@ -63,7 +63,7 @@ fn series(rows: &[Row]) -> Vec<Series> {
             .iter()
             .position(|v| *v == (moves, method, sep, blocks))
             .unwrap_or(0);
-        let how = if method == crate::scenario::Method::Catswarm {
+        let how = if method == Method::Catswarm {
             String::new()
         } else {
             format!(", {}", method.as_str())
