@@ -6,7 +6,7 @@
 use proptest::prelude::*;
 
 use catswarm_core::geometry::{closest_approach, segment_point_distance};
-use catswarm_core::obstacles::robot_block_distance;
+use catswarm_core::online::obstacles::robot_block_distance;
 use catswarm_core::Point;
 
 /// The least value of `f` (convex) on [0, 1].

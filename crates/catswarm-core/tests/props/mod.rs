@@ -13,8 +13,8 @@ use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
 
 use catswarm_core::offline::plan_all;
+use catswarm_core::online::simulate;
 use catswarm_core::report::trajectories;
-use catswarm_core::sim::simulate;
 use catswarm_core::verify::{verify, Verdict, ViolationKind};
 use catswarm_core::Workspace;
 
