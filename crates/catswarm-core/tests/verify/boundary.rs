@@ -370,44 +370,101 @@ fn a_move_touching_a_blocked_cells_square_is_flagged_and_one_beside_it_is_not() 
     }
 }
 
+/// R0 steps from `inside` to `edge + out` and back; whether step 1 is `outside-workspace`.
+fn steps_out(extra: &str, map: Option<&str>, inside: Point, to: Point) -> bool {
+    let robot = vec![inside, to, inside];
+    let v = check(extra, &[robot], &[], map);
+    let kinds: Vec<ViolationKind> = v.violations.iter().map(|x| x.kind).collect();
+    assert!(
+        kinds.iter().all(|k| *k == OutsideWorkspace),
+        "{:?}",
+        v.violations
+    );
+    !kinds.is_empty()
+}
+
 #[test]
-fn the_boundary_allows_its_slack_of_1e_7_and_flags_beyond_it() {
-    // Rect 20 x 20: x = 20 + 0.5e-7 allowed, 20 + 2e-7 outside.
-    for (dx, flagged) in [(0.0, false), (0.5e-7, false), (HAIR, true)] {
-        let robot = vec![p(19.5, 5.0), p(20.0 + dx, 5.0), p(19.5, 5.0)];
-        let v = check("", &[robot], &[], None);
-        let f = found(&v);
-        assert_eq!(
-            f,
-            if flagged {
-                vec![(OutsideWorkspace, 1, names(&["R0"]))]
-            } else {
-                vec![]
-            },
-            "rect dx {dx}"
-        );
+fn every_side_of_the_rect_allows_its_slack_of_1e_7_and_flags_beyond_it() {
+    // Rect 20 x 20: on each side, the edge itself and 0.5e-7 past it are inside, 2e-7 is not.
+    let sides = [
+        (p(0.5, 5.0), p(0.0, 5.0), p(-1.0, 0.0)),
+        (p(19.5, 5.0), p(20.0, 5.0), p(1.0, 0.0)),
+        (p(5.0, 0.5), p(5.0, 0.0), p(0.0, -1.0)),
+        (p(5.0, 19.5), p(5.0, 20.0), p(0.0, 1.0)),
+    ];
+    for (inside, edge, out) in sides {
+        for (by, flagged) in [(0.0, false), (0.5e-7, false), (HAIR, true)] {
+            let to = edge + out * by;
+            assert_eq!(steps_out("", None, inside, to), flagged, "{to}");
+        }
     }
-    // Circle of radius 10 about (10, 10): its lowest point (10, 0).
+}
+
+#[test]
+fn the_circle_allows_its_slack_of_1e_7_and_flags_beyond_it() {
+    // Radius 10 about (10, 10): its lowest point (10, 0) and a point on the diagonal.
     let circle = "[workspace]\nwidth = 20.0\nheight = 20.0\nboundary = \"circle\"\n";
-    for (dy, flagged) in [(0.0, false), (0.5e-7, false), (HAIR, true)] {
-        let robot = vec![p(10.0, 0.5), p(10.0, -dy), p(10.0, 0.5)];
-        let mut toml = String::from(circle);
-        toml.push_str("[[robots]]\nname = \"R0\"\nstart = [10.0, 0.5]\ngoal = [10.0, 0.5]\n");
-        let sc = load(&toml, None);
-        let t = Trajectories {
-            robots: vec![robot],
-            blocks: vec![],
-        };
-        let n = verify(&sc, &t).violations.len();
-        assert_eq!(n, flagged as usize, "circle dy {dy}");
+    let d = p(1.0, 1.0) / 2f64.sqrt();
+    for (inside, edge, out) in [
+        (p(10.0, 0.5), p(10.0, 0.0), p(0.0, -1.0)),
+        (p(10.0, 10.0) + d * 9.5, p(10.0, 10.0) + d * 10.0, d),
+    ] {
+        for (by, flagged) in [(0.0, false), (0.5e-7, false), (HAIR, true)] {
+            let mut toml = String::from(circle);
+            toml.push_str(&format!(
+                "[[robots]]\nname = \"R0\"\nstart = [{:?}, {:?}]\ngoal = [{:?}, {:?}]\n",
+                inside.x, inside.y, inside.x, inside.y
+            ));
+            let sc = load(&toml, None);
+            let t = Trajectories {
+                robots: vec![vec![inside, edge + out * by, inside]],
+                blocks: vec![],
+            };
+            let n = verify(&sc, &t).violations.len();
+            assert_eq!(n, flagged as usize, "circle {edge} + {by}");
+        }
     }
-    // A map's open box: x = -0.5 is outside, -0.5 + 1e-6 inside.
+}
+
+#[test]
+fn a_maps_open_box_flags_its_edge_on_every_side() {
+    // MAP is 5 x 4: the open box (-0.5, 4.5) x (-0.5, 3.5). The edge is outside, 1e-6 in is not.
     let extra = format!("[workspace]\nmap = \"{MAP_NAME}\"\n");
-    for (x, flagged) in [(-0.5 + 1e-6, false), (-0.5, true)] {
-        let robot = vec![p(0.0, 3.0), p(x, 3.0), p(0.0, 3.0)];
-        let v = check(&extra, &[robot], &[], Some(MAP));
-        assert_eq!(v.violations.len(), flagged as usize, "map x {x}");
+    let sides = [
+        (p(0.0, 3.0), p(-0.5, 3.0), p(1.0, 0.0)),
+        (p(4.0, 3.0), p(4.5, 3.0), p(-1.0, 0.0)),
+        (p(3.0, 0.0), p(3.0, -0.5), p(0.0, 1.0)),
+        (p(3.0, 3.0), p(3.0, 3.5), p(0.0, -1.0)),
+    ];
+    for (inside, edge, back) in sides {
+        assert!(steps_out(&extra, Some(MAP), inside, edge), "{edge}");
+        let near = edge + back * 1e-6;
+        assert!(!steps_out(&extra, Some(MAP), inside, near), "{near}");
     }
+}
+
+/// The kinds' names are the contract's, which report.json and check.py read.
+#[test]
+fn violation_kinds_are_spelled_as_the_contract_writes_them() {
+    let kinds = [
+        RobotRobot,
+        RobotMovingObstacle,
+        RobotStaticObstacle,
+        OutsideWorkspace,
+        Speed,
+        NotAtStart,
+    ];
+    assert_eq!(
+        kinds.map(ViolationKind::as_str),
+        [
+            "robot-robot",
+            "robot-moving-obstacle",
+            "robot-static-obstacle",
+            "outside-workspace",
+            "speed",
+            "not-at-start"
+        ]
+    );
 }
 
 #[test]
