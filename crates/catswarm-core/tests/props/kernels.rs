@@ -69,3 +69,17 @@ proptest! {
         }
     }
 }
+
+/// A block crossing a standing robot's side at 10 a step, 0.1 from it: the robot's offset from
+/// the block changes sign along the motion, so no shortcut for far blocks may answer (the
+/// offsets at both ends are 4.5 off the box along the motion, and only 0.1 across it).
+#[test]
+fn robot_block_distance_sees_a_fast_block_passing_close() {
+    let (robot, half) = (Point::new(5.0, 0.6), Point::splat(0.5));
+    let (c0, c1) = (Point::new(0.0, 0.0), Point::new(10.0, 0.0));
+    let d = robot_block_distance(robot, robot, c0, c1, half);
+    assert!((d - 0.1).abs() < 1e-9, "along x: {d}");
+    let flip = |p: Point| Point::new(p.y, p.x);
+    let d = robot_block_distance(flip(robot), flip(robot), flip(c0), flip(c1), half);
+    assert!((d - 0.1).abs() < 1e-9, "along y: {d}");
+}
