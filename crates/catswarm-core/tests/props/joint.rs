@@ -165,3 +165,26 @@ proptest! {
         }
     }
 }
+
+/// The planner's node and swap rules hold whatever the separation, even 0 (where the
+/// distance rule allows everything): two robots in a 3 x 1 corridor can never trade places.
+#[test]
+fn at_separation_zero_robots_still_never_share_a_node_or_swap() {
+    let (ws, nodes) = grid(3, 1, &[false; 3], 4);
+    let budget = Budget {
+        robot_moves: 1_000_000,
+        retries: 0,
+        deadline: None,
+    };
+    let (starts, goals) = ([nodes[0], nodes[2]], [nodes[2], nodes[0]]);
+    assert_eq!(
+        solve(&ws, &starts, &goals, 0.0, 1, budget).0,
+        Outcome::NoPlan
+    );
+    // One robot passing a standing one is no trade: still no plan, the corridor is one wide.
+    let (starts, goals) = ([nodes[0], nodes[1]], [nodes[2], nodes[1]]);
+    assert_eq!(
+        solve(&ws, &starts, &goals, 0.0, 1, budget).0,
+        Outcome::NoPlan
+    );
+}
