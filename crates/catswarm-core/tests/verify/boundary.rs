@@ -350,6 +350,73 @@ fn a_rect_may_be_grazed_by_its_shrink_of_1e_6_and_not_more() {
     }
 }
 
+/// Touching the rect shrunk by 1e-6 counts (its box is closed), on each of its four sides: a
+/// move along the line 1e-6 inside each side is flagged, one along 0.5e-6 inside is not.
+#[test]
+fn a_move_exactly_at_a_rects_shrink_is_flagged_on_every_side() {
+    let extra = "[[obstacles]]\nrect = { min = [10.0, 10.0], max = [12.0, 12.0] }\n";
+    let (lo, hi) = (10.0, 12.0);
+    for (depth, flagged) in [(1e-6, true), (0.5e-6, false)] {
+        let lines = [
+            (p(lo + depth, 8.0), p(0.0, 1.0)),
+            (p(hi - depth, 8.0), p(0.0, 1.0)),
+            (p(8.0, lo + depth), p(1.0, 0.0)),
+            (p(8.0, hi - depth), p(1.0, 0.0)),
+        ];
+        for (from, dir) in lines {
+            let robot: Vec<Point> = (0..=5).map(|k| from + dir * k as f64).collect();
+            let v = check(extra, &[robot], &[], None);
+            assert_eq!(
+                !v.violations.is_empty(),
+                flagged,
+                "depth {depth} from {from}"
+            );
+        }
+    }
+}
+
+/// A blocked cell's closed square is touched from each side and at each corner: a move along
+/// the square's edge line, or a diagonal through its corner, is flagged; the same 2e-9 off is not.
+#[test]
+fn a_blocked_cells_square_is_touched_from_every_side_and_corner() {
+    // MAP: cell (1, 1) blocked, its square [0.5, 1.5]^2.
+    let extra = format!("[workspace]\nmap = \"{MAP_NAME}\"\n");
+    let off = 2e-9;
+    for (shift, flagged) in [(0.0, true), (off, false)] {
+        let moves = [
+            // Along each edge line, from outside the square's span to past it.
+            (p(0.5 - shift, 0.0), p(0.5 - shift, 2.0)),
+            (p(1.5 + shift, 0.0), p(1.5 + shift, 2.0)),
+            (p(0.0, 0.5 - shift), p(2.0, 0.5 - shift)),
+            (p(0.0, 1.5 + shift), p(2.0, 1.5 + shift)),
+            // Diagonals through each corner.
+            (p(0.0 - shift, 1.0), p(1.0 - shift, 0.0)),
+            (p(1.0 + shift, 0.0), p(2.0 + shift, 1.0)),
+            (p(0.0 - shift, 1.0), p(1.0 - shift, 2.0)),
+            (p(1.0 + shift, 2.0), p(2.0 + shift, 1.0)),
+        ];
+        for (a, b) in moves {
+            // Each move in unit steps (the diagonals are one step).
+            let n = (a.distance(b).ceil() as usize).max(1);
+            let robot: Vec<Point> = (0..=n)
+                .map(|k| a + (b - a) * (k as f64 / n as f64))
+                .collect();
+            let v = check(&extra, &[robot], &[], Some(MAP));
+            let statics = v
+                .violations
+                .iter()
+                .filter(|x| x.kind == RobotStaticObstacle)
+                .count();
+            assert_eq!(
+                statics > 0,
+                flagged,
+                "{a} -> {b}, shift {shift}: {:?}",
+                v.violations
+            );
+        }
+    }
+}
+
 #[test]
 fn a_move_touching_a_blocked_cells_square_is_flagged_and_one_beside_it_is_not() {
     // MAP: 5 x 4, cell (1, 1) blocked, its square [0.5, 1.5]^2. A vertical move along x = 2.5
