@@ -7,6 +7,7 @@
 mod joint;
 mod kernels;
 mod planted;
+mod statics;
 pub mod world;
 
 use proptest::prelude::*;
