@@ -251,6 +251,61 @@ mod tests {
         assert!(hits > 300 && both * 100 >= hits * 99, "{hits} {both}");
     }
 
+    /// Whether `q` is inside `poly` by its winding number (angles summed), not by ray casting.
+    fn winds(q: Point, poly: &[Point]) -> bool {
+        let n = poly.len();
+        let turn: f64 = (0..n)
+            .map(|i| {
+                let (u, v) = (poly[i] - q, poly[(i + 1) % n] - q);
+                u.perp_dot(v).atan2(u.dot(v))
+            })
+            .sum();
+        turn.abs() > std::f64::consts::PI
+    }
+
+    /// Two-sided, with a margin (0.05) large enough for sampling to see: every move that samples
+    /// show going deeper than the margin inside a polygon is an entry for the exact test, and
+    /// every entry it reports has samples deeper than half the margin. Inside is judged here by
+    /// winding number, so ray casting (`point_in_poly`) is checked too.
+    #[test]
+    fn polygon_entry_is_bracketed_by_sampling_at_two_margins() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let (m, mut entries, mut misses) = (0.05, 0, 0);
+        for _ in 0..1000 {
+            let n = rng.gen_range(3..9);
+            let mut angles: Vec<f64> = (0..n)
+                .map(|_| rng.gen_range(0.0..std::f64::consts::TAU))
+                .collect();
+            angles.sort_by(f64::total_cmp);
+            let poly: Vec<Point> = angles
+                .iter()
+                .map(|a| {
+                    let r = rng.gen_range(0.2..2.0);
+                    p(r * a.cos(), r * a.sin())
+                })
+                .collect();
+            let a = p(rng.gen_range(-2.5..2.5), rng.gen_range(-2.5..2.5));
+            let b = a + p(rng.gen_range(-1.5..1.5), rng.gen_range(-1.5..1.5));
+            let deep = |margin: f64| {
+                (0..=2000).any(|k| {
+                    let q = a + (b - a) * (k as f64 / 2000.0);
+                    winds(q, &poly)
+                        && (0..n).all(|i| seg_point_dist(poly[i], poly[(i + 1) % n], q) > margin)
+                })
+            };
+            let exact = seg_enters_poly(a, b, &poly, m);
+            assert!(exact || !deep(m), "a deep point missed: {a} {b} {poly:?}");
+            assert!(
+                !exact || deep(m / 2.0),
+                "an entry no sample sees: {a} {b} {poly:?}"
+            );
+            entries += exact as usize;
+            misses += (!exact) as usize;
+        }
+        assert!(entries > 100 && misses > 100, "{entries} {misses}");
+    }
+
     #[test]
     fn closest_approach_of_a_swap_is_zero() {
         assert_eq!(
