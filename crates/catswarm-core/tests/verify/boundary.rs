@@ -375,6 +375,47 @@ fn a_move_exactly_at_a_rects_shrink_is_flagged_on_every_side() {
     }
 }
 
+/// A move heading straight at a rect from each side: stopping 0.5 short is allowed, going 0.3 in
+/// is flagged (the clipping is done on each axis in its own direction).
+#[test]
+fn a_move_straight_at_a_rect_is_flagged_only_if_it_gets_in() {
+    let extra = "[[obstacles]]\nrect = { min = [10.0, 10.0], max = [12.0, 12.0] }\n";
+    let c = p(11.0, 11.0);
+    for dir in [p(0.0, 1.0), p(1.0, 0.0), p(0.0, -1.0), p(-1.0, 0.0)] {
+        // The side facing a robot coming from -dir lies 1 from the centre.
+        for (end, flagged) in [(1.5, false), (0.7, true)] {
+            let b = c - dir * end;
+            let a = b - dir * 1.3;
+            let robot = vec![a - dir * 1.0, a, b];
+            let v = check(extra, &[robot], &[], None);
+            assert_eq!(
+                !v.violations.is_empty(),
+                flagged,
+                "from {dir}, to {b}: {:?}",
+                v.violations
+            );
+        }
+    }
+}
+
+/// A diagonal move through a corner of the rect shrunk by 1e-6 touches it at one point: flagged.
+#[test]
+fn a_diagonal_through_a_rects_shrunk_corner_is_flagged() {
+    let extra = "[[obstacles]]\nrect = { min = [10.0, 10.0], max = [12.0, 12.0] }\n";
+    let (k, h) = (10.0 + 1e-6, 12.0 - 1e-6);
+    // Through the lower-left corner (k, k) along x + y = 2k, and the lower-right (h, k) along
+    // x - y = h - k.
+    for (a, b) in [
+        (p(k - 0.5, k + 0.5), p(k + 0.5, k - 0.5)),
+        (p(h - 0.5, k - 0.5), p(h + 0.5, k + 0.5)),
+    ] {
+        let robot = vec![a + (a - b), a, b];
+        let v = check(extra, &[robot], &[], None);
+        let steps: Vec<usize> = v.violations.iter().map(|x| x.step).collect();
+        assert!(steps.contains(&2), "{a} -> {b}: {:?}", v.violations);
+    }
+}
+
 /// A blocked cell's closed square is touched from each side and at each corner: a move along
 /// the square's edge line, or a diagonal through its corner, is flagged; the same 2e-9 off is not.
 #[test]
