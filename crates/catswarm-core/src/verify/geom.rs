@@ -208,6 +208,13 @@ mod tests {
         // A point at rest inside, and one on the boundary.
         assert!(seg_enters_poly(p(1.0, 1.0), p(1.0, 1.0), &tri, 1e-6));
         assert!(!seg_enters_poly(p(2.0, 2.0), p(2.0, 2.0), &tri, 1e-6));
+        // At rest inside but within the margin of each edge: not deep enough.
+        for q in [p(1e-7, 1.0), p(1.0, 1e-7), p(2.0 - 1e-7, 2.0 - 1e-7)] {
+            assert!(!seg_enters_poly(q, q, &tri, 1e-6), "{q}");
+        }
+        // Straight up through the middle, and straight up beside it.
+        assert!(seg_enters_poly(p(1.0, -1.0), p(1.0, 5.0), &tri, 1e-6));
+        assert!(!seg_enters_poly(p(-1.0, -1.0), p(-1.0, 5.0), &tri, 1e-6));
     }
 
     /// Dense sampling (check.py's method with 4,001 points instead of 33) never finds a deep
@@ -265,8 +272,9 @@ mod tests {
 
     /// Two-sided, with a margin (0.05) large enough for sampling to see: every move that samples
     /// show going deeper than the margin inside a polygon is an entry for the exact test, and
-    /// every entry it reports has samples deeper than half the margin. Inside is judged here by
-    /// winding number, so ray casting (`point_in_poly`) is checked too.
+    /// every entry it reports has samples deeper than the margin less 1e-3 (depth changes by at
+    /// most the samples' spacing, under 6e-4). Inside is judged here by winding number, so ray
+    /// casting (`point_in_poly`) is checked too.
     #[test]
     fn polygon_entry_is_bracketed_by_sampling_at_two_margins() {
         use rand::{Rng, SeedableRng};
@@ -288,8 +296,8 @@ mod tests {
             let a = p(rng.gen_range(-2.5..2.5), rng.gen_range(-2.5..2.5));
             let b = a + p(rng.gen_range(-1.5..1.5), rng.gen_range(-1.5..1.5));
             let deep = |margin: f64| {
-                (0..=2000).any(|k| {
-                    let q = a + (b - a) * (k as f64 / 2000.0);
+                (0..=4000).any(|k| {
+                    let q = a + (b - a) * (k as f64 / 4000.0);
                     winds(q, &poly)
                         && (0..n).all(|i| seg_point_dist(poly[i], poly[(i + 1) % n], q) > margin)
                 })
@@ -297,7 +305,7 @@ mod tests {
             let exact = seg_enters_poly(a, b, &poly, m);
             assert!(exact || !deep(m), "a deep point missed: {a} {b} {poly:?}");
             assert!(
-                !exact || deep(m / 2.0),
+                !exact || deep(m - 1e-3),
                 "an entry no sample sees: {a} {b} {poly:?}"
             );
             entries += exact as usize;
