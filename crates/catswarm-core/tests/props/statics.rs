@@ -31,7 +31,7 @@ fn distance_to_cell(a: Point, b: Point, c: Point) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(super::config(1000, "tests/props/regressions/statics.txt"))]
+    #![proptest_config(super::config(4000, "tests/props/regressions/statics.txt"))]
 
     #[test]
     fn a_move_touches_a_blocked_cell_exactly_when_it_comes_within_1e_9_of_its_square(
