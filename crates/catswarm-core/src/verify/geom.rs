@@ -212,6 +212,12 @@ mod tests {
         for q in [p(1e-7, 1.0), p(1.0, 1e-7), p(2.0 - 1e-7, 2.0 - 1e-7)] {
             assert!(!seg_enters_poly(q, q, &tri, 1e-6), "{q}");
         }
+        // Parallel to an edge, inside but within the margin of it: not deep enough; just past
+        // the margin: deep.
+        assert!(!seg_enters_poly(p(0.5, 0.5e-6), p(3.0, 0.5e-6), &tri, 1e-6));
+        assert!(!seg_enters_poly(p(0.5e-6, 0.5), p(0.5e-6, 3.0), &tri, 1e-6));
+        assert!(seg_enters_poly(p(0.5, 2e-6), p(3.0, 2e-6), &tri, 1e-6));
+        assert!(seg_enters_poly(p(2e-6, 0.5), p(2e-6, 3.0), &tri, 1e-6));
         // Straight up through the middle, and straight up beside it.
         assert!(seg_enters_poly(p(1.0, -1.0), p(1.0, 5.0), &tri, 1e-6));
         assert!(!seg_enters_poly(p(-1.0, -1.0), p(-1.0, 5.0), &tri, 1e-6));
