@@ -38,11 +38,13 @@ pub enum Command {
     /// Run a benchmark suite of MovingAI instances (maps x robots x moving blocks x move rules x
     /// .scen files x seeds) in parallel; write results.csv, summary.md and scaling.svg
     Bench(Box<BenchOpts>),
-    /// Re-check DIR/trajectories.csv against the scenario; print each violation
+    /// Re-check DIR/trajectories.csv (or a trajectories.csv, or a MAPF solution file such as
+    /// LaCAM3's result.txt) against the scenario; print each violation
     Verify {
-        /// The scenario file the run was made from
+        /// The scenario file the run (or the MAPF solver) was given
         scenario: PathBuf,
-        /// The folder holding trajectories.csv
+        /// The folder holding trajectories.csv, or a file: trajectories.csv or a solution with
+        /// `t:(x,y),(x,y),...,` lines (mapf-visualizer's format; `key=value` header lines skipped)
         dir: PathBuf,
     },
 }

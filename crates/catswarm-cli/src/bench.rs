@@ -18,7 +18,42 @@ const DEFAULT_DATA: &str = "../shared/data/mapf";
 /// Seconds per instance when neither the flag nor the suite sets it.
 const DEFAULT_TIME_LIMIT: f64 = 10.0;
 
+/// A suite that has run: its rows in the suite's order, and how it ran.
+pub struct Ran {
+    pub suite: Suite,
+    pub rows: Vec<Row>,
+    /// Seconds per instance.
+    pub time_limit: f64,
+    pub jobs: usize,
+}
+
+/// `catswarm bench`: runs the suite, writes its files into `--out`, prints the tally.
 pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
+    let ran = run(opts, std::io::stderr().is_terminal())?;
+    let files = write(&ran, &opts.out)?;
+    let rows = &ran.rows;
+    let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
+    let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
+    output::print(&format!(
+        "bench {}: {} instances, {} solved, {} incomplete, {} timeout, {} error\nwrote {}\n",
+        ran.suite.name,
+        rows.len(),
+        count(Status::Solved),
+        count(Status::Incomplete),
+        count(Status::Timeout),
+        count(Status::Error),
+        names.join(", ")
+    ));
+    Ok(if count(Status::Solved) == rows.len() {
+        Outcome::Success
+    } else {
+        Outcome::Incomplete
+    })
+}
+
+/// Reads the suite and its MovingAI files and runs every instance (`jobs` at a time). Progress
+/// goes to stderr: a bar when `bar` (a terminal), else one line per finished instance.
+pub fn run(opts: &BenchOpts, bar: bool) -> Result<Ran, Fatal> {
     let data = data_dir(opts.data.as_deref())?;
     let suite = suite(opts)?;
     let limit = opts
@@ -37,7 +72,7 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
     };
     let cases = scenarios(&suite.instances(), &data)?;
 
-    let bar = if std::io::stderr().is_terminal() {
+    let bar = if bar {
         let b = ProgressBar::new(cases.len() as u64);
         b.set_style(
             ProgressStyle::with_template(
@@ -73,36 +108,30 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
         b.finish_and_clear();
     }
 
-    let info = RunInfo {
-        suite: &suite.name,
+    Ok(Ran {
+        suite,
+        rows,
         time_limit: limit,
         jobs,
-    };
-    let files = output::write(
-        &opts.out,
-        &[
-            ("results.csv", bench::results_csv(&rows).into_bytes()),
-            ("summary.md", bench::summary_md(&rows, info).into_bytes()),
-            ("scaling.svg", bench::scaling_svg(&rows).into_bytes()),
-        ],
-    )?;
-    let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
-    let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
-    output::print(&format!(
-        "bench {}: {} instances, {} solved, {} incomplete, {} timeout, {} error\nwrote {}\n",
-        suite.name,
-        rows.len(),
-        count(Status::Solved),
-        count(Status::Incomplete),
-        count(Status::Timeout),
-        count(Status::Error),
-        names.join(", ")
-    ));
-    Ok(if count(Status::Solved) == rows.len() {
-        Outcome::Success
-    } else {
-        Outcome::Incomplete
     })
+}
+
+/// Writes `results.csv`, `summary.md` and `scaling.svg` into `out`; returns their paths.
+pub fn write(ran: &Ran, out: &Path) -> Result<Vec<PathBuf>, Fatal> {
+    let rows = &ran.rows;
+    let info = RunInfo {
+        suite: &ran.suite.name,
+        time_limit: ran.time_limit,
+        jobs: ran.jobs,
+    };
+    output::write(
+        out,
+        &[
+            ("results.csv", bench::results_csv(rows).into_bytes()),
+            ("summary.md", bench::summary_md(rows, info).into_bytes()),
+            ("scaling.svg", bench::scaling_svg(rows).into_bytes()),
+        ],
+    )
 }
 
 fn progress_line(k: usize, total: usize, r: &Row) -> String {

@@ -2,18 +2,16 @@
 //! once everything that can fail on bad input has passed.
 
 use std::path::Path;
-use std::time::Instant;
 
-use catswarm_core::offline::{plan_all, OfflinePath};
-use catswarm_core::report::{self, PlanReport, RunReport, Timings};
-use catswarm_core::{sim, verify, Workspace};
-use catswarm_viz::Scene;
+use catswarm_core::report::PlanReport;
+use catswarm_core::{solution, verify};
 
 use crate::args::{Command, OutOpts, RunOpts};
 use crate::input::{self, Loaded};
 use crate::progress::Progress;
-use crate::{figures, output, table, Fatal, Outcome};
+use crate::{output, pipeline, table, Fatal, Outcome};
 
+/// Runs one command.
 pub fn dispatch(cmd: Command) -> Result<Outcome, Fatal> {
     match cmd {
         Command::Demo(opts) => run(input::paper(), &opts),
@@ -22,16 +20,6 @@ pub fn dispatch(cmd: Command) -> Result<Outcome, Fatal> {
         Command::Verify { scenario, dir } => check(input::load(&scenario)?, &dir),
         Command::Bench(opts) => crate::bench::bench(&opts),
     }
-}
-
-/// The offline phase (timed): the prepared workspace (for the scenario's move rule) and every
-/// robot's path.
-fn offline(loaded: &Loaded) -> Result<(Workspace, Vec<OfflinePath>, f64), Fatal> {
-    let sc = &loaded.scenario;
-    let t = Instant::now();
-    let ws = Workspace::for_scenario(sc);
-    let paths = plan_all(&ws, &sc.robots, &sc.apf).map_err(|e| loaded.plan_error(&e))?;
-    Ok((ws, paths, t.elapsed().as_secs_f64()))
 }
 
 /// The robot `--field-robot` names (the first robot by default), checked before any work.
@@ -58,49 +46,19 @@ fn run(mut loaded: Loaded, opts: &RunOpts) -> Result<Outcome, Fatal> {
         loaded.scenario.seed = seed;
     }
     let field_robot = field_robot(&loaded, opts)?;
-    let (ws, paths, offline_seconds) = offline(&loaded)?;
-    let sc = &loaded.scenario;
-
-    let t = Instant::now();
-    let mut bar = Progress::new("online phase", u64::from(sc.sim.max_steps));
-    let run = sim::simulate_with(sc, &ws, &paths, &mut |step| bar.set(step as u64));
+    let max_steps = u64::from(loaded.scenario.sim.max_steps);
+    let mut bar = Progress::new("online phase", max_steps);
+    let done = pipeline::execute(loaded, None, &mut |step| {
+        bar.set(step as u64);
+        true
+    })?;
     bar.finish();
-    let online_seconds = t.elapsed().as_secs_f64();
 
-    let t = Instant::now();
-    let verdict = verify::verify(sc, &report::trajectories(sc, &run));
-    let verify_seconds = t.elapsed().as_secs_f64();
-
-    let measured = Timings {
-        offline: offline_seconds,
-        online: online_seconds,
-        verify: verify_seconds,
-        seek: run.seek_seconds,
-    };
-    let written = if opts.out.reproducible {
-        Timings::default()
-    } else {
-        measured
-    };
-    let rep = RunReport::new(sc, &paths, &run, &verdict, written);
-    let csv = report::trajectories_csv(sc, &run);
-    let mut outputs = vec![
-        ("report.json", rep.to_json().into_bytes()),
-        ("trajectories.csv", csv.into_bytes()),
-    ];
-    if !opts.no_figures {
-        let scene = Scene {
-            scenario: sc,
-            workspace: &ws,
-            paths: &paths,
-            run: &run,
-            verdict: &verdict,
-        };
-        outputs.extend(figures::render(&scene, field_robot));
-    }
+    let rep = done.report(opts.out.reproducible);
+    let outputs = done.outputs(&rep, (!opts.no_figures).then_some(field_robot));
     let files = output::write(&opts.out.out, &outputs)?;
 
-    output::print(&table::run(&rep, &measured, &files));
+    output::print(&table::run(&rep, &done.timings, &files));
     Ok(if rep.success() {
         Outcome::Success
     } else {
@@ -109,7 +67,7 @@ fn run(mut loaded: Loaded, opts: &RunOpts) -> Result<Outcome, Fatal> {
 }
 
 fn plan(loaded: Loaded, out: &OutOpts) -> Result<Outcome, Fatal> {
-    let (_, paths, seconds) = offline(&loaded)?;
+    let (_, paths, seconds) = pipeline::offline(&loaded)?;
     let written = if out.reproducible { 0.0 } else { seconds };
     let rep = PlanReport::new(&loaded.scenario, &paths, written);
     let files = output::write(&out.out, &[("report.json", rep.to_json().into_bytes())])?;
@@ -117,20 +75,34 @@ fn plan(loaded: Loaded, out: &OutOpts) -> Result<Outcome, Fatal> {
     Ok(Outcome::Success)
 }
 
-fn check(loaded: Loaded, dir: &Path) -> Result<Outcome, Fatal> {
-    let path = dir.join("trajectories.csv");
+/// `catswarm verify SCENARIO DIR|FILE`: a folder's `trajectories.csv`, or a file: a
+/// `trajectories.csv` or a solution file in mapf-visualizer's format (LaCAM3's `result.txt`).
+fn check(loaded: Loaded, given: &Path) -> Result<Outcome, Fatal> {
+    let path = if given.is_dir() {
+        given.join("trajectories.csv")
+    } else {
+        given.to_path_buf()
+    };
     let shown = path.display();
     let text = std::fs::read_to_string(&path).map_err(|e| {
         Fatal(format!(
-            "{shown}: cannot read: {e}; give the folder a run wrote"
+            "{shown}: cannot read: {e}; give the folder a run wrote, or a solution file"
         ))
     })?;
-    let traj = verify::parse_csv(&loaded.scenario, &text).map_err(|e| {
+    let (parsed, fix) = if solution::is_solution(&text) {
+        (
+            solution::parse_solution(&loaded.scenario, &text),
+            "give a solution (`t:(x,y),...,` lines, one tuple per robot) for this scenario's robots",
+        )
+    } else {
+        (
+            verify::parse_csv(&loaded.scenario, &text),
+            "give the trajectories.csv a run of this scenario wrote",
+        )
+    };
+    let traj = parsed.map_err(|e| {
         let at = e.line.map(|l| format!(":{l}")).unwrap_or_default();
-        Fatal(format!(
-            "{shown}{at}: {}; give the trajectories.csv a run of this scenario wrote",
-            e.message
-        ))
+        Fatal(format!("{shown}{at}: {}; {fix}", e.message))
     })?;
     let verdict = verify::verify(&loaded.scenario, &traj);
     output::print(&table::verdict(&verdict));

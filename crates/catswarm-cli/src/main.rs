@@ -1,31 +1,11 @@
-//! `catswarm`: the command line (CONTRACT.md). It parses arguments, reads and writes files and
-//! wires the core's phases together; every algorithm lives in `catswarm-core`.
-
-mod args;
-mod bench;
-mod commands;
-mod figures;
-mod input;
-mod output;
-mod progress;
-mod table;
+//! `catswarm`: the command line (CONTRACT.md). It parses arguments and hands the command to the
+//! library (`lib.rs`), which reads and writes files and wires the core's phases together; every
+//! algorithm lives in `catswarm-core`.
 
 use std::process::ExitCode;
 
+use catswarm_cli::{args, commands, Fatal, Outcome};
 use clap::Parser;
-
-/// An input that cannot be used: the message (`FILE[:LINE]: field: problem; fix`), exit 2.
-#[derive(Debug)]
-pub struct Fatal(pub String);
-
-/// How a finished command went.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Outcome {
-    /// Exit 0: every robot reached its goal and no violation was found.
-    Success,
-    /// Exit 1: finished, but some robot did not arrive or a violation was found.
-    Incomplete,
-}
 
 fn main() -> ExitCode {
     // Clap prints its own usage errors and exits 2 (0 for --help and --version).

@@ -23,6 +23,7 @@
 //! | [`joint`] | beyond the paper | a short joint replan of two robots in each other's way |
 //! | [`lacam`] | beyond the paper | the fleet's joint plan on a grid map: LaCAM over PIBT, complete |
 //! | [`verify`] | — | the independent verifier of the contract's rules |
+//! | [`solution`] | — | mapf-visualizer's `solution.txt` (LaCAM3's step lines): written from a run, read for the verifier |
 //! | [`report`] | Table 1 | `report.json` and `trajectories.csv` as data (the CLI writes them) |
 //! | [`bench`] | — | benchmark suites on MovingAI maps: instances, deadline, results tables, figure |
 #![forbid(unsafe_code)]
@@ -52,4 +53,5 @@ pub mod offline;
 pub mod report;
 pub mod run;
 pub mod sim;
+pub mod solution;
 pub mod verify;

@@ -63,7 +63,11 @@ pub fn simulate_with(
     paths: &[OfflinePath],
     progress: &mut dyn FnMut(usize),
 ) -> Run {
-    online(sc, ws, paths, None, progress).0
+    online(sc, ws, paths, None, &mut |t| {
+        progress(t);
+        true
+    })
+    .0
 }
 
 /// [`simulate`] with a cooperative deadline, checked once before each step: when the clock has
@@ -75,16 +79,31 @@ pub fn simulate_until(
     paths: &[OfflinePath],
     deadline: Option<std::time::Instant>,
 ) -> (Run, bool) {
-    online(sc, ws, paths, deadline, &mut |_| {})
+    online(sc, ws, paths, deadline, &mut |_| true)
 }
 
-/// [`simulate_with`] and [`simulate_until`] in one: the run, and whether the deadline stopped it.
+/// [`simulate_until`] that also asks `keep_going(t)` after each step `t`; when it answers
+/// `false` the run stops there, as at a deadline (the flag is `true`). The caller's way to
+/// cancel (the Python module checks for Ctrl-C here); a hook that always answers `true` changes
+/// nothing.
+pub fn simulate_controlled(
+    sc: &Scenario,
+    ws: &Workspace,
+    paths: &[OfflinePath],
+    deadline: Option<std::time::Instant>,
+    keep_going: &mut dyn FnMut(usize) -> bool,
+) -> (Run, bool) {
+    online(sc, ws, paths, deadline, keep_going)
+}
+
+/// [`simulate_with`], [`simulate_until`] and [`simulate_controlled`] in one: the run, and whether
+/// the deadline or the caller stopped it.
 fn online(
     sc: &Scenario,
     ws: &Workspace,
     paths: &[OfflinePath],
     deadline: Option<std::time::Instant>,
-    progress: &mut dyn FnMut(usize),
+    keep_going: &mut dyn FnMut(usize) -> bool,
 ) -> (Run, bool) {
     let mut timed_out = false;
     let mut rng = ChaCha8Rng::seed_from_u64(sc.seed);
@@ -327,7 +346,10 @@ fn online(
             block_tracks[k].push(*c);
         }
         run.steps = t;
-        progress(t);
+        if !keep_going(t) {
+            timed_out = true;
+            break;
+        }
     }
     if std::env::var_os("CATSWARM_DEBUG_FIELDS").is_some() {
         let made: Vec<usize> = fields
