@@ -1061,3 +1061,106 @@ fn run_with_moves_4_drives_only_axis_aligned_unit_moves() {
     }
     assert!(moves > 30);
 }
+
+// ---- mapf-visualizer's solution files --------------------------------------------------------
+
+/// An open 3 x 3 map, and LaCAM3's `result.txt` for two agents on it: b leaves (1,0) downwards
+/// while a moves into it from the left, a valid MAPF plan (no vertex or swap conflict) in which
+/// the two pass within sqrt(0.5) = 0.707 of each other halfway through step 1.
+const OPEN_3: &str = "type octile\nheight 3\nwidth 3\nmap\n...\n...\n...\n";
+const LACAM_RESULT: &str = "agents=2\nmap_file=open-3.map\nsolver=planner\nsolved=1\nsoc=2\n\
+    makespan=1\ncomp_time=0\nstarts=(0,0),(1,0),\ngoals=(1,0),(1,1),\nsolution=\n\
+    0:(0,0),(1,0),\n1:(1,0),(1,1),\n";
+
+fn corner_scenario(separation: f64) -> String {
+    format!(
+        "[workspace]\nmap = \"open-3.map\"\n\
+         [[robots]]\nname = \"a\"\nstart = [0.0, 0.0]\ngoal = [1.0, 0.0]\n\
+         [[robots]]\nname = \"b\"\nstart = [1.0, 0.0]\ngoal = [1.0, 1.0]\n\
+         [sim]\nmoves = 4\nrobot_separation = {separation:?}\n"
+    )
+}
+
+#[test]
+fn verify_passes_a_lacam_solution_at_mapf_separation_and_shows_touching_at_one_cell() {
+    let case = Case::new();
+    case.file("open-3.map", OPEN_3)
+        .file("result.txt", LACAM_RESULT)
+        .file("sep07.toml", &corner_scenario(0.7))
+        .file("sep10.toml", &corner_scenario(1.0));
+    let ok = catswarm(case.path(), &["verify", "sep07.toml", "result.txt"]);
+    assert_eq!(ok.status.code(), Some(0), "{}{}", stdout(&ok), stderr(&ok));
+    assert!(stdout(&ok).contains("2/2"), "{}", stdout(&ok));
+
+    let touch = catswarm(case.path(), &["verify", "sep10.toml", "result.txt"]);
+    assert_eq!(touch.status.code(), Some(1), "{}", stderr(&touch));
+    let text = stdout(&touch);
+    let line = text
+        .lines()
+        .find(|l| l.contains("robot-robot"))
+        .unwrap_or_else(|| panic!("no robot-robot line in:\n{text}"));
+    assert!(
+        line.contains("step 1") && line.contains('a') && line.contains("0.707"),
+        "{line}"
+    );
+}
+
+#[test]
+fn verify_names_the_line_of_a_bad_solution_file() {
+    let case = Case::new();
+    case.file("open-3.map", OPEN_3)
+        .file("s.toml", &corner_scenario(0.7))
+        .file("three.txt", "0:(0,0),(1,0),\n1:(1,0),(1,1),(2,2),\n")
+        .file("gap.txt", "0:(0,0),(1,0),\n2:(1,0),(1,1),\n")
+        .file("agents.txt", "agents=3\nsolution=\n0:(0,0),(1,0),\n");
+    for (file, needle) in [
+        (
+            "three.txt",
+            "three.txt:2: 3 positions, the scenario has 2 robots",
+        ),
+        ("gap.txt", "gap.txt:2: step 2, expected step 1"),
+        (
+            "agents.txt",
+            "agents.txt:1: agents=3, but the scenario has 2 robots",
+        ),
+    ] {
+        let out = catswarm(case.path(), &["verify", "s.toml", file]);
+        assert_eq!(out.status.code(), Some(2), "{file}: {}", stderr(&out));
+        assert!(stderr(&out).contains(needle), "{file}: {}", stderr(&out));
+    }
+}
+
+#[test]
+fn a_run_on_a_map_writes_a_solution_txt_that_verify_reads_back() {
+    let case = Case::new();
+    case.file("open.map", OPEN_MAP)
+        .file("open.scen", ONE_AGENT_SCEN)
+        .file(
+            "s.toml",
+            "[workspace]\nmap = \"open.map\"\n[robots_from_scen]\nfile = \"open.scen\"\ncount = 1\n[sim]\nmoves = 4\n",
+        );
+    let out = case.run("s.toml");
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let report = read_report(&case.out());
+    let steps = report["summary"]["steps"].as_u64().unwrap() as usize;
+    let text = std::fs::read_to_string(case.out().join("solution.txt"))
+        .expect("solution.txt is written on a map");
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), steps + 1);
+    assert_eq!(lines[0], "0:(0,0),");
+    assert_eq!(lines[steps], format!("{steps}:(3,3),"));
+    let again = catswarm(case.path(), &["verify", "s.toml", "out/solution.txt"]);
+    assert_eq!(again.status.code(), Some(0), "{}", stderr(&again));
+    // The folder form still reads trajectories.csv.
+    let dir = catswarm(case.path(), &["verify", "s.toml", "out"]);
+    assert_eq!(dir.status.code(), Some(0), "{}", stderr(&dir));
+}
+
+#[test]
+fn a_run_off_a_map_writes_no_solution_txt() {
+    let case = Case::new();
+    let out = catswarm(case.path(), &["demo", "--out", "out", "--no-figures"]);
+    assert!(out.status.code().is_some_and(|c| c < 2), "{}", stderr(&out));
+    assert!(case.out().join("trajectories.csv").exists());
+    assert!(!case.out().join("solution.txt").exists());
+}
