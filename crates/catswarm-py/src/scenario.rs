@@ -27,20 +27,22 @@ pub fn copy(l: &Loaded) -> Loaded {
     }
 }
 
-/// Validates scenario text; map and `.scen` files it names are read relative to `base`.
-fn from_text(shown: &str, text: String, format: Format, base: &Path) -> PyResult<Scenario> {
+/// Validates scenario text (named `shown` in messages, `stem` when it has no `name`); map and
+/// `.scen` files it names are read relative to `base`.
+fn from_text(
+    (shown, stem): (&str, &str),
+    text: String,
+    format: Format,
+    base: &Path,
+) -> PyResult<Scenario> {
     let mut resolve = |name: &str| -> Result<(String, String), String> {
         let p = base.join(name);
         let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
         Ok((p.display().to_string(), text))
     };
-    let stem = Path::new(shown)
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
     let src = Source {
         path: shown,
-        stem: &stem,
+        stem,
         text: &text,
         format,
     };
@@ -70,13 +72,13 @@ impl Scenario {
         Ok(Scenario { loaded })
     }
 
-    /// Validates a scenario written as TOML text; maps and ``.scen`` files it names are relative
+    /// Validates a scenario written as TOML text (named ``scenario`` unless it has a ``name``); maps and ``.scen`` files it names are relative
     /// to ``base`` (default: the current folder).
     #[staticmethod]
     #[pyo3(signature = (text, base = None))]
     fn from_toml(text: String, base: Option<PathBuf>) -> PyResult<Scenario> {
         let base = base.unwrap_or_default();
-        from_text("<toml>", text, Format::Toml, &base)
+        from_text(("<toml>", "scenario"), text, Format::Toml, &base)
     }
 
     /// Validates a scenario given as a dict with the contract's fields (as the JSON file has
@@ -94,7 +96,7 @@ impl Scenario {
             .map_err(|e| ScenarioError::new_err(format!("<dict>: not JSON data: {e}")))?
             .extract()?;
         let base = base.unwrap_or_default();
-        from_text("<dict>", text, Format::Json, &base)
+        from_text(("<dict>", "scenario"), text, Format::Json, &base)
     }
 
     /// A MovingAI instance: the map, the first ``count`` agents of the ``.scen`` (named a0, a1,
@@ -122,7 +124,7 @@ impl Scenario {
             quote(&scen_path.display().to_string()),
         );
         let shown = scen_path.display().to_string();
-        let sc = from_text(&shown, text.clone(), Format::Toml, Path::new(""))?;
+        let sc = from_text((&shown, &stem), text.clone(), Format::Toml, Path::new(""))?;
         if blocks == 0 {
             return Ok(sc);
         }
@@ -140,7 +142,7 @@ impl Scenario {
                 quote(&b.name), b.center.x, b.center.y, b.size.x, b.size.y, b.velocity.x, b.velocity.y
             );
         }
-        from_text(&shown, text, Format::Toml, Path::new(""))
+        from_text((&shown, &stem), text, Format::Toml, Path::new(""))
     }
 
     /// The scenario's name.
