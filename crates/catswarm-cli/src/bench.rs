@@ -129,7 +129,7 @@ pub fn write(ran: &Ran, out: &Path) -> Result<Vec<PathBuf>, Fatal> {
         &[
             ("results.csv", bench::results_csv(rows).into_bytes()),
             ("summary.md", bench::summary_md(rows, info).into_bytes()),
-            ("scaling.svg", bench::scaling_svg(rows).into_bytes()),
+            ("scaling.svg", catswarm_viz::scaling_svg(rows).into_bytes()),
         ],
     )
 }

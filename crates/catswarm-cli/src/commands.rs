@@ -78,6 +78,13 @@ fn plan(loaded: Loaded, out: &OutOpts) -> Result<Outcome, Fatal> {
 /// `catswarm verify SCENARIO DIR|FILE`: a folder's `trajectories.csv`, or a file: a
 /// `trajectories.csv` or a solution file in mapf-visualizer's format (LaCAM3's `result.txt`).
 fn check(loaded: Loaded, given: &Path) -> Result<Outcome, Fatal> {
+    if !given.exists() {
+        return Err(Fatal(format!(
+            "{}: no such folder or file; give the folder a run wrote (it holds trajectories.csv), \
+             or a solution file",
+            given.display()
+        )));
+    }
     let path = if given.is_dir() {
         given.join("trajectories.csv")
     } else {

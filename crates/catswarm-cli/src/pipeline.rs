@@ -8,7 +8,7 @@ use catswarm_core::offline::{plan_all, OfflinePath};
 use catswarm_core::report::{self, RunReport, Timings};
 use catswarm_core::run::Run;
 use catswarm_core::verify::{self, Verdict};
-use catswarm_core::{sim, solution, Workspace};
+use catswarm_core::{online, solution, Workspace};
 use catswarm_viz::Scene;
 
 use crate::input::Loaded;
@@ -48,7 +48,7 @@ pub fn execute(
     let sc = &loaded.scenario;
 
     let t = Instant::now();
-    let (run, stopped) = sim::simulate_controlled(sc, &workspace, &paths, deadline, keep_going);
+    let (run, stopped) = online::simulate_controlled(sc, &workspace, &paths, deadline, keep_going);
     let online_seconds = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
