@@ -172,3 +172,86 @@ pub fn parse_solution(sc: &Scenario, text: &str) -> Result<Trajectories, CsvErro
         blocks: Vec::new(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::run::{Mode, RobotTrack};
+    use crate::scenario::{Format, Source};
+
+    const MAP: &str = "type octile\nheight 3\nwidth 3\nmap\n...\n...\n...\n";
+
+    fn on_map() -> Scenario {
+        let text = "[workspace]\nmap = \"m.map\"\n\
+            [[robots]]\nname = \"a\"\nstart = [0.0, 0.0]\ngoal = [1.0, 0.0]\n\
+            [[robots]]\nname = \"b\"\nstart = [1.0, 0.0]\ngoal = [1.0, 1.0]\n";
+        let src = Source {
+            path: "s.toml",
+            stem: "s",
+            text,
+            format: Format::Toml,
+        };
+        Scenario::load(src, &mut |_| Ok(("m.map".into(), MAP.into()))).unwrap()
+    }
+
+    fn track(points: &[(f64, f64)]) -> RobotTrack {
+        RobotTrack {
+            positions: points.iter().map(|&(x, y)| Point::new(x, y)).collect(),
+            modes: vec![Mode::Path; points.len()],
+            ..RobotTrack::default()
+        }
+    }
+
+    #[test]
+    fn a_run_on_cells_is_written_and_reads_back_as_its_trajectories() {
+        let sc = on_map();
+        let run = Run {
+            steps: 2,
+            robots: vec![
+                track(&[(0.0, 0.0), (1.0, 0.0)]), // shorter than the run: stays at its last cell
+                track(&[(1.0, 0.0), (1.0, 1.0), (1.0, 1.0)]),
+            ],
+            ..Run::default()
+        };
+        let text = solution_txt(&sc, &run).expect("on cells");
+        assert_eq!(text, "0:(0,0),(1,0),\n1:(1,0),(1,1),\n2:(1,0),(1,1),\n");
+        assert!(is_solution(&text));
+        let back = parse_solution(&sc, &text).unwrap();
+        assert_eq!(back, report::trajectories(&sc, &run));
+    }
+
+    #[test]
+    fn a_robot_between_cells_means_no_solution_file() {
+        let sc = on_map();
+        let run = Run {
+            steps: 1,
+            robots: vec![
+                track(&[(0.0, 0.0), (0.5, 0.0)]),
+                track(&[(1.0, 0.0), (1.0, 1.0)]),
+            ],
+            ..Run::default()
+        };
+        assert_eq!(solution_txt(&sc, &run), None);
+    }
+
+    #[test]
+    fn a_trajectories_csv_is_not_taken_for_a_solution() {
+        assert!(!is_solution(
+            "step,agent,kind,x,y,mode\n0,a,robot,0,0,start\n"
+        ));
+        assert!(is_solution("\n agents=2\nsolution=\n"));
+        assert!(is_solution("0:(0,0),(1,0),\n"));
+    }
+
+    #[test]
+    fn tuples_need_whole_cells_and_a_trailing_comma_is_optional() {
+        let sc = on_map();
+        assert!(parse_solution(&sc, "0:(0,0),(1,0)\n").is_ok());
+        let e = parse_solution(&sc, "0:(0,0),(1.5,0),\n").unwrap_err();
+        assert_eq!(e.line, Some(1));
+        assert!(e.message.contains("whole cell numbers"), "{}", e.message);
+        let e = parse_solution(&sc, "0:(0,0),[1,0],\n").unwrap_err();
+        assert!(e.message.contains("expected `(x,y)`"), "{}", e.message);
+        assert!(parse_solution(&sc, "agents=2\n").is_err(), "no step line");
+    }
+}
