@@ -366,23 +366,35 @@ max_steps = 300
     assert_success(&sc, &run, &v);
 }
 
-/// `[sim] method = "paper"` runs the paper's online phase alone: in the one-lane corridor with a
-/// bay the two robots stay stuck face to face (safely), which is what catswarm's deadlock
-/// handling is for.
+/// The single-lane corridor with one bay under the paper's method: with SPC (staying among the
+/// seek candidates, which the paper never sets) the two robots can stay face to face for good
+/// (safely), which is what catswarm's deadlock handling is for; as the paper writes it (no SPC) a
+/// robot in seek mode must move, and the pair gets past by chance through the bay.
 #[test]
-fn paper_method_alone_deadlocks_in_the_corridor_that_catswarm_clears() {
-    let paper = scenario(&corridor_with_one_bay("paper", 300));
-    let (run_p, v_p) = run(&paper);
-    assert!(
-        v_p.violations.is_empty(),
-        "paper mode must still be safe: {:?}",
-        v_p.violations
-    );
-    assert!(
-        v_p.reached.iter().any(|r| !r),
-        "the paper's method alone was expected to stay stuck"
-    );
-    assert_eq!(run_p.deadlocks_resolved, 0);
+fn paper_method_with_spc_can_stay_stuck_in_the_corridor_that_catswarm_clears() {
+    let text = corridor_with_one_bay("paper", 300);
+    let mut stuck = 0;
+    for seed in 1..=5 {
+        let mut exact = scenario(&text);
+        exact.seed = seed;
+        let (_, v) = run(&exact);
+        assert!(v.violations.is_empty(), "seed {seed}: {:?}", v.violations);
+        assert!(
+            v.reached.iter().all(|&r| r),
+            "seed {seed}: the paper's method as written gets past"
+        );
+        let mut spc = scenario(&text.replace("[sim]", "[csa]\nspc = true\n[sim]"));
+        spc.seed = seed;
+        let (run_p, v_p) = run(&spc);
+        assert!(
+            v_p.violations.is_empty(),
+            "paper mode must still be safe: {:?}",
+            v_p.violations
+        );
+        assert_eq!(run_p.deadlocks_resolved, 0);
+        stuck += usize::from(v_p.reached.iter().any(|r| !r));
+    }
+    assert!(stuck > 0, "with SPC some seed was expected to stay stuck");
     let ours = scenario(&corridor_with_one_bay("catswarm", 300));
     let (run_c, v_c) = run(&ours);
     assert_success(&ours, &run_c, &v_c);

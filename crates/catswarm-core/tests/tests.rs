@@ -4,5 +4,6 @@
 mod bench;
 mod lacam;
 mod online;
+mod paper;
 mod suite;
 mod verify;

@@ -89,8 +89,11 @@ pub fn seek_copies(
 }
 
 /// Eq. 13–15, the tie-break: `D / L`, where `D` sums the Euclidean distances between every pair
-/// of points `i > j` of the copy's path and `L` is its number of points. Smaller is better: it
-/// favours the path that stays compact, i.e. heads forward rather than back.
+/// of points `i > j` of the copy's path and `L` is its number of points. Smaller is better, as
+/// eq. 13's `min` says: it favours the path whose points stay close together. The paper says
+/// this makes the robot "move forward but not backward"; as written it prefers, among paths of
+/// the same number of points, one that folds over one that runs straight (the test below works
+/// an example by hand). We keep the formula as written.
 pub fn tie_break_score(path: &[Point]) -> f64 {
     if path.is_empty() {
         return f64::INFINITY;
@@ -178,7 +181,7 @@ mod tests {
     }
 
     #[test]
-    fn eq13_prefers_the_forward_path_among_equal_lengths() {
+    fn eq13_as_written_prefers_the_folded_path_to_the_straight_one_of_as_many_points() {
         // Both paths have 3 points; the straight one spreads its points wider (D larger) than the
         // folded one, so eq. 13 as written picks the folded one. Worked by hand:
         // straight (0,0),(1,0),(2,0): D = 1 + 2 + 1 = 4, D/L = 4/3;

@@ -10,7 +10,7 @@ use crate::online::detect::detect;
 use crate::online::navigate::GoalFields;
 use crate::online::view::StepView;
 use crate::run::Mode;
-use crate::scenario::Scenario;
+use crate::scenario::{Fitness, Scenario};
 
 /// Eq. 13 sums the distances between every pair of a copy's path points, O(N²): we score the
 /// first points of each path only, where tied copies differ (their ways soon merge).
@@ -131,7 +131,14 @@ fn seek(
     } else {
         None
     };
-    let fitness = |p: Point| f.map_or_else(|| p.distance(target), |f| f.value_at(ws, p));
+    // Eq. 12: the paper scores a copy by the number of points of its path to the goal; catswarm
+    // by the path's length (a diagonal move is √2 cells, not 1), which breaks fewer ties wrongly.
+    let points = sc.csa.fitness == Fitness::Points;
+    let fitness = |p: Point| match f {
+        None => p.distance(target),
+        Some(f) if points => f.route(ws, p).map_or(f64::INFINITY, |r| r.len() as f64),
+        Some(f) => f.value_at(ws, p),
+    };
     let may_cross = may_cross_lanes(
         b,
         view,
@@ -186,8 +193,11 @@ fn seek(
         ties[0]
     } else {
         // Eq. 13: among equal path lengths, the smallest D / L of the copy's path.
+        // With the paper's fitness the whole path is scored; with ours its first points (eq. 13 is
+        // O(N²) in the points).
+        let whole = if points { usize::MAX } else { TIE_BREAK_POINTS };
         let score = |p: Point| {
-            f.and_then(|f| f.route_within(ws, p, TIE_BREAK_POINTS).map(|(r, _)| r))
+            f.and_then(|f| f.route_within(ws, p, whole).map(|(r, _)| r))
                 .map_or(f64::INFINITY, |r| csa::tie_break_score(&r))
         };
         let mut best = (ties[0], score(ties[0]));

@@ -19,7 +19,7 @@ use crate::online::step::Step;
 use crate::online::view::{BlockIndex, StepView};
 use crate::online::LOOKAHEAD;
 use crate::run::{Mode, RobotTrack, Run};
-use crate::scenario::{Method, Scenario};
+use crate::scenario::{Method, Scenario, SeekCount};
 use crate::workspace::Workspace;
 
 /// Everything the online phase carries from one step to the next.
@@ -232,10 +232,13 @@ impl<'a> Online<'a> {
     /// beyond the paper, then every robot settles its move in turn (Algorithm 4).
     pub(super) fn settle_all(&mut self, t: usize) -> Vec<Mode> {
         let n = self.bots.len();
+        // Eq. 10–11's `n`: the paper counts every robot; catswarm counts those not yet home, so
+        // that the last robots moving still get a seek-mode share (docs/method.md).
+        let all = self.sc.csa.count == SeekCount::All;
         let remaining: Vec<Option<f64>> = self
             .bots
             .iter()
-            .map(|b| (!b.arrived).then(|| b.remaining()))
+            .map(|b| (all || !b.arrived).then(|| b.remaining()))
             .collect();
         let flags = csa::assign_flags(&remaining, self.sc.csa.mixture_ratio, &mut self.rng);
         if self.extended {

@@ -97,6 +97,8 @@ pub struct CsaFile {
     pub srd: Option<f64>,
     pub cdc: Option<i64>,
     pub spc: Option<bool>,
+    pub count: Option<String>,
+    pub fitness: Option<String>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]

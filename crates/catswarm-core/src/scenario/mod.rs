@@ -97,7 +97,9 @@ impl Default for ApfParams {
     }
 }
 
-/// Cat swarm parameters (Algorithm 4, eq. 10–17); defaults are the paper's.
+/// Cat swarm parameters (Algorithm 4, eq. 10–17); defaults are the paper's (section IV: SMP 8,
+/// SRD 1, MR 0.4; CDC 2 for its eight directions), except SPC, which the paper never sets: `true`
+/// by default for the catswarm and reactive methods, `false` for `method = "paper"`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CsaParams {
     /// MR: the share of robots in seek mode (eq. 10), in [0, 1].
@@ -110,9 +112,14 @@ pub struct CsaParams {
     pub cdc: u32,
     /// SPC: the present position is one of the candidates.
     pub spc: bool,
+    /// Eq. 10–11's `n`: every robot (the paper) or the robots not yet home.
+    pub count: SeekCount,
+    /// Eq. 12's fitness of a seek copy: its path's number of points (the paper) or its length.
+    pub fitness: Fitness,
 }
 
 impl Default for CsaParams {
+    /// catswarm's: the paper's values, SPC on, `n` the robots not yet home, fitness by length.
     fn default() -> Self {
         CsaParams {
             mixture_ratio: 0.4,
@@ -120,6 +127,64 @@ impl Default for CsaParams {
             srd: 1.0,
             cdc: 2,
             spc: true,
+            count: SeekCount::Moving,
+            fitness: Fitness::Length,
+        }
+    }
+}
+
+impl CsaParams {
+    /// The defaults for a method: `Method::Paper` follows the paper on SPC (off: never set by
+    /// it), eq. 10's `n` (every robot) and eq. 12 (points); the others are [`Default`].
+    pub fn for_method(method: Method) -> CsaParams {
+        match method {
+            Method::Paper => CsaParams {
+                spc: false,
+                count: SeekCount::All,
+                fitness: Fitness::Points,
+                ..CsaParams::default()
+            },
+            Method::Catswarm | Method::Reactive => CsaParams::default(),
+        }
+    }
+}
+
+/// Which robots eq. 10–11 count (`[csa] count`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SeekCount {
+    /// `"all"`: every robot, as the paper writes it (robots home take track slots).
+    All,
+    /// `"moving"`: the robots not yet home, so the last robots moving keep a seek share.
+    Moving,
+}
+
+impl SeekCount {
+    /// The name in a scenario file, or `None`.
+    pub fn parse(name: &str) -> Option<SeekCount> {
+        match name {
+            "all" => Some(SeekCount::All),
+            "moving" => Some(SeekCount::Moving),
+            _ => None,
+        }
+    }
+}
+
+/// How eq. 12 scores a seek copy's path to the goal (`[csa] fitness`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Fitness {
+    /// `"points"`: its number of points, as the paper writes it (a diagonal move counts 1).
+    Points,
+    /// `"length"`: its length (a diagonal move counts √2).
+    Length,
+}
+
+impl Fitness {
+    /// The name in a scenario file, or `None`.
+    pub fn parse(name: &str) -> Option<Fitness> {
+        match name {
+            "points" => Some(Fitness::Points),
+            "length" => Some(Fitness::Length),
+            _ => None,
         }
     }
 }

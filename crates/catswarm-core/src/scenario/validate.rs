@@ -170,8 +170,8 @@ fn build(
     }
     let world = build_world(cx, &raw.workspace, &raw.obstacles, resolve)?;
     let apf = build_apf(cx, &raw.apf)?;
-    let csa = build_csa(cx, &raw.csa)?;
     let sim = build_sim(cx, &raw.sim)?;
+    let csa = build_csa(cx, &raw.csa, sim.method)?;
 
     let mut robots = Vec::new();
     let mut robot_lines = Vec::new();
@@ -565,8 +565,8 @@ fn build_apf(cx: &Ctx, a: &ApfFile) -> Result<ApfParams, InputError> {
     })
 }
 
-fn build_csa(cx: &Ctx, c: &CsaFile) -> Result<CsaParams, InputError> {
-    let d = CsaParams::default();
+fn build_csa(cx: &Ctx, c: &CsaFile, method: Method) -> Result<CsaParams, InputError> {
+    let d = CsaParams::for_method(method);
     let mr = finite(
         cx,
         "csa.mixture_ratio",
@@ -613,6 +613,28 @@ fn build_csa(cx: &Ctx, c: &CsaFile) -> Result<CsaParams, InputError> {
         srd,
         cdc: cdc as u32,
         spc: c.spc.unwrap_or(d.spc),
+        count: match c.count.as_deref() {
+            None => d.count,
+            Some(name) => SeekCount::parse(name).ok_or_else(|| {
+                cx.err(
+                    cx.key_line("count"),
+                    "csa.count",
+                    format!("`{name}` is not a count"),
+                    "use \"all\" (eq. 10 over every robot, the paper) or \"moving\" (over the robots not yet home)",
+                )
+            })?,
+        },
+        fitness: match c.fitness.as_deref() {
+            None => d.fitness,
+            Some(name) => Fitness::parse(name).ok_or_else(|| {
+                cx.err(
+                    cx.key_line("fitness"),
+                    "csa.fitness",
+                    format!("`{name}` is not a fitness"),
+                    "use \"points\" (eq. 12 as written: points of the copy's path) or \"length\" (its length)",
+                )
+            })?,
+        },
     })
 }
 
