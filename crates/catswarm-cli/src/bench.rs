@@ -4,7 +4,6 @@
 use std::collections::HashMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::time::Duration;
 
 use catswarm_core::bench::{self, Files, Group, Instance, Row, RunInfo, Status, Suite};
 use catswarm_core::Scenario;
@@ -25,17 +24,20 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
         .time_limit
         .or(suite.time_limit)
         .unwrap_or(DEFAULT_TIME_LIMIT);
-    if !(limit.is_finite() && limit > 0.0) {
-        return Err(Fatal(format!(
-            "--time-limit: must be a positive number of seconds, is {limit}"
-        )));
-    }
+    let field = if opts.time_limit.is_some() {
+        "--time-limit"
+    } else {
+        "time_limit"
+    };
+    let limit_d = bench::check_time_limit(limit).map_err(|e| Fatal(format!("{field}: {e}")))?;
     let jobs = match opts.jobs {
         Some(0) => return Err(Fatal("--jobs: must be at least 1".into())),
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
     let cases = scenarios(&suite.instances(), &data)?;
+    // Every input is good: find out now, not after the last instance, if --out is not writable.
+    output::check_writable(&opts.out)?;
 
     let bar = if std::io::stderr().is_terminal() {
         let b = ProgressBar::new(cases.len() as u64);
@@ -52,23 +54,18 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
     };
     let total = cases.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let rows = bench::run_suite(
-        &cases,
-        jobs,
-        Some(Duration::from_secs_f64(limit)),
-        |row: &mut Row| {
-            row.peak_rss_mb = peak_rss_mb();
-            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            match &bar {
-                Some(b) => {
-                    b.set_message(row.instance.name());
-                    b.inc(1);
-                }
-                // Not a terminal: one line per finished instance, for logs of long runs.
-                None => eprintln!("{}", progress_line(k, total, row)),
+    let rows = bench::run_suite(&cases, jobs, Some(limit_d), |row: &mut Row| {
+        row.peak_rss_mb = peak_rss_mb();
+        let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        match &bar {
+            Some(b) => {
+                b.set_message(row.instance.name());
+                b.inc(1);
             }
-        },
-    );
+            // Not a terminal: one line per finished instance, for logs of long runs.
+            None => eprintln!("{}", progress_line(k, total, row)),
+        }
+    });
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -141,7 +138,7 @@ fn data_dir(given: Option<&Path>) -> Result<PathBuf, Fatal> {
 fn suite(opts: &BenchOpts) -> Result<Suite, Fatal> {
     if let Some(path) = &opts.suite {
         let shown = path.display();
-        let text = std::fs::read_to_string(path).map_err(|e| {
+        let text = crate::input::read_text(path, &crate::input::SUITE).map_err(|e| {
             Fatal(format!(
                 "{shown}: cannot read the suite: {e}; check the path"
             ))
@@ -236,7 +233,12 @@ fn scenarios(instances: &[Instance], data: &Path) -> Result<Vec<(Instance, Scena
         }
         let p = data.join(&name);
         let shown = p.display().to_string();
-        let text = std::fs::read_to_string(&p).map_err(|e| {
+        let kind = if name.ends_with(".scen") {
+            &crate::input::SCEN
+        } else {
+            &crate::input::MAP
+        };
+        let text = crate::input::read_text(&p, kind).map_err(|e| {
             Fatal(format!(
                 "{shown}: cannot read: {e}; check the map name and scen numbers, or pass --data DIR"
             ))

@@ -99,6 +99,9 @@ fn run(mut loaded: Loaded, opts: &RunOpts) -> Result<Outcome, Fatal> {
         outputs.extend(figures::render(&scene, field_robot));
     }
     let files = output::write(&opts.out.out, &outputs)?;
+    if opts.no_figures {
+        output::remove_stale(&opts.out.out, &figures::NAMES)?;
+    }
 
     output::print(&table::run(&rep, &measured, &files));
     Ok(if rep.success() {
@@ -120,9 +123,9 @@ fn plan(loaded: Loaded, out: &OutOpts) -> Result<Outcome, Fatal> {
 fn check(loaded: Loaded, dir: &Path) -> Result<Outcome, Fatal> {
     let path = dir.join("trajectories.csv");
     let shown = path.display();
-    let text = std::fs::read_to_string(&path).map_err(|e| {
+    let text = input::read_text(&path, &input::csv_kind(&loaded.scenario)).map_err(|e| {
         Fatal(format!(
-            "{shown}: cannot read: {e}; give the folder a run wrote"
+            "{shown}: cannot read: {e}; give the folder a run of this scenario wrote"
         ))
     })?;
     let traj = verify::parse_csv(&loaded.scenario, &text).map_err(|e| {

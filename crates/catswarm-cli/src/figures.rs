@@ -5,6 +5,9 @@ use catswarm_viz::{Field, Scene};
 
 use crate::progress::Progress;
 
+/// The figures' file names, in the order [`render`] returns them.
+pub const NAMES: [&str; 4] = ["paths.svg", "field.svg", "replay.gif", "replay.html"];
+
 /// `paths.svg`, `field.svg`, `replay.gif` and `replay.html`, the field for robot `field_robot`.
 pub fn render(scene: &Scene<'_>, field_robot: usize) -> Vec<(&'static str, Vec<u8>)> {
     let frames = catswarm_viz::frame_steps(scene.run.steps).len() as u64;

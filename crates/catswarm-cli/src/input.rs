@@ -1,7 +1,10 @@
 //! Reading a scenario file and the map and `.scen` files it names (relative to its folder).
 
+use std::borrow::Cow;
+use std::io::Read;
 use std::path::Path;
 
+use catswarm_core::limits::{self, human_bytes};
 use catswarm_core::offline::PlanError;
 use catswarm_core::scenario::{Format, Scenario, Source, PAPER_TOML};
 
@@ -25,10 +28,99 @@ pub fn paper() -> Loaded {
     }
 }
 
+/// What a file holds, for the messages of [`read_text`]: `a scenario file`, `a .map file`.
+#[derive(Debug, Clone)]
+pub struct Kind {
+    pub what: &'static str,
+    /// The most bytes a file of this kind may have.
+    pub limit: u64,
+    /// Why that limit, for the message: `a map has at most 2^26 cells`.
+    pub why: Cow<'static, str>,
+}
+
+pub const SCENARIO: Kind = Kind {
+    what: "a scenario file",
+    limit: limits::SCENARIO_BYTES,
+    why: Cow::Borrowed("maps and .scen files are read separately"),
+};
+pub const MAP: Kind = Kind {
+    what: "a MovingAI .map file",
+    limit: limits::MAP_BYTES,
+    why: Cow::Borrowed("a map has at most 2^26 cells"),
+};
+pub const SCEN: Kind = Kind {
+    what: "a MovingAI .scen file",
+    limit: limits::SCEN_BYTES,
+    why: Cow::Borrowed("the benchmark's .scen files hold a few thousand agents"),
+};
+pub const SUITE: Kind = Kind {
+    what: "a suite file",
+    limit: limits::SUITE_BYTES,
+    why: Cow::Borrowed("a suite lists maps and axes"),
+};
+
+/// Reads a text file of `kind`, refusing what is not a regular file (a FIFO would block, a
+/// device such as /dev/zero never ends; a symlink to a regular file is fine) and anything longer
+/// than the kind's limit, without ever holding more than that in memory. The error says what is
+/// wrong, without the path (the caller names the file and the fix).
+pub fn read_text(path: &Path, kind: &Kind) -> Result<String, String> {
+    // Metadata follows symlinks, and does not open the file: opening a FIFO blocks.
+    let meta = std::fs::metadata(path).map_err(|e| e.to_string())?;
+    if !meta.is_file() {
+        let is = if meta.is_dir() {
+            "a folder"
+        } else {
+            "not a regular file (a device, FIFO or socket)"
+        };
+        return Err(format!("is {is}, not {}", kind.what));
+    }
+    let too_large = |size: String| {
+        format!(
+            "is {size}, more than the {} {} may hold ({})",
+            human_bytes(kind.limit),
+            kind.what,
+            kind.why
+        )
+    };
+    if meta.len() > kind.limit {
+        return Err(too_large(human_bytes(meta.len())));
+    }
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    // The file may have changed since: read one byte past the limit at most, and check.
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(kind.limit + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| e.to_string())?;
+    if bytes.len() as u64 > kind.limit {
+        return Err(too_large("longer than that".into()));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        format!(
+            "is not UTF-8 text (invalid byte at offset {at}), as {} is",
+            kind.what
+        )
+    })
+}
+
+/// `trajectories.csv` of a run of `sc`: at most one row per agent and step up to `max_steps`.
+pub fn csv_kind(sc: &Scenario) -> Kind {
+    let agents = sc.robots.len() + sc.moving.len();
+    Kind {
+        what: "a trajectories.csv",
+        limit: limits::csv_bytes(agents, sc.sim.max_steps),
+        why: Cow::Owned(format!(
+            "{agents} agents x {} steps x {} bytes a row at most",
+            u64::from(sc.sim.max_steps) + 1,
+            limits::CSV_ROW_BYTES
+        )),
+    }
+}
+
 /// Reads and validates a scenario file.
 pub fn load(path: &Path) -> Result<Loaded, Fatal> {
     let shown = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let text = read_text(path, &SCENARIO).map_err(|e| {
         Fatal(format!(
             "{shown}: cannot read the scenario: {e}; check the path"
         ))
@@ -40,7 +132,7 @@ pub fn load(path: &Path) -> Result<Loaded, Fatal> {
     let base = path.parent().unwrap_or(Path::new("")).to_path_buf();
     let mut resolve = |name: &str| -> Result<(String, String), String> {
         let p = base.join(name);
-        let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+        let text = read_text(&p, &kind_of(name)).map_err(|e| format!("{}: {e}", p.display()))?;
         Ok((p.display().to_string(), text))
     };
     let src = Source {
@@ -50,11 +142,23 @@ pub fn load(path: &Path) -> Result<Loaded, Fatal> {
         format: Format::from_path(&shown),
     };
     let scenario = Scenario::load(src, &mut resolve).map_err(|e| Fatal(e.to_string()))?;
+    for w in &scenario.warnings {
+        eprintln!("catswarm: warning: {w}");
+    }
     Ok(Loaded {
         scenario,
         path: shown,
         text,
     })
+}
+
+/// A file the scenario names: a `.scen` by its extension, a map otherwise.
+fn kind_of(name: &str) -> Kind {
+    if name.to_ascii_lowercase().ends_with(".scen") {
+        SCEN
+    } else {
+        MAP
+    }
 }
 
 impl Loaded {

@@ -29,6 +29,40 @@ pub fn write(dir: &Path, files: &[(&str, Vec<u8>)]) -> Result<Vec<PathBuf>, Fata
     Ok(written)
 }
 
+/// Removes the files `names` from `dir` where they exist: an earlier run's figures must not sit
+/// beside a new run's report as if they were its own.
+pub fn remove_stale(dir: &Path, names: &[&str]) -> Result<(), Fatal> {
+    for name in names {
+        let path = dir.join(name);
+        match std::fs::remove_file(&path) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => {
+                return Err(Fatal(format!(
+                    "{}: cannot remove an earlier run's figure: {e}; choose another --out folder",
+                    path.display()
+                )))
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Creates `dir` and checks that a file can be written there, before long work whose results
+/// would go there (`bench`).
+pub fn check_writable(dir: &Path) -> Result<(), Fatal> {
+    let probe = dir.join(".catswarm-probe.tmp");
+    std::fs::create_dir_all(dir)
+        .and_then(|_| std::fs::write(&probe, b""))
+        .and_then(|_| std::fs::remove_file(&probe))
+        .map_err(|e| {
+            Fatal(format!(
+                "{}: cannot write: {e}; choose another --out folder",
+                dir.display()
+            ))
+        })
+}
+
 /// Prints to stdout; a closed pipe (`catswarm demo | head`) is not an error.
 pub fn print(text: &str) {
     let mut out = std::io::stdout().lock();

@@ -28,11 +28,15 @@ fn grid(rows: &[Vec<String>], left: usize) -> String {
             if c > 0 {
                 line.push_str("  ");
             }
-            let _ = if c < left {
-                write!(line, "{cell:<w$}", w = width[c])
+            // Padded by hand: `format!`'s width panics above 65,535 (a long robot name).
+            let pad = " ".repeat(width[c] - cell.chars().count());
+            if c < left {
+                line.push_str(cell);
+                line.push_str(&pad);
             } else {
-                write!(line, "{cell:>w$}", w = width[c])
-            };
+                line.push_str(&pad);
+                line.push_str(cell);
+            }
         }
         s.push_str(line.trim_end());
         s.push('\n');

@@ -7,6 +7,7 @@
 //! | --- | --- | --- |
 //! | [`scenario`] | — | scenario files, validated once into types that hold no bad value |
 //! | [`mapf`] | — | MovingAI `.map` and `.scen` text formats |
+//! | [`limits`] | — | how large an input may be (file sizes, names, agents) |
 //! | [`geometry`] | — | points, shapes, each distance test once |
 //! | [`workspace`] | Alg. 1 step 1 | the prepared (spherical) workspace and planning grid |
 //! | [`apf`] | Alg. 1 steps 2, 5; eq. 1–8 | potential field, force, gradient descent with local-minimum detection |
@@ -33,6 +34,7 @@ pub mod bench;
 pub mod bspline;
 pub mod geometry;
 pub mod grid;
+pub mod limits;
 pub mod mapf;
 pub mod scenario;
 pub mod workspace;

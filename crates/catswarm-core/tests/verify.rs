@@ -2,6 +2,7 @@
 //! contract (and the faults only a continuous check sees), `parse_csv`'s errors, and agreement
 //! with the outside checker `shared/tools/check.py`.
 
+mod blocks;
 mod checkpy;
 mod csv;
 
@@ -44,6 +45,13 @@ impl Case {
 pub const MAP_NAME: &str = "m.map";
 
 pub fn load(toml: &str, map: Option<&str>) -> Scenario {
+    try_load(toml, map).unwrap_or_else(|e| panic!("test scenario is invalid: {e}"))
+}
+
+pub fn try_load(
+    toml: &str,
+    map: Option<&str>,
+) -> Result<Scenario, catswarm_core::scenario::InputError> {
     let src = Source {
         path: "test.toml",
         stem: "test",
@@ -54,7 +62,6 @@ pub fn load(toml: &str, map: Option<&str>) -> Scenario {
         Some(text) if name == MAP_NAME => Ok((name.to_string(), text.to_string())),
         _ => Err(format!("no file {name}")),
     })
-    .unwrap_or_else(|e| panic!("test scenario is invalid: {e}"))
 }
 
 fn p(x: f64, y: f64) -> Point {

@@ -225,6 +225,22 @@ impl Row {
     }
 }
 
+/// The longest time limit per instance, in seconds (about 11.6 days): beyond it a limit means
+/// nothing, and `Duration` cannot hold every `f64`.
+pub const MAX_TIME_LIMIT: f64 = 1e6;
+
+/// A time limit per instance in seconds: positive, finite, at most [`MAX_TIME_LIMIT`].
+pub fn check_time_limit(t: f64) -> Result<Duration, String> {
+    if t.is_finite() && t > 0.0 && t <= MAX_TIME_LIMIT {
+        Ok(Duration::from_secs_f64(t))
+    } else {
+        Err(format!(
+            "must be a positive number of seconds up to {MAX_TIME_LIMIT:e}, is {}",
+            crate::limits::short_number(t)
+        ))
+    }
+}
+
 /// Runs one instance: the offline phase (on a workspace built for the scenario's move rule), the
 /// online phase until every robot arrives, `max_steps` runs out or the deadline `time_limit`
 /// after the start passes (checked once per step, and once after the offline phase), then the
@@ -239,7 +255,8 @@ pub fn run_instance(inst: &Instance, sc: &Scenario, time_limit: Option<Duration>
 
 fn run_timed(inst: &Instance, sc: &Scenario, time_limit: Option<Duration>) -> (Row, Workspace) {
     let start = Instant::now();
-    let deadline = time_limit.map(|d| start + d);
+    // A deadline past what the clock can hold is no deadline.
+    let deadline = time_limit.and_then(|d| start.checked_add(d));
     // The offline phase as `catswarm run` times it: the prepared workspace and every path.
     let ws = Workspace::for_scenario(sc);
     let planned = plan_all(&ws, &sc.robots, &sc.apf);

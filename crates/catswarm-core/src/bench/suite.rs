@@ -125,10 +125,13 @@ pub struct Suite {
 pub fn parse_list(spec: &str) -> Result<Vec<u64>, String> {
     let mut out = Vec::new();
     for item in spec.split(',').map(str::trim) {
+        if item.starts_with('-') {
+            return Err(format!("`{item}` is negative"));
+        }
         let num = |s: &str| {
             s.trim()
                 .parse::<u64>()
-                .map_err(|_| format!("`{s}` is not a whole number"))
+                .map_err(|_| format!("`{}` is not a whole number of 0 or more", s.escape_debug()))
         };
         match item.split_once('-') {
             Some((a, b)) => {
@@ -142,6 +145,9 @@ pub fn parse_list(spec: &str) -> Result<Vec<u64>, String> {
                 out.extend(a..=b);
             }
             None => out.push(num(item)?),
+        }
+        if out.len() > MAX_INSTANCES {
+            return Err(format!("the list has more than {MAX_INSTANCES} values"));
         }
     }
     Ok(out)
@@ -158,6 +164,9 @@ fn list(v: &ListFile) -> Result<Vec<u64>, String> {
 fn nonneg(n: i64) -> Result<u64, String> {
     u64::try_from(n).map_err(|_| format!("{n} is negative"))
 }
+
+/// The most instances a group, or values a list, may hold.
+pub const MAX_INSTANCES: usize = 1_000_000;
 
 /// Checks one axis: not empty, every value within `lo..=hi`.
 fn axis(field: &str, v: Vec<u64>, lo: u64, hi: u64) -> Result<Vec<u64>, String> {
@@ -227,6 +236,21 @@ impl Group {
         if self.max_steps == Some(0) {
             return Err(at("max_steps: must be at least 1"));
         }
+        let axes = [
+            self.robots.len(),
+            self.blocks.len(),
+            self.moves.len(),
+            self.methods.len(),
+            self.separations.len(),
+            self.scen.len(),
+            self.seeds.len(),
+        ];
+        let count = axes.iter().try_fold(1usize, |n, &k| n.checked_mul(k));
+        if count.is_none_or(|n| n > MAX_INSTANCES) {
+            return Err(at(&format!(
+                "the axes make more than {MAX_INSTANCES} instances; give shorter lists"
+            )));
+        }
         Ok(())
     }
 
@@ -275,6 +299,13 @@ impl Suite {
     /// assert_eq!(s.instances()[1].moves, 4);
     /// ```
     pub fn parse(text: &str, default_name: &str) -> Result<Suite, String> {
+        if text.len() as u64 > crate::limits::SUITE_BYTES {
+            return Err(format!(
+                "the suite is {}, more than the {} a suite file may hold",
+                crate::limits::human_bytes(text.len() as u64),
+                crate::limits::human_bytes(crate::limits::SUITE_BYTES)
+            ));
+        }
         let raw: SuiteFile = toml::from_str(text).map_err(|e| {
             let msg = e.message().to_string();
             match e.span() {
@@ -291,11 +322,7 @@ impl Suite {
             );
         }
         if let Some(t) = raw.time_limit {
-            if !(t.is_finite() && t > 0.0) {
-                return Err(format!(
-                    "time_limit: must be a positive number of seconds, is {t}"
-                ));
-            }
+            super::check_time_limit(t).map_err(|e| format!("time_limit: {e}"))?;
         }
         let mut groups = Vec::new();
         for (i, m) in raw.maps.iter().enumerate() {

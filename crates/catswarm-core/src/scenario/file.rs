@@ -1,6 +1,24 @@
 //! The permissive, serde-shaped scenario file: what a user wrote, before validation.
 
-use serde::Deserialize;
+use serde::{Deserialize, Deserializer};
+
+/// A point `[x, y]` as written: exactly two numbers. (`[f64; 2]` would let serde drop a third
+/// coordinate without a word.)
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Xy(pub [f64; 2]);
+
+impl<'de> Deserialize<'de> for Xy {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Xy, D::Error> {
+        let v = Vec::<f64>::deserialize(d)?;
+        match v[..] {
+            [x, y] => Ok(Xy([x, y])),
+            _ => Err(serde::de::Error::custom(format!(
+                "a point is [x, y], two numbers; this one has {}",
+                v.len()
+            ))),
+        }
+    }
+}
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -39,38 +57,38 @@ pub struct WorkspaceFile {
 pub struct ObstacleFile {
     pub circle: Option<CircleFile>,
     pub rect: Option<RectFile>,
-    pub polygon: Option<Vec<[f64; 2]>>,
+    pub polygon: Option<Vec<Xy>>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CircleFile {
-    pub center: [f64; 2],
+    pub center: Xy,
     pub radius: f64,
 }
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RectFile {
-    pub min: [f64; 2],
-    pub max: [f64; 2],
+    pub min: Xy,
+    pub max: Xy,
 }
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MovingFile {
     pub name: String,
-    pub center: [f64; 2],
-    pub size: Option<[f64; 2]>,
-    pub velocity: [f64; 2],
+    pub center: Xy,
+    pub size: Option<Xy>,
+    pub velocity: Xy,
 }
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RobotFile {
     pub name: String,
-    pub start: [f64; 2],
-    pub goal: [f64; 2],
+    pub start: Xy,
+    pub goal: Xy,
 }
 
 #[derive(Debug, Clone, Deserialize)]

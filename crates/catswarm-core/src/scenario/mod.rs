@@ -199,6 +199,9 @@ pub struct Scenario {
     pub apf: ApfParams,
     pub csa: CsaParams,
     pub sim: SimParams,
+    /// What validation noticed but accepted (a `.scen` naming another map file of the same
+    /// size): the CLI prints each on stderr.
+    pub warnings: Vec<String>,
 }
 
 impl Scenario {

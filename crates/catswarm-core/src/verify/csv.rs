@@ -79,128 +79,200 @@ type Rows = Vec<(usize, Point, usize)>;
 /// assert_eq!(e.line, Some(3));
 /// ```
 pub fn parse_csv(sc: &Scenario, text: &str) -> Result<Trajectories, CsvError> {
+    let bound = crate::limits::csv_bytes(sc.robots.len() + sc.moving.len(), sc.sim.max_steps);
+    if text.len() as u64 > bound {
+        return Err(CsvError {
+            line: None,
+            message: format!(
+                "the file is {}, more than the {} a run of this scenario can write",
+                crate::limits::human_bytes(text.len() as u64),
+                crate::limits::human_bytes(bound)
+            ),
+        });
+    }
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
         .lines()
         .map(|l| l.strip_suffix('\r').unwrap_or(l))
         .enumerate();
-    let header = match lines.next() {
-        Some((_, h)) if !h.trim().is_empty() => h,
-        _ => {
-            return Err(at(
-                1,
-                format!(
-                    "the file is empty; expected the header `{}`",
-                    COLUMNS.join(",")
-                ),
-            ))
-        }
-    };
-    let names = fields(header).map_err(|e| at(1, e))?;
-    let mut col = [0usize; 6];
-    for (k, want) in COLUMNS.iter().enumerate() {
-        col[k] = names
-            .iter()
-            .position(|n| n.trim() == *want)
-            .ok_or_else(|| {
-                at(
-                    1,
-                    format!(
-                        "the header lacks the column `{want}` (expected `{}`)",
-                        COLUMNS.join(",")
-                    ),
-                )
-            })?;
-    }
-    let width = col.iter().max().map_or(0, |m| m + 1);
-
-    // Agent name -> (is a robot, index in scenario order).
-    let mut agents: HashMap<&str, (bool, usize)> = HashMap::new();
-    for (i, r) in sc.robots.iter().enumerate() {
-        agents.insert(&r.name, (true, i));
-    }
-    for (i, m) in sc.moving.iter().enumerate() {
-        agents.insert(&m.name, (false, i));
-    }
+    let header = Header::read(lines.next().map(|(_, h)| h))?;
+    let agents = Agents::of(sc);
     let mut robots: Vec<Rows> = vec![Vec::new(); sc.robots.len()];
     let mut blocks: Vec<Rows> = vec![Vec::new(); sc.moving.len()];
-
     for (i, raw) in lines {
-        let ln = i + 1;
         if raw.trim().is_empty() {
             continue;
         }
-        let f = fields(raw).map_err(|e| at(ln, e))?;
-        if f.len() < width {
-            return Err(at(
-                ln,
-                format!("{} fields, the header has {}", f.len(), names.len()),
-            ));
-        }
-        let get = |k: usize| f[col[k]].trim();
-        let step = get(0);
-        // The name as written: a scenario name may start or end with a space.
-        let name: &str = &f[col[1]];
-        let step: usize = step.parse().map_err(|_| {
-            at(
-                ln,
-                format!("step `{step}` is not a whole number of 0 or more"),
-            )
-        })?;
-        let &(is_robot, idx) = agents.get(name).ok_or_else(|| {
-            at(
-                ln,
-                format!("agent `{name}` is neither a robot nor a moving obstacle of the scenario"),
-            )
-        })?;
-        let (what, kind_word) = if is_robot {
-            ("a robot", "robot")
+        let row = parse_row(&header, &agents, raw, i + 1)?;
+        let rows = if row.is_robot {
+            &mut robots[row.index]
         } else {
-            ("a moving obstacle", "obstacle")
+            &mut blocks[row.index]
         };
-        let kind = get(2);
-        if kind != kind_word {
-            return Err(at(
-                ln,
-                format!("kind `{kind}`: `{name}` is {what}, so its kind is `{kind_word}`"),
-            ));
-        }
-        let coord = |k: usize, axis: &str| -> Result<f64, CsvError> {
-            let s = get(k);
-            match s.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v),
-                _ => Err(at(
-                    ln,
-                    format!("{axis} `{s}` of `{name}` at step {step} is not a finite number"),
-                )),
+        rows.push((row.step, row.p, i + 1));
+    }
+    tracks(sc, robots, blocks)
+}
+
+/// The header's columns: where each of [`COLUMNS`] is, and how many there are.
+struct Header {
+    col: [usize; 6],
+    width: usize,
+    count: usize,
+}
+
+impl Header {
+    fn read(line: Option<&str>) -> Result<Header, CsvError> {
+        let header = match line {
+            Some(h) if !h.trim().is_empty() => h,
+            _ => {
+                return Err(at(
+                    1,
+                    format!(
+                        "the file is empty; expected the header `{}`",
+                        COLUMNS.join(",")
+                    ),
+                ))
             }
         };
-        let p = Point::new(coord(3, "x")?, coord(4, "y")?);
-        let mode = get(5);
-        let mode_ok = if is_robot {
-            ROBOT_MODES.contains(&mode)
-        } else {
-            mode == "moving"
-        };
-        if !mode_ok {
-            let allowed = if is_robot {
-                ROBOT_MODES.join(", ")
-            } else {
-                "moving".to_string()
-            };
-            return Err(at(
-                ln,
-                format!("mode `{mode}` of `{name}` is not one of {allowed}"),
-            ));
+        let names = fields(header).map_err(|e| at(1, e))?;
+        let mut col = [0usize; 6];
+        for (k, want) in COLUMNS.iter().enumerate() {
+            col[k] = names
+                .iter()
+                .position(|n| n.trim() == *want)
+                .ok_or_else(|| {
+                    at(
+                        1,
+                        format!(
+                            "the header lacks the column `{want}` (expected `{}`)",
+                            COLUMNS.join(",")
+                        ),
+                    )
+                })?;
         }
-        let rows = if is_robot {
-            &mut robots[idx]
-        } else {
-            &mut blocks[idx]
-        };
-        rows.push((step, p, ln));
+        Ok(Header {
+            col,
+            width: col.iter().max().map_or(0, |m| m + 1),
+            count: names.len(),
+        })
     }
+}
 
+/// Agent name -> (is a robot, index in scenario order).
+struct Agents<'a>(HashMap<&'a str, (bool, usize)>);
+
+impl<'a> Agents<'a> {
+    fn of(sc: &'a Scenario) -> Agents<'a> {
+        let robots = sc
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(i, r)| (&*r.name, (true, i)));
+        let blocks = sc
+            .moving
+            .iter()
+            .enumerate()
+            .map(|(i, m)| (&*m.name, (false, i)));
+        Agents(robots.chain(blocks).collect())
+    }
+}
+
+/// One row, checked.
+struct Row {
+    is_robot: bool,
+    index: usize,
+    step: usize,
+    p: Point,
+}
+
+fn parse_row(h: &Header, agents: &Agents, raw: &str, ln: usize) -> Result<Row, CsvError> {
+    let f = fields(raw).map_err(|e| at(ln, e))?;
+    if f.len() < h.width {
+        return Err(at(
+            ln,
+            format!("{} fields, the header has {}", f.len(), h.count),
+        ));
+    }
+    let get = |k: usize| f[h.col[k]].trim();
+    let step = get(0);
+    // The name as written: a scenario name may start or end with a space.
+    let name: &str = &f[h.col[1]];
+    let shown = name.escape_debug();
+    let step: usize = step.parse().map_err(|_| {
+        at(
+            ln,
+            format!(
+                "step `{}` is not a whole number of 0 or more",
+                step.escape_debug()
+            ),
+        )
+    })?;
+    let &(is_robot, index) = agents.0.get(name).ok_or_else(|| {
+        at(
+            ln,
+            format!("agent `{shown}` is neither a robot nor a moving obstacle of the scenario"),
+        )
+    })?;
+    let (what, kind_word) = if is_robot {
+        ("a robot", "robot")
+    } else {
+        ("a moving obstacle", "obstacle")
+    };
+    let kind = get(2);
+    if kind != kind_word {
+        return Err(at(
+            ln,
+            format!(
+                "kind `{}`: `{shown}` is {what}, so its kind is `{kind_word}`",
+                kind.escape_debug()
+            ),
+        ));
+    }
+    let coord = |k: usize, axis: &str| -> Result<f64, CsvError> {
+        let s = get(k);
+        match s.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => Err(at(
+                ln,
+                format!(
+                    "{axis} `{}` of `{shown}` at step {step} is not a finite number",
+                    s.escape_debug()
+                ),
+            )),
+        }
+    };
+    let p = Point::new(coord(3, "x")?, coord(4, "y")?);
+    let mode = get(5);
+    let mode_ok = if is_robot {
+        ROBOT_MODES.contains(&mode)
+    } else {
+        mode == "moving"
+    };
+    if !mode_ok {
+        let allowed = if is_robot {
+            ROBOT_MODES.join(", ")
+        } else {
+            "moving".to_string()
+        };
+        return Err(at(
+            ln,
+            format!(
+                "mode `{}` of `{shown}` is not one of {allowed}",
+                mode.escape_debug()
+            ),
+        ));
+    }
+    Ok(Row {
+        is_robot,
+        index,
+        step,
+        p,
+    })
+}
+
+/// Every agent's track, each with one row for every step `0..=T`.
+fn tracks(sc: &Scenario, robots: Vec<Rows>, blocks: Vec<Rows>) -> Result<Trajectories, CsvError> {
     let last = robots.iter().chain(&blocks).flatten().map(|r| r.0).max();
     let Some(last) = last else {
         return Err(CsvError {
@@ -212,11 +284,10 @@ pub fn parse_csv(sc: &Scenario, text: &str) -> Result<Trajectories, CsvError> {
     let robots = robots.map(|(rows, r)| one_track(rows, "robot", &r.name, last));
     let blocks = blocks.into_iter().zip(&sc.moving);
     let blocks = blocks.map(|(rows, m)| one_track(rows, "moving obstacle", &m.name, last));
-    let t = Trajectories {
+    Ok(Trajectories {
         robots: robots.collect::<Result<_, _>>()?,
         blocks: blocks.collect::<Result<_, _>>()?,
-    };
-    Ok(t)
+    })
 }
 
 /// One agent's positions at steps `0..=last`, from its rows in any order.

@@ -13,7 +13,10 @@
 //! | `robot-static-obstacle` | the move enters a circle (centre closer than `r - 1e-7`), a rect shrunk by 1e-6, a polygon deeper than 1e-6 (exact), or comes within 1e-9 of a blocked map cell |
 //! | `robot-robot` | closest approach of the two linear moves below `robot_separation - 1e-7` |
 //! | `robot-moving-obstacle` | closest approach of the robot to the block (0 inside) below `obstacle_clearance - 1e-7` |
+//! | `moving-obstacle` | a block's step-0 centre farther than 1e-6 from its `center`; a step longer than its speed `max(|vx|, |vy|) + 1e-6` along either axis; its box, shrunk by 1e-6, outside the workspace or overlapping the inside of a static obstacle (a blocked cell's square) |
+//! | `moving-obstacle-rule` | a block's centre farther than 1e-6 from where the blocks' deterministic rule (replayed from the seed, [`replay_blocks`]) puts it: one entry at each step where it leaves the rule's track |
 
+mod blocks;
 mod csv;
 mod geom;
 mod pairs;
@@ -21,6 +24,7 @@ mod statics;
 
 use rayon::prelude::*;
 
+pub use self::blocks::replay as replay_blocks;
 pub use self::csv::{parse_csv, CsvError};
 use self::geom::{point_box_dist, seg_box_dist};
 use self::statics::Statics;
@@ -41,6 +45,10 @@ pub enum ViolationKind {
     OutsideWorkspace,
     Speed,
     NotAtStart,
+    /// A block that does not move as blocks do (the contract's rules).
+    MovingObstacle,
+    /// A block that is not where the blocks' deterministic rule puts it (catswarm's addition).
+    MovingObstacleRule,
 }
 
 impl ViolationKind {
@@ -53,6 +61,8 @@ impl ViolationKind {
             ViolationKind::OutsideWorkspace => "outside-workspace",
             ViolationKind::Speed => "speed",
             ViolationKind::NotAtStart => "not-at-start",
+            ViolationKind::MovingObstacle => "moving-obstacle",
+            ViolationKind::MovingObstacleRule => "moving-obstacle-rule",
         }
     }
 }
@@ -63,10 +73,13 @@ pub struct Violation {
     pub kind: ViolationKind,
     pub step: usize,
     /// Scenario names: one robot; for `robot-robot` the two robots, the smaller name first (as
-    /// check.py orders them); for `robot-moving-obstacle` the robot, then the block.
+    /// check.py orders them); for `robot-moving-obstacle` the robot, then the block; for
+    /// `moving-obstacle` and `moving-obstacle-rule` the block.
     pub agents: Vec<String>,
     /// What was measured: the closest approach (`robot-robot`, `robot-moving-obstacle`), the
-    /// move's length (`speed`), the distance from the start (`not-at-start`); `None` otherwise.
+    /// move's length (`speed`), the distance from the start (`not-at-start`, and a block's at
+    /// step 0), a block's longest move along an axis (`moving-obstacle`), its distance from where
+    /// the rule puts it (`moving-obstacle-rule`); `None` otherwise.
     pub distance: Option<f64>,
 }
 
@@ -253,12 +266,19 @@ pub fn verify(sc: &Scenario, t: &Trajectories) -> Verdict {
         };
     }
     let rules = Rules::new(sc);
-    let per_step: Vec<Vec<Violation>> = (0..len)
+    let mut per_step: Vec<Vec<Violation>> = (0..len)
         .into_par_iter()
         .map_init(pairs::Scratch::default, |s, k| {
             rules.step(robots, blocks, k, s)
         })
         .collect();
+    // The blocks' replay runs through time, so it is one sequential pass beside the steps.
+    for (t, found) in blocks::check(sc, blocks, len).into_iter().enumerate() {
+        if !found.is_empty() {
+            per_step[t].extend(found);
+            per_step[t].sort_by(|x, y| (x.kind, &x.agents).cmp(&(y.kind, &y.agents)));
+        }
+    }
     Verdict {
         violations: per_step.into_iter().flatten().collect(),
         reached,

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use catswarm_core::scenario::{Format, Scenario, Source, PAPER_TOML};
-use catswarm_core::verify::{verify, Trajectories, Verdict};
+use catswarm_core::verify::{verify, Trajectories, Verdict, ViolationKind};
 
 use super::csv::write_csv;
 use super::{agreeing_cases, case_polygon_sliver, case_teleport_through, Case, MAP_NAME};
@@ -95,7 +95,7 @@ fn run_checker_on(
         .split(']')
         .next()
         .unwrap_or_default();
-    let by_kind = kinds
+    let mut by_kind: BTreeMap<String, usize> = kinds
         .split(',')
         .filter(|k| *k != "none")
         .map(|k| {
@@ -103,6 +103,17 @@ fn run_checker_on(
             (kind.to_string(), count.parse().expect("a count"))
         })
         .collect();
+    // The blocks' own faults come on a line of their own: `moving-obstacle: N block-steps ...`.
+    if let Some(n) = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("moving-obstacle: "))
+        .and_then(|l| l.split(' ').next())
+    {
+        by_kind.insert(
+            "moving-obstacle".into(),
+            n.parse().expect("a block-step count"),
+        );
+    }
     let their_reached = last
         .split("reached ")
         .nth(1)
@@ -115,12 +126,21 @@ fn run_checker_on(
     (n.parse().expect("a violation count"), by_kind)
 }
 
+/// Our verdict as check.py counts: the robots' violations, and per kind those and the blocks'
+/// `moving-obstacle` block-steps. check.py does not know the blocks' rule, so
+/// `moving-obstacle-rule` is left out.
 fn count_by_kind(v: &Verdict) -> (usize, BTreeMap<String, usize>) {
     let mut by_kind = BTreeMap::new();
+    let mut robots = 0;
     for x in &v.violations {
+        match x.kind {
+            ViolationKind::MovingObstacleRule => continue,
+            ViolationKind::MovingObstacle => {}
+            _ => robots += 1,
+        }
         *by_kind.entry(x.kind.as_str().to_string()).or_insert(0) += 1;
     }
-    (v.violations.len(), by_kind)
+    (robots, by_kind)
 }
 
 fn ours(c: &Case) -> (usize, BTreeMap<String, usize>) {
@@ -190,18 +210,52 @@ fn straight_to_goal(sc: &Scenario, steps: usize) -> Trajectories {
     Trajectories { robots, blocks }
 }
 
-#[test]
-fn check_py_agrees_on_the_paper_scenario_driven_straight() {
-    let Some(checker) = checker() else { return };
-    let sc = Scenario::paper();
+/// The paper's scenario (or its text changed by `edit`) driven straight to the goals: our
+/// verdict and check.py's, counted alike.
+fn paper_straight(
+    checker: &Path,
+    name: &str,
+    edit: &dyn Fn(&str) -> String,
+) -> [(usize, BTreeMap<String, usize>); 2] {
+    let toml = edit(PAPER_TOML);
+    let src = Source {
+        path: "paper.toml",
+        stem: "paper",
+        text: &toml,
+        format: Format::Toml,
+    };
+    let sc = Scenario::load(src, &mut |f| Err(format!("no file {f}"))).expect("valid");
     let traj = straight_to_goal(&sc, 40);
     let ours = count_by_kind(&verify(&sc, &traj));
     assert!(
         ours.1.len() >= 2,
         "the straight run should break several rules: {ours:?}"
     );
-    let theirs = run_checker_on(&checker, "paper-straight", PAPER_TOML, &[], &sc, &traj);
-    println!("paper, straight to goal: {ours:?}");
+    let theirs = run_checker_on(checker, name, &toml, &[], &sc, &traj);
+    println!("{name}, straight to goal: {ours:?}");
+    [ours, theirs]
+}
+
+#[test]
+fn check_py_agrees_on_the_paper_scenario_driven_straight() {
+    let Some(checker) = checker() else { return };
+    let [ours, theirs] = paper_straight(&checker, "paper-straight", &|t| t.to_string());
+    // Known disagreement 3: check.py does not check blocks against a circular boundary, and the
+    // paper's blocks, kept at their velocity, leave the circle. On a rect below they agree.
+    let robots_only = |mut c: (usize, BTreeMap<String, usize>)| {
+        c.1.remove("moving-obstacle");
+        c
+    };
+    assert!(ours.1["moving-obstacle"] > theirs.1["moving-obstacle"]);
+    assert_eq!(robots_only(theirs), robots_only(ours));
+}
+
+#[test]
+fn check_py_counts_the_blocks_faults_as_the_verifier_does() {
+    let Some(checker) = checker() else { return };
+    let rect = |t: &str| t.replace("boundary = \"circle\"", "boundary = \"rect\"");
+    let [ours, theirs] = paper_straight(&checker, "paper-rect-straight", &rect);
+    assert!(ours.1["moving-obstacle"] > 0, "{ours:?}");
     assert_eq!(theirs, ours);
 }
 
