@@ -2,6 +2,7 @@
 //! subject.
 
 mod bench;
+mod fuzz;
 mod lacam;
 mod online;
 mod suite;

@@ -242,12 +242,8 @@ fn check_polygon(pts: &[Point]) -> Result<(), (String, &'static str)> {
         ));
     }
     let n = pts.len();
-    let area2: f64 = (0..n).map(|k| pts[k].perp_dot(pts[(k + 1) % n])).sum();
-    if n < 3 || area2.abs() < 1e-12 {
-        return Err((
-            "needs at least 3 vertices enclosing some area".into(),
-            "list the polygon's corners in order",
-        ));
+    if n < 3 {
+        return Err(needs_area());
     }
     let edge = |k: usize| (pts[k], pts[(k + 1) % n]);
     for a in 0..n {
@@ -273,5 +269,16 @@ fn check_polygon(pts: &[Point]) -> Result<(), (String, &'static str)> {
             }
         }
     }
+    let area2: f64 = (0..n).map(|k| pts[k].perp_dot(pts[(k + 1) % n])).sum();
+    if area2.abs() < 1e-12 {
+        return Err(needs_area());
+    }
     Ok(())
+}
+
+fn needs_area() -> (String, &'static str) {
+    (
+        "needs at least 3 vertices enclosing some area".into(),
+        "list the polygon's corners in order",
+    )
 }
