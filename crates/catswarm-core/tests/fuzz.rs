@@ -12,7 +12,7 @@ use catswarm_core::bench::{parse_list, Suite};
 use catswarm_core::mapf::{parse_scen, GridMap};
 use catswarm_core::scenario::{Format, Scenario, Source, PAPER_TOML};
 use catswarm_core::verify::{parse_csv, verify};
-use catswarm_core::{report, sim, Workspace};
+use catswarm_core::{online, report, Workspace};
 use proptest::prelude::*;
 
 /// The longest any reader may take on one fuzz input (debug build, a shared machine).
@@ -85,7 +85,7 @@ fn paper_run() -> &'static (Scenario, String) {
         sc.sim.max_steps = 12;
         let ws = Workspace::for_scenario(&sc);
         let paths = catswarm_core::offline::plan_all(&ws, &sc.robots, &sc.apf).unwrap();
-        let run = sim::simulate(&sc, &ws, &paths);
+        let run = online::simulate(&sc, &ws, &paths);
         let csv = report::trajectories_csv(&sc, &run);
         (sc, csv)
     })

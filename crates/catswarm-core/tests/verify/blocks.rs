@@ -2,7 +2,7 @@
 //! positions the blocks' deterministic rule gives (`moving-obstacle-rule`), replayed in the
 //! verifier from the documentation; here checked against the simulator's own blocks.
 
-use catswarm_core::obstacles::Blocks;
+use catswarm_core::online::obstacles::Blocks;
 use catswarm_core::verify::{replay_blocks, verify, Trajectories, ViolationKind};
 use catswarm_core::Point;
 use rand::{Rng, SeedableRng};
