@@ -55,8 +55,8 @@ fn run(mut loaded: Loaded, opts: &RunOpts) -> Result<Outcome, Fatal> {
     bar.finish();
 
     let rep = done.report(opts.out.reproducible);
-    let outputs = done.outputs(&rep, (!opts.no_figures).then_some(field_robot));
-    let files = output::write(&opts.out.out, &outputs)?;
+    let figures = (!opts.no_figures).then_some(field_robot);
+    let files = done.save(&opts.out.out, &rep, figures)?;
 
     output::print(&table::run(&rep, &done.timings, &files));
     Ok(if rep.success() {
@@ -91,7 +91,7 @@ fn check(loaded: Loaded, given: &Path) -> Result<Outcome, Fatal> {
         given.to_path_buf()
     };
     let shown = path.display();
-    let text = std::fs::read_to_string(&path).map_err(|e| {
+    let text = input::read_text(&path, &input::csv_kind(&loaded.scenario)).map_err(|e| {
         Fatal(format!(
             "{shown}: cannot read: {e}; give the folder a run wrote, or a solution file"
         ))

@@ -2,6 +2,7 @@
 //! offline phase, the online phase, the verifier, and the files a run writes. Both front-ends
 //! call these, so they produce the same run and the same files for the same seed.
 
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use catswarm_core::offline::{plan_all, OfflinePath};
@@ -12,7 +13,7 @@ use catswarm_core::{online, solution, Workspace};
 use catswarm_viz::Scene;
 
 use crate::input::Loaded;
-use crate::{figures, Fatal};
+use crate::{figures, output, Fatal};
 
 /// A finished (or stopped) run with everything its files are made from.
 pub struct Finished {
@@ -118,5 +119,27 @@ impl Finished {
             out.extend(figures::render(&self.scene(), field_robot));
         }
         out
+    }
+
+    /// Writes [`Finished::outputs`] into `dir` (created), and removes what an earlier run left
+    /// there that this one does not write (the figures without `figures`, `solution.txt` off a
+    /// map), so every file in `dir` belongs to this run. Returns the paths written.
+    pub fn save(
+        &self,
+        dir: &Path,
+        report: &RunReport,
+        figures: Option<usize>,
+    ) -> Result<Vec<PathBuf>, Fatal> {
+        let outputs = self.outputs(report, figures);
+        let files = output::write(dir, &outputs)?;
+        let mut stale: Vec<&str> = Vec::new();
+        if figures.is_none() {
+            stale.extend(figures::NAMES);
+        }
+        if !outputs.iter().any(|(name, _)| *name == "solution.txt") {
+            stale.push("solution.txt");
+        }
+        output::remove_stale(dir, &stale)?;
+        Ok(files)
     }
 }

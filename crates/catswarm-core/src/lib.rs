@@ -9,6 +9,7 @@
 //! | --- | --- | --- |
 //! | [`scenario`] | — | scenario files, validated once into types that hold no bad value |
 //! | [`mapf`] | — | MovingAI `.map` and `.scen` text formats |
+//! | [`limits`] | — | how large an input may be (file sizes, names, agents) |
 //! | [`geometry`] | — | points, shapes, each distance test once; the planners' tolerances |
 //! | [`grid`] | — | a flat row-major grid |
 //! | [`workspace`] | Alg. 1 step 1 | the prepared (spherical) workspace and planning grid, read by both phases |
@@ -35,6 +36,7 @@
 // Leaves first, then the phases in the order the data goes through them.
 pub mod geometry;
 pub mod grid;
+pub mod limits;
 pub mod mapf;
 pub mod scenario;
 pub mod workspace;

@@ -2,7 +2,9 @@
 //! subject.
 
 mod bench;
+mod fuzz;
 mod lacam;
 mod online;
+mod paper;
 mod suite;
 mod verify;

@@ -2,7 +2,6 @@
 
 use std::path::PathBuf;
 
-use catswarm_cli::output;
 use catswarm_cli::pipeline::Finished;
 use catswarm_core::run::Mode;
 use catswarm_core::Point;
@@ -155,7 +154,8 @@ impl Run {
     /// Writes the run's files into ``dir`` (created), exactly as ``catswarm run --out DIR``
     /// writes them: ``report.json``, ``trajectories.csv``, ``solution.txt`` (on a map, when every
     /// robot stays on cell centres) and, with ``figures``, ``paths.svg``, ``field.svg``,
-    /// ``replay.gif`` and ``replay.html``. Returns the paths written.
+    /// ``replay.gif`` and ``replay.html``; an earlier run's files that this one does not write
+    /// are removed. Returns the paths written.
     #[pyo3(signature = (dir, figures = true, reproducible = false, field_robot = None))]
     fn save(
         &self,
@@ -168,8 +168,7 @@ impl Run {
         let field = self.field_robot(field_robot.as_deref())?;
         let files = py.detach(|| {
             let rep = self.done.report(reproducible);
-            let outputs = self.done.outputs(&rep, figures.then_some(field));
-            output::write(&dir, &outputs)
+            self.done.save(&dir, &rep, figures.then_some(field))
         });
         let files = files.map_err(|e| PyOSError::new_err(e.0))?;
         Ok(files.iter().map(|p| p.display().to_string()).collect())

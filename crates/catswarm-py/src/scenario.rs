@@ -35,9 +35,11 @@ fn from_text(
     format: Format,
     base: &Path,
 ) -> PyResult<Scenario> {
+    // The CLI's bounded reader: a map or .scen as `catswarm run` reads it.
     let mut resolve = |name: &str| -> Result<(String, String), String> {
         let p = base.join(name);
-        let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+        let kind = input::kind_of(name);
+        let text = input::read_text(&p, &kind).map_err(|e| format!("{}: {e}", p.display()))?;
         Ok((p.display().to_string(), text))
     };
     let src = Source {
@@ -48,6 +50,16 @@ fn from_text(
     };
     let scenario =
         CoreScenario::load(src, &mut resolve).map_err(|e| ScenarioError::new_err(e.to_string()))?;
+    // What `catswarm run` prints as `catswarm: warning: ...`, as Python warnings.
+    if !scenario.warnings.is_empty() {
+        Python::attach(|py| -> PyResult<()> {
+            let warnings = py.import("warnings")?;
+            for w in &scenario.warnings {
+                warnings.call_method1("warn", (w.as_str(),))?;
+            }
+            Ok(())
+        })?;
+    }
     Ok(Scenario {
         loaded: Loaded {
             scenario,

@@ -241,3 +241,11 @@ def test_bench_gives_one_row_per_instance(tmp_path):
         catswarm.bench(suite, data=tmp_path / "nowhere")
     with pytest.raises(TypeError):
         catswarm.bench(suite, colour=1)
+
+
+def test_save_into_an_earlier_run_s_folder_leaves_only_this_run_s_files(cli, tmp_path):
+    sc = catswarm.Scenario.from_file(PAPER)
+    catswarm.run(sc).save(tmp_path / "py")
+    (tmp_path / "py" / "solution.txt").write_text("0:(0,0),\n")
+    catswarm.run(sc).save(tmp_path / "py", figures=False)
+    assert sorted(files(tmp_path / "py")) == ["report.json", "trajectories.csv"]
