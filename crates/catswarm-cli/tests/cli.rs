@@ -1160,8 +1160,10 @@ fn a_run_on_a_map_writes_a_solution_txt_that_verify_reads_back() {
 }
 
 #[test]
-fn a_run_off_a_map_writes_no_solution_txt() {
+fn a_run_off_a_map_writes_no_solution_txt_and_removes_an_earlier_one() {
     let case = Case::new();
+    std::fs::create_dir(case.out()).unwrap();
+    case.file("out/solution.txt", "0:(0,0),\n");
     let out = catswarm(case.path(), &["demo", "--out", "out", "--no-figures"]);
     assert!(out.status.code().is_some_and(|c| c < 2), "{}", stderr(&out));
     assert!(case.out().join("trajectories.csv").exists());

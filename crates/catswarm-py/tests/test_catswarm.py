@@ -249,3 +249,9 @@ def test_save_into_an_earlier_run_s_folder_leaves_only_this_run_s_files(cli, tmp
     (tmp_path / "py" / "solution.txt").write_text("0:(0,0),\n")
     catswarm.run(sc).save(tmp_path / "py", figures=False)
     assert sorted(files(tmp_path / "py")) == ["report.json", "trajectories.csv"]
+
+
+def test_save_where_a_file_stands_raises_os_error(tmp_path):
+    (tmp_path / "taken").write_text("")
+    with pytest.raises(OSError, match="taken"):
+        catswarm.run(catswarm.Scenario.from_file(PAPER)).save(tmp_path / "taken", figures=False)
