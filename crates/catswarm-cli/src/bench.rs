@@ -18,7 +18,6 @@ const DEFAULT_DATA: &str = "../shared/data/mapf";
 const DEFAULT_TIME_LIMIT: f64 = 10.0;
 
 pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
-    let data = data_dir(opts.data.as_deref())?;
     let suite = suite(opts)?;
     let limit = opts
         .time_limit
@@ -35,7 +34,14 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let cases = scenarios(&suite.instances(), &data)?;
+    let instances = suite.instances();
+    // The MovingAI folder is needed only when some instance is read from its files.
+    let data = if instances.iter().all(|i| bench::is_generated(&i.map)) {
+        PathBuf::new()
+    } else {
+        data_dir(opts.data.as_deref())?
+    };
+    let cases = scenarios(&instances, &data)?;
     // Every input is good: find out now, not after the last instance, if --out is not writable.
     output::check_writable(&opts.out)?;
 
@@ -224,7 +230,8 @@ fn suite(opts: &BenchOpts) -> Result<Suite, Fatal> {
     })
 }
 
-/// Reads each map and `.scen` file once and builds every instance's scenario.
+/// Reads each map and `.scen` file once and builds every instance's scenario (a generated
+/// continuous world, `@ring` or `@disc`, reads no file).
 fn scenarios(instances: &[Instance], data: &Path) -> Result<Vec<(Instance, Scenario)>, Fatal> {
     let mut texts: HashMap<String, (String, String)> = HashMap::new();
     let mut read = |name: String| -> Result<(String, String), Fatal> {
@@ -248,6 +255,11 @@ fn scenarios(instances: &[Instance], data: &Path) -> Result<Vec<(Instance, Scena
     };
     let mut out = Vec::with_capacity(instances.len());
     for inst in instances {
+        if bench::is_generated(&inst.map) {
+            let sc = bench::continuous_scenario(inst).map_err(|e| Fatal(e.to_string()))?;
+            out.push((inst.clone(), sc));
+            continue;
+        }
         let (map_path, map_text) = read(inst.map_file())?;
         let (scen_path, scen_text) = read(inst.scen_file())?;
         let files = Files {

@@ -2,6 +2,7 @@
 //! subject.
 
 mod bench;
+mod continuous;
 mod fuzz;
 mod lacam;
 mod online;

@@ -10,11 +10,13 @@
 //! | --- | --- |
 //! | [`Suite`] | the suite file and its instances, in suite order |
 //! | [`build_scenario`], [`place_blocks`] | an instance as a validated scenario, its blocks from the seed |
+//! | [`continuous_scenario`] | the generated continuous worlds `@ring` and `@disc` (no files) |
 //! | [`lower_bound`] | the sum of each robot's own shortest path, in steps, under the same move rule |
 //! | [`run_instance`], [`run_suite`] | one instance with a deadline; many in parallel, results in suite order |
 //! | [`results_csv`], [`summary_md`] | `results.csv`, `summary.md` |
 //! | [`groups`], [`median`] | the rows a summary line (or a figure's point) stands for |
 
+mod continuous;
 mod instance;
 mod suite;
 mod table;
@@ -23,6 +25,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
+pub use continuous::{continuous_scenario, is_generated, DISC, RING};
 pub use instance::{
     build_scenario, lower_bound, place_blocks, scenario_toml, Bfs, Files, BLOCK_START_DISTANCE,
 };

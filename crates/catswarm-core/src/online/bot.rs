@@ -45,7 +45,18 @@ pub(crate) struct Bot {
     /// partner who follows the other half in lockstep.
     pub script: std::collections::VecDeque<Point>,
     pub partner: usize,
+    /// Steps the robot has stood on its goal without a break, and how many times in a row it has
+    /// left its goal before it had stood there [`BOUNCE_STEPS`] steps (pushed off by a robot
+    /// whose own last moves pass too close to this goal, and back).
+    pub(crate) home_for: u32,
+    pub(crate) bounces: u32,
 }
+
+/// An arrival that lasts fewer steps than this and ends with the robot off its goal again is a
+/// bounce, not an arrival (see [`Bot::book_arrival`]).
+pub(crate) const BOUNCE_STEPS: u32 = 8;
+/// Bounces in a row after which the robot counts as stalled.
+pub(crate) const BOUNCES: u32 = 3;
 
 impl Bot {
     /// Push priority: age first, then rank (a lower rank wins). Higher is stronger.
@@ -72,6 +83,8 @@ impl Bot {
             age: 0,
             script: std::collections::VecDeque::new(),
             partner: usize::MAX,
+            home_for: 0,
+            bounces: 0,
         };
         b.set_path(path);
         b
@@ -153,5 +166,70 @@ impl Bot {
             }
             None => false,
         }
+    }
+}
+
+impl Bot {
+    /// Books whether the robot stands on its goal after a step, and returns whether it keeps
+    /// bouncing off it: two robots whose goals lie so close that each one's last move passes
+    /// within the separation of the other's goal can push each other off in turn for ever, each
+    /// arrival resetting the stall count. Beyond the paper: such a robot counts as stalled, so
+    /// that the deadlock handling (a back-off, or the pair's joint replan) takes it up.
+    pub(crate) fn book_arrival(&mut self) -> bool {
+        if self.pos.distance(self.goal) <= SAME_POINT {
+            self.home_for += 1;
+            if self.home_for >= BOUNCE_STEPS {
+                self.bounces = 0;
+            }
+        } else {
+            if self.home_for > 0 && self.home_for < BOUNCE_STEPS {
+                self.bounces += 1;
+            }
+            self.home_for = 0;
+        }
+        self.bounces >= BOUNCES && self.home_for == 0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bot() -> Bot {
+        Bot::at_start(Point::new(0.0, 0.0), Point::new(1.0, 0.0), 0, vec![])
+    }
+
+    #[test]
+    fn arrivals_that_do_not_last_count_as_bounces_and_a_lasting_one_clears_them() {
+        let mut b = bot();
+        let (home, off) = (b.goal, Point::new(0.0, 0.0));
+        let mut stalled = false;
+        for _ in 0..BOUNCES {
+            b.pos = home;
+            assert!(!b.book_arrival() && !b.book_arrival(), "home: not stalled");
+            b.pos = off;
+            stalled = b.book_arrival();
+        }
+        assert!(stalled, "{BOUNCES} short stays in a row");
+        assert_eq!(b.bounces, BOUNCES);
+        b.pos = home;
+        for _ in 0..BOUNCE_STEPS {
+            b.book_arrival();
+        }
+        assert_eq!(b.bounces, 0, "a stay of BOUNCE_STEPS steps is an arrival");
+        b.pos = off;
+        assert!(
+            !b.book_arrival(),
+            "leaving after a lasting stay is no bounce"
+        );
+    }
+
+    #[test]
+    fn a_robot_that_never_reaches_its_goal_never_bounces() {
+        let mut b = bot();
+        for _ in 0..50 {
+            assert!(!b.book_arrival());
+        }
+        assert_eq!(b.bounces, 0);
     }
 }

@@ -10,7 +10,7 @@ use crate::geometry::{Point, SAME_POINT};
 use crate::offline::OfflinePath;
 use crate::online::bot::Bot;
 use crate::online::csa;
-use crate::online::deadlock;
+use crate::online::deadlock::{self, STALL_STEPS};
 use crate::online::detect::SpatialHash;
 use crate::online::fleet::{FleetPlan, Planner};
 use crate::online::navigate::GoalFields;
@@ -297,6 +297,12 @@ impl<'a> Online<'a> {
             if b.evade.is_none() && b.pos.distance(b.goal) <= SAME_POINT {
                 b.arrived = true;
                 b.stall = 0;
+            }
+            // In continuous worlds only: on a grid map the fleet's joint plan undoes such knots,
+            // and there the reactive layer's back-offs among blocks did more harm than good
+            // (bench/quick.toml: 5 fewer instances solved, 10% more robot–block violations).
+            if self.extended && self.sc.world.map.is_none() && b.book_arrival() {
+                b.stall = b.stall.max(STALL_STEPS);
             }
             b.age = if b.pos.distance(b.goal) <= SAME_POINT {
                 0

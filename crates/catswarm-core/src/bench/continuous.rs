@@ -1,0 +1,131 @@
+//! Continuous-world instances, generated from the seed instead of read from MovingAI files: the
+//! ring that crowd simulators are measured on (RVO2's Circle example) and random pairs in the
+//! paper's circular workspace scaled up. A suite names them as maps: `@ring` and `@disc`.
+
+use std::f64::consts::TAU;
+use std::fmt::Write;
+
+use rand::Rng;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use super::Instance;
+use crate::geometry::Point;
+use crate::scenario::{Format, InputError, Scenario, Source};
+
+/// `N` robots evenly on a circle, each bound for the antipodal point.
+pub const RING: &str = "@ring";
+/// `N` robots with random starts and goals in a circular workspace as dense as the paper's.
+pub const DISC: &str = "@disc";
+/// Arc length between neighbours on the ring (RVO2's Circle example resized: radius 0.5).
+const RING_SPACING: f64 = 1.2;
+/// Free margin between the ring and the workspace's boundary.
+const RING_MARGIN: f64 = 3.0;
+/// The paper's workspace: 12 robots in a circle of radius 15.
+const PAPER_ROBOTS: f64 = 12.0;
+const PAPER_RADIUS: f64 = 15.0;
+/// Starts (and goals) at least this far apart; blocks start this far from every start.
+const MIN_GAP: f64 = 1.5;
+const BLOCK_GAP: f64 = 3.0;
+
+/// Whether a suite's map name is a generated continuous world.
+pub fn is_generated(map: &str) -> bool {
+    map == RING || map == DISC
+}
+
+/// The instance's scenario: the world, robots and blocks drawn from the instance's seed (the
+/// `.scen` number is drawn into it too, so `scen = "1-5"` gives five different discs).
+pub fn continuous_scenario(inst: &Instance) -> Result<Scenario, InputError> {
+    let mut rng = ChaCha8Rng::seed_from_u64(inst.seed);
+    rng.set_stream(u64::from(inst.scen));
+    let n = inst.robots;
+    let (radius, pairs) = if inst.map == RING {
+        let r = (n as f64 * RING_SPACING / TAU).max(2.0);
+        let pairs: Vec<(Point, Point)> = (0..n)
+            .map(|i| {
+                let a = TAU * i as f64 / n as f64;
+                let d = Point::new(a.cos(), a.sin()) * r;
+                (d, -d)
+            })
+            .collect();
+        (r + RING_MARGIN, pairs)
+    } else {
+        let r = PAPER_RADIUS * (n as f64 / PAPER_ROBOTS).max(1.0).sqrt();
+        let starts = scatter(&mut rng, n, r - 1.0, MIN_GAP, &[]);
+        let goals = scatter(&mut rng, n, r - 1.0, MIN_GAP, &[]);
+        (r, starts.into_iter().zip(goals).collect())
+    };
+    let starts: Vec<Point> = pairs.iter().map(|p| p.0).collect();
+    let blocks = scatter(&mut rng, inst.blocks, radius * 0.6, BLOCK_GAP, &starts);
+    let c = Point::splat(radius);
+    let mut s = String::new();
+    let _ = writeln!(s, "name = \"{}\"\nseed = {}", inst.name(), inst.seed);
+    let w = 2.0 * radius;
+    let _ = writeln!(
+        s,
+        "[workspace]\nwidth = {w:?}\nheight = {w:?}\nboundary = \"circle\""
+    );
+    let _ = writeln!(
+        s,
+        "[sim]\nmoves = {}\nmethod = \"{}\"\nrobot_separation = {:?}",
+        inst.moves,
+        inst.method.as_str(),
+        inst.separation.get()
+    );
+    let _ = writeln!(s, "max_steps = {}", inst.max_steps.unwrap_or(3000));
+    for (k, b) in blocks.iter().enumerate() {
+        let dirs = [
+            (1, 0),
+            (1, 1),
+            (0, 1),
+            (-1, 1),
+            (-1, 0),
+            (-1, -1),
+            (0, -1),
+            (1, -1),
+        ];
+        let (vx, vy) = dirs[rng.gen_range(0..dirs.len())];
+        let p = c + *b;
+        let _ = writeln!(
+            s,
+            "[[moving_obstacles]]\nname = \"M{k}\"\ncenter = [{:?}, {:?}]\nsize = [1.0, 1.0]\nvelocity = [{:?}, {:?}]",
+            p.x, p.y, vx as f64, vy as f64
+        );
+    }
+    for (i, (a, b)) in pairs.iter().enumerate() {
+        let (a, b) = (c + *a, c + *b);
+        let _ = writeln!(
+            s,
+            "[[robots]]\nname = \"r{i}\"\nstart = [{:?}, {:?}]\ngoal = [{:?}, {:?}]",
+            a.x, a.y, b.x, b.y
+        );
+    }
+    let label = format!("bench instance {}", inst.name());
+    let src = Source {
+        path: &label,
+        stem: &label,
+        text: &s,
+        format: Format::Toml,
+    };
+    Scenario::load(src, &mut |name| {
+        Err(format!("a generated world names no file `{name}`"))
+    })
+}
+
+/// `count` points in the disc of radius `r` about the origin, each at least `gap` from the
+/// others and from `avoid`, by rejection from the seed (fewer when the disc is full).
+fn scatter(rng: &mut ChaCha8Rng, count: usize, r: f64, gap: f64, avoid: &[Point]) -> Vec<Point> {
+    let mut out: Vec<Point> = Vec::with_capacity(count);
+    let mut tries = 0usize;
+    while out.len() < count && tries < 200 * count.max(1) {
+        tries += 1;
+        let p = Point::new(rng.gen_range(-r..=r), rng.gen_range(-r..=r));
+        if p.length() <= r
+            && out.iter().all(|q| q.distance(p) >= gap)
+            && avoid.iter().all(|q| q.distance(p) >= gap)
+        {
+            out.push(p);
+        }
+    }
+    out
+}

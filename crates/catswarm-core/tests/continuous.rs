@@ -1,0 +1,104 @@
+//! Continuous worlds at scale: the generated `@ring` and `@disc` instances, run and verified.
+
+use catswarm_core::bench::{continuous_scenario, Instance, Separation, DISC, RING};
+use catswarm_core::offline::plan_all;
+use catswarm_core::online::simulate;
+use catswarm_core::scenario::Method;
+use catswarm_core::verify::{verify, Trajectories};
+use catswarm_core::Workspace;
+
+fn instance(map: &str, robots: usize, blocks: usize) -> Instance {
+    Instance {
+        map: map.into(),
+        scen_kind: "random".into(),
+        scen: 1,
+        robots,
+        blocks,
+        seed: 1,
+        moves: 8,
+        method: Method::Catswarm,
+        separation: Separation::checked(1.0).unwrap(),
+        max_steps: None,
+    }
+}
+
+#[test]
+fn ring_puts_robots_on_a_circle_bound_for_the_antipodes() {
+    let sc = continuous_scenario(&instance(RING, 40, 0)).unwrap();
+    assert_eq!(sc.robots.len(), 40);
+    let c = sc.world.circle().0;
+    let r = sc.robots[0].start.distance(c);
+    for (a, b) in sc.robots.iter().zip(sc.robots.iter().skip(1)) {
+        assert!((a.start.distance(c) - r).abs() < 1e-9);
+        assert!(
+            (a.goal - c + (a.start - c)).length() < 1e-9,
+            "goal antipodal"
+        );
+        assert!(
+            (a.start.distance(b.start) - 1.2).abs() < 0.01,
+            "neighbours 1.2 apart"
+        );
+    }
+    let again = continuous_scenario(&instance(RING, 40, 0)).unwrap();
+    assert_eq!(format!("{:?}", sc.robots), format!("{:?}", again.robots));
+}
+
+#[test]
+fn disc_pairs_and_blocks_are_drawn_from_the_seed_apart_from_each_other() {
+    let a = continuous_scenario(&instance(DISC, 60, 5)).unwrap();
+    let b = continuous_scenario(&instance(DISC, 60, 5)).unwrap();
+    assert_eq!(format!("{:?}", a.robots), format!("{:?}", b.robots));
+    let mut other = instance(DISC, 60, 5);
+    other.seed = 2;
+    let c = continuous_scenario(&other).unwrap();
+    assert_ne!(format!("{:?}", a.robots), format!("{:?}", c.robots));
+    assert_eq!((a.robots.len(), a.moving.len()), (60, 5));
+    for (i, r) in a.robots.iter().enumerate() {
+        for s in &a.robots[i + 1..] {
+            assert!(r.start.distance(s.start) >= 1.5 && r.goal.distance(s.goal) >= 1.5);
+        }
+        for m in &a.moving {
+            assert!(m.center.distance(r.start) >= 3.0);
+        }
+    }
+}
+
+/// Two robots whose goals lie so close that each one's last move passes within the separation of
+/// the other's goal pushed each other off in turn for ever: the ring of 150 left one robot
+/// short after 3,000 steps (r226 and r227 of the ring of 250 likewise). A robot that keeps
+/// bouncing off its goal now counts as stalled, and the pair's deadlock handling undoes it.
+#[test]
+fn ring_of_150_brings_every_robot_home_without_a_touch() {
+    let sc = continuous_scenario(&instance(RING, 150, 0)).unwrap();
+    let ws = Workspace::new(&sc.world);
+    let paths = plan_all(&ws, &sc.robots, &sc.apf).unwrap();
+    let run = simulate(&sc, &ws, &paths);
+    let v = verify(
+        &sc,
+        &Trajectories {
+            robots: run.robots.iter().map(|r| r.positions.clone()).collect(),
+            blocks: run.blocks.clone(),
+        },
+    );
+    assert!(
+        v.violations.is_empty(),
+        "{:?}",
+        &v.violations[..v.violations.len().min(5)]
+    );
+    let missing: Vec<&str> = sc
+        .robots
+        .iter()
+        .zip(&v.reached)
+        .filter(|(_, &r)| !r)
+        .map(|(r, _)| r.name.as_str())
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "not home after {} steps: {missing:?}",
+        run.steps
+    );
+    assert!(
+        run.steps < sc.sim.max_steps as usize,
+        "the run ends once all are home"
+    );
+}
