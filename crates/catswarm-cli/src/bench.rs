@@ -28,7 +28,7 @@ pub struct Ran {
 
 /// `catswarm bench`: runs the suite, writes its files into `--out`, prints the tally.
 pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
-    let ran = run(opts, std::io::stderr().is_terminal())?;
+    let ran = run(opts, std::io::stderr().is_terminal(), Some(&opts.out))?;
     let files = write(&ran, &opts.out)?;
     let rows = &ran.rows;
     let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
@@ -51,9 +51,10 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
 }
 
 /// Reads the suite and its MovingAI files and runs every instance (`jobs` at a time). Progress
-/// goes to stderr: a bar when `bar` (a terminal), else one line per finished instance.
-pub fn run(opts: &BenchOpts, bar: bool) -> Result<Ran, Fatal> {
-    let data = data_dir(opts.data.as_deref())?;
+/// goes to stderr: a bar when `bar` (a terminal), else one line per finished instance. `out`,
+/// where the results will be written, is checked once the inputs are good, before the first
+/// instance runs.
+pub fn run(opts: &BenchOpts, bar: bool, out: Option<&Path>) -> Result<Ran, Fatal> {
     let suite = suite(opts)?;
     let limit = opts
         .time_limit
@@ -70,9 +71,18 @@ pub fn run(opts: &BenchOpts, bar: bool) -> Result<Ran, Fatal> {
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let cases = scenarios(&suite.instances(), &data)?;
+    let instances = suite.instances();
+    // The MovingAI folder is needed only when some instance is read from its files.
+    let data = if instances.iter().all(|i| bench::is_generated(&i.map)) {
+        PathBuf::new()
+    } else {
+        data_dir(opts.data.as_deref())?
+    };
+    let cases = scenarios(&instances, &data)?;
     // Every input is good: find out now, not after the last instance, if --out is not writable.
-    output::check_writable(&opts.out)?;
+    if let Some(out) = out {
+        output::check_writable(out)?;
+    }
 
     let bar = if bar {
         let b = ProgressBar::new(cases.len() as u64);
@@ -253,7 +263,8 @@ fn suite(opts: &BenchOpts) -> Result<Suite, Fatal> {
     })
 }
 
-/// Reads each map and `.scen` file once and builds every instance's scenario.
+/// Reads each map and `.scen` file once and builds every instance's scenario (a generated
+/// continuous world, `@ring` or `@disc`, reads no file).
 fn scenarios(instances: &[Instance], data: &Path) -> Result<Vec<(Instance, Scenario)>, Fatal> {
     let mut texts: HashMap<String, (String, String)> = HashMap::new();
     let mut read = |name: String| -> Result<(String, String), Fatal> {
@@ -277,6 +288,11 @@ fn scenarios(instances: &[Instance], data: &Path) -> Result<Vec<(Instance, Scena
     };
     let mut out = Vec::with_capacity(instances.len());
     for inst in instances {
+        if bench::is_generated(&inst.map) {
+            let sc = bench::continuous_scenario(inst).map_err(|e| Fatal(e.to_string()))?;
+            out.push((inst.clone(), sc));
+            continue;
+        }
         let (map_path, map_text) = read(inst.map_file())?;
         let (scen_path, scen_text) = read(inst.scen_file())?;
         let files = Files {

@@ -128,7 +128,7 @@ fn _bench<'py>(
         max_steps: None,
     };
     let ran = py.detach(|| {
-        let ran = cli_bench::run(&opts, false)?;
+        let ran = cli_bench::run(&opts, false, out.as_deref())?;
         if let Some(dir) = &out {
             cli_bench::write(&ran, dir)?;
         }
