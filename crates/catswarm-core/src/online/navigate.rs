@@ -42,8 +42,7 @@ pub fn attach(ws: &Workspace, p: Point) -> Vec<(Node, f64)> {
 /// (an `f32` and a node packed in a `u64`, so the heap compares plain integers).
 #[derive(Debug, Clone)]
 struct Search {
-    g: Vec<f32>,
-    settled: Vec<bool>,
+    nodes: Tiles,
     open: BinaryHeap<Reverse<u64>>,
     /// Heuristic target in grid coordinates, `None` for a plain Dijkstra.
     toward: Option<(f64, f64)>,
@@ -71,29 +70,125 @@ impl Search {
 
     /// Settles nodes until `n` is settled (or nothing is left); returns its length.
     fn settle(&mut self, ws: &Workspace, n: Node) -> f32 {
-        while !self.settled[n] {
+        while !self.nodes.settled(n) {
             let Some(Reverse(key)) = self.open.pop() else {
                 break;
             };
             let m = (key & 0xffff_ffff) as usize;
-            if self.settled[m] {
+            if self.nodes.settled(m) {
                 continue;
             }
-            self.settled[m] = true;
-            let gm = self.g[m];
+            let gm = self.nodes.settle(m);
             for (k, c) in ws.neighbors(m) {
                 let gk = gm + c as f32;
-                if !self.settled[k] && gk < self.g[k] {
-                    self.g[k] = gk;
+                if self.nodes.improve(k, gk) {
                     self.push(ws, k, gk);
                 }
             }
         }
-        if self.settled[n] {
-            self.g[n]
+        if self.nodes.settled(n) {
+            self.nodes.g(n)
         } else {
             f32::INFINITY
         }
+    }
+}
+
+/// Side of a square tile of [`Tiles`], in nodes.
+const TILE: usize = 16;
+
+/// A search's tentative lengths and settled marks over the planning grid, stored in 16 × 16-node
+/// tiles made on first write. A goal field's search settles a band around the robot's way, on a
+/// large workspace a small part of it: flat arrays cost every robot the whole grid (the ring of
+/// 1,000 robots: 160,000 nodes, 800 KB a robot, most of the run's memory).
+#[derive(Debug, Clone)]
+struct Tiles {
+    nx: usize,
+    /// Tiles per row of tiles.
+    across: usize,
+    tiles: Vec<Option<Box<Tile>>>,
+}
+
+#[derive(Debug, Clone)]
+struct Tile {
+    g: [f32; TILE * TILE],
+    settled: [bool; TILE * TILE],
+}
+
+impl Tiles {
+    fn new(nx: usize, ny: usize) -> Tiles {
+        let across = nx.div_ceil(TILE);
+        Tiles {
+            nx,
+            across,
+            tiles: vec![None; across * ny.div_ceil(TILE)],
+        }
+    }
+
+    /// The tile of node `n` and its place in the tile.
+    #[inline]
+    fn at(&self, n: Node) -> (usize, usize) {
+        let (i, j) = (n % self.nx, n / self.nx);
+        (
+            (j / TILE) * self.across + i / TILE,
+            (j % TILE) * TILE + i % TILE,
+        )
+    }
+
+    #[inline]
+    fn g(&self, n: Node) -> f32 {
+        let (t, k) = self.at(n);
+        self.tiles[t].as_ref().map_or(f32::INFINITY, |x| x.g[k])
+    }
+
+    #[inline]
+    fn settled(&self, n: Node) -> bool {
+        let (t, k) = self.at(n);
+        self.tiles[t].as_ref().is_some_and(|x| x.settled[k])
+    }
+
+    /// Marks `n` settled; returns its length.
+    #[inline]
+    fn settle(&mut self, n: Node) -> f32 {
+        let (t, k) = self.at(n);
+        let tile = self.tiles[t].get_or_insert_with(Tile::empty);
+        tile.settled[k] = true;
+        tile.g[k]
+    }
+
+    /// Lowers `n`'s tentative length to `g` unless it is settled or already as short; whether it
+    /// did.
+    #[inline]
+    fn improve(&mut self, n: Node, g: f32) -> bool {
+        let (t, k) = self.at(n);
+        match &mut self.tiles[t] {
+            Some(x) if x.settled[k] || g >= x.g[k] => false,
+            Some(x) => {
+                x.g[k] = g;
+                true
+            }
+            slot @ None => {
+                slot.get_or_insert_with(Tile::empty).g[k] = g;
+                true
+            }
+        }
+    }
+
+    fn count_settled(&self) -> usize {
+        self.tiles
+            .iter()
+            .flatten()
+            .map(|x| x.settled.iter().filter(|&&s| s).count())
+            .sum()
+    }
+}
+
+impl Tile {
+    fn empty() -> Box<Tile> {
+        Box::new(Tile {
+            g: [f32::INFINITY; TILE * TILE],
+            settled: [false; TILE * TILE],
+        })
     }
 }
 
@@ -153,8 +248,7 @@ impl GoalField {
 
     fn build(ws: &Workspace, goal: Point, toward: Option<(f64, f64)>) -> Option<GoalField> {
         let mut s = Search {
-            g: vec![f32::INFINITY; ws.len()],
-            settled: vec![false; ws.len()],
+            nodes: Tiles::new(ws.nx, ws.ny),
             open: BinaryHeap::new(),
             toward,
         };
@@ -163,8 +257,7 @@ impl GoalField {
             return None;
         }
         for (n, d) in seeds {
-            if (d as f32) < s.g[n] {
-                s.g[n] = d as f32;
+            if s.nodes.improve(n, d as f32) {
                 s.push(ws, n, d as f32);
             }
         }
@@ -177,7 +270,7 @@ impl GoalField {
 
     /// How many nodes the search has settled so far (its cost).
     pub fn settled(&self) -> usize {
-        self.search.borrow().settled.iter().filter(|&&s| s).count()
+        self.search.borrow().nodes.count_settled()
     }
 
     /// Shortest free-path length from node `n` to the goal; `INFINITY` if unreachable.
