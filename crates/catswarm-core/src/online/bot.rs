@@ -56,7 +56,7 @@ pub(crate) struct Bot {
 /// bounce, not an arrival (see [`Bot::book_arrival`]).
 pub(crate) const BOUNCE_STEPS: u32 = 8;
 /// Bounces in a row after which the robot counts as stalled.
-pub(crate) const BOUNCES: u32 = 3;
+pub(crate) const BOUNCES: u32 = 10;
 
 impl Bot {
     /// Push priority: age first, then rank (a lower rank wins). Higher is stronger.
@@ -175,14 +175,16 @@ impl Bot {
     /// within the separation of the other's goal can push each other off in turn for ever, each
     /// arrival resetting the stall count. Beyond the paper: such a robot counts as stalled, so
     /// that the deadlock handling (a back-off, or the pair's joint replan) takes it up.
-    pub(crate) fn book_arrival(&mut self) -> bool {
+    /// A robot that leaves its goal while a block may come near it is getting out of the block's
+    /// way (`block_near`): that is no bounce.
+    pub(crate) fn book_arrival(&mut self, block_near: bool) -> bool {
         if self.pos.distance(self.goal) <= SAME_POINT {
             self.home_for += 1;
             if self.home_for >= BOUNCE_STEPS {
                 self.bounces = 0;
             }
         } else {
-            if self.home_for > 0 && self.home_for < BOUNCE_STEPS {
+            if self.home_for > 0 && self.home_for < BOUNCE_STEPS && !block_near {
                 self.bounces += 1;
             }
             self.home_for = 0;
@@ -206,29 +208,44 @@ mod tests {
         let mut stalled = false;
         for _ in 0..BOUNCES {
             b.pos = home;
-            assert!(!b.book_arrival() && !b.book_arrival(), "home: not stalled");
+            assert!(
+                !b.book_arrival(false) && !b.book_arrival(false),
+                "home: not stalled"
+            );
             b.pos = off;
-            stalled = b.book_arrival();
+            stalled = b.book_arrival(false);
         }
         assert!(stalled, "{BOUNCES} short stays in a row");
         assert_eq!(b.bounces, BOUNCES);
         b.pos = home;
         for _ in 0..BOUNCE_STEPS {
-            b.book_arrival();
+            b.book_arrival(false);
         }
         assert_eq!(b.bounces, 0, "a stay of BOUNCE_STEPS steps is an arrival");
         b.pos = off;
         assert!(
-            !b.book_arrival(),
+            !b.book_arrival(false),
             "leaving after a lasting stay is no bounce"
         );
+    }
+
+    #[test]
+    fn leaving_the_goal_with_a_block_near_is_no_bounce() {
+        let mut b = bot();
+        for _ in 0..2 * BOUNCES {
+            b.pos = b.goal;
+            b.book_arrival(true);
+            b.pos = Point::new(0.0, 0.0);
+            assert!(!b.book_arrival(true));
+        }
+        assert_eq!(b.bounces, 0);
     }
 
     #[test]
     fn a_robot_that_never_reaches_its_goal_never_bounces() {
         let mut b = bot();
         for _ in 0..50 {
-            assert!(!b.book_arrival());
+            assert!(!b.book_arrival(false));
         }
         assert_eq!(b.bounces, 0);
     }

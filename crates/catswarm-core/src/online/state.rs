@@ -301,7 +301,8 @@ impl<'a> Online<'a> {
             // In continuous worlds only: on a grid map the fleet's joint plan undoes such knots,
             // and there the reactive layer's back-offs among blocks did more harm than good
             // (bench/quick.toml: 5 fewer instances solved, 10% more robot–block violations).
-            if self.extended && self.sc.world.map.is_none() && b.book_arrival() {
+            let block_near = !self.near_blocks.at(b.goal).is_empty();
+            if self.extended && self.sc.world.map.is_none() && b.book_arrival(block_near) {
                 b.stall = b.stall.max(STALL_STEPS);
             }
             b.age = if b.pos.distance(b.goal) <= SAME_POINT {
