@@ -67,6 +67,22 @@ fn violation_line(kind: &str, step: usize, agents: &[String], distance: Option<f
     s
 }
 
+/// Why the run stopped, in words.
+fn end_line(end: &str, steps: usize) -> String {
+    match end {
+        "arrived" => format!("every robot on its goal at step {steps}"),
+        "settled" => format!(
+            "at step {steps}, nothing could change any more (no block moving, every robot's \
+             position repeating for {} steps)",
+            catswarm_core::online::SETTLE_STEPS
+        ),
+        "max-steps" => format!("max_steps ran out at step {steps}"),
+        "time-limit" => format!("the time limit stopped it at step {steps}"),
+        "interrupted" => format!("interrupted (Ctrl-C) at the end of step {steps}"),
+        other => format!("{other} at step {steps}"),
+    }
+}
+
 fn verifier_line(violations: usize, reached: usize, robots: usize) -> String {
     let v = if violations == 1 {
         "violation"
@@ -122,6 +138,12 @@ pub fn run(rep: &RunReport, t: &Timings, files: &[PathBuf]) -> String {
         "steps: {}, makespan: {makespan}, sum of costs: {}",
         s.steps, s.sum_of_costs
     );
+    let _ = writeln!(out, "the run ended: {}", end_line(s.end, s.steps));
+    for r in &rep.robots {
+        if let Some(why) = &r.why {
+            let _ = writeln!(out, "{}: {why}", r.name);
+        }
+    }
     for v in rep.violations.iter().take(SHOWN_VIOLATIONS) {
         out.push_str(&violation_line(v.kind, v.step, &v.agents, v.distance));
     }

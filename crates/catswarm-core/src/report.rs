@@ -47,6 +47,9 @@ pub struct RunReport {
     pub summary: RunSummary,
     pub robots: Vec<RobotRun>,
     pub violations: Vec<ViolationEntry>,
+    /// The run was stopped early (Ctrl-C) at the end of step `summary.steps`: what is written
+    /// is that partial run, consistent in itself (beyond the contract).
+    pub interrupted: bool,
 }
 
 /// The run's figures.
@@ -76,6 +79,9 @@ pub struct RunSummary {
     /// `sim.method`: `catswarm` (the paper and what catswarm adds) or `paper` (the paper alone).
     pub method: &'static str,
     pub verifier: &'static str,
+    /// Why the run stopped: `arrived`, `settled` (nothing could change any more), `max-steps`,
+    /// `time-limit` or `interrupted` (beyond the contract).
+    pub end: &'static str,
 }
 
 /// One robot's line of the run report.
@@ -101,6 +107,9 @@ pub struct RobotRun {
     pub apf_points: usize,
     /// SS, where the APF descent stalled.
     pub stuck_at: Option<Xy>,
+    /// Why the robot is not on its goal at the end (`null` when it is), e.g. `cannot pass B in
+    /// a one-cell corridor at [4, 2.5] from step 23` (beyond the contract).
+    pub why: Option<String>,
     pub offline_path: Vec<Xy>,
 }
 
@@ -193,6 +202,7 @@ impl RunReport {
                 wait_steps: track.map_or(0, |k| k.wait_steps),
                 apf_points: plan.apf_points,
                 stuck_at: plan.stuck_at,
+                why: run.why.get(i).cloned().flatten(),
                 offline_path: plan.offline_path,
             });
         }
@@ -232,9 +242,11 @@ impl RunReport {
                 moving_obstacles: sc.moving.len(),
                 method: sc.sim.method.as_str(),
                 verifier: VERIFIER,
+                end: run.end.as_str(),
             },
             robots,
             violations,
+            interrupted: run.end == crate::run::End::Interrupted,
         }
     }
 

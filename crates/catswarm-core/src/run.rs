@@ -68,6 +68,36 @@ impl RobotTrack {
     }
 }
 
+/// Why the online phase stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum End {
+    /// Every robot is on its goal with nothing left to do.
+    Arrived,
+    /// Nothing could change any more: no block moved and no robot reached a place it had not
+    /// been, for [`crate::online::SETTLE_STEPS`] steps (each robot's `why` says what holds it).
+    Settled,
+    /// `max_steps` ran out.
+    #[default]
+    MaxSteps,
+    /// The deadline (bench's time limit) passed.
+    TimeLimit,
+    /// The caller asked it to stop (Ctrl-C), at the end of a step.
+    Interrupted,
+}
+
+impl End {
+    /// As `report.json` spells it (`summary.end`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            End::Arrived => "arrived",
+            End::Settled => "settled",
+            End::MaxSteps => "max-steps",
+            End::TimeLimit => "time-limit",
+            End::Interrupted => "interrupted",
+        }
+    }
+}
+
 /// The whole online phase.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Run {
@@ -83,4 +113,9 @@ pub struct Run {
     pub seek_decisions: usize,
     /// Time spent in the decisions that ended in a seek move (the paper reports 1.3082 s).
     pub seek_seconds: f64,
+    /// Why the run stopped.
+    pub end: End,
+    /// Per robot in scenario order: why it is not on its goal at the end (`None` when it is),
+    /// e.g. `cannot pass B in a one-cell corridor at [4, 2.5] from step 23`.
+    pub why: Vec<Option<String>>,
 }

@@ -387,3 +387,57 @@ fn paper_method_alone_deadlocks_in_the_corridor_that_catswarm_clears() {
     let (run_c, v_c) = run(&ours);
     assert_success(&ours, &run_c, &v_c);
 }
+
+/// Issue 11's corridor: a 12 x 5 rect with one free row at y = 2.5; A and B must swap ends and
+/// cannot pass each other.
+fn corridor(method: &str) -> Scenario {
+    scenario(&format!(
+        "name = \"corridor-{method}\"\n[workspace]\nwidth = 12.0\nheight = 5.0\nspherical = false\n\
+         [[obstacles]]\nrect = {{ min = [0.0, 0.0], max = [12.0, 2.0] }}\n\
+         [[obstacles]]\nrect = {{ min = [0.0, 3.0], max = [12.0, 5.0] }}\n\
+         [[robots]]\nname = \"A\"\nstart = [2.0, 2.5]\ngoal = [9.0, 2.5]\n\
+         [[robots]]\nname = \"B\"\nstart = [9.0, 2.5]\ngoal = [2.0, 2.5]\n\
+         [sim]\nmethod = \"{method}\"\n"
+    ))
+}
+
+#[test]
+fn a_robot_off_its_goal_is_never_in_mode_arrived() {
+    for method in ["catswarm", "reactive", "paper"] {
+        let sc = corridor(method);
+        let (run, _) = run(&sc);
+        for (r, track) in sc.robots.iter().zip(&run.robots) {
+            for (t, (p, m)) in track.positions.iter().zip(&track.modes).enumerate() {
+                assert!(
+                    *m != Mode::Arrived || p.distance(r.goal) <= 1e-6,
+                    "{method}: {} in mode arrived at {p:?}, step {t}",
+                    r.name
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_deadlocked_corridor_ends_when_nothing_can_change_and_says_why() {
+    use catswarm_core::run::End;
+    for method in ["catswarm", "reactive", "paper"] {
+        let sc = corridor(method);
+        let (run, v) = run(&sc);
+        assert!(v.violations.is_empty(), "{method}: {:?}", v.violations);
+        assert_eq!(run.end, End::Settled, "{method}");
+        assert!(
+            run.steps < 2 * catswarm_core::online::SETTLE_STEPS + 100,
+            "{method}: {} steps",
+            run.steps
+        );
+        for (i, other) in [(0, "B"), (1, "A")] {
+            let why = run.why[i].as_deref().unwrap_or("reached");
+            assert!(
+                why.starts_with(&format!("cannot pass {other}"))
+                    && why.contains("one-cell corridor"),
+                "{method}: {why}"
+            );
+        }
+    }
+}

@@ -376,3 +376,37 @@ fn verify_finds_a_block_kept_off_its_rule() {
         stdout(&out)
     );
 }
+
+#[test]
+fn a_deadlocked_corridor_says_per_robot_why_on_stdout_and_in_the_report() {
+    let case = Case::new();
+    case.file(
+        "c.toml",
+        "[workspace]\nwidth = 12.0\nheight = 5.0\nspherical = false\n\
+         [[obstacles]]\nrect = { min = [0.0, 0.0], max = [12.0, 2.0] }\n\
+         [[obstacles]]\nrect = { min = [0.0, 3.0], max = [12.0, 5.0] }\n\
+         [[robots]]\nname = \"A\"\nstart = [2.0, 2.5]\ngoal = [9.0, 2.5]\n\
+         [[robots]]\nname = \"B\"\nstart = [9.0, 2.5]\ngoal = [2.0, 2.5]\n\
+         [sim]\nmethod = \"reactive\"\n",
+    );
+    let out = catswarm(
+        case.path(),
+        &["run", "c.toml", "--out", "out", "--no-figures"],
+    );
+    assert_eq!(out.status.code(), Some(1));
+    let text = stdout(&out);
+    assert!(text.contains("nothing could change any more"), "{text}");
+    assert!(
+        text.contains("\nA: cannot pass B in a one-cell corridor at ["),
+        "{text}"
+    );
+    let rep = read_report(&case.out());
+    assert_eq!(rep["summary"]["end"], "settled");
+    assert!(rep["summary"]["steps"].as_u64().unwrap() < 2000);
+    let why = rep["robots"][0]["why"].as_str().unwrap();
+    assert!(
+        why.starts_with("cannot pass B in a one-cell corridor"),
+        "{why}"
+    );
+    assert_eq!(rep["interrupted"], false);
+}

@@ -16,15 +16,18 @@ pub mod obstacles;
 
 mod bot;
 mod decide;
+mod end;
 mod fleet;
 mod state;
 mod step;
 mod view;
 
 use crate::offline::OfflinePath;
+use crate::run::End;
 use crate::run::Run;
 use crate::scenario::Scenario;
 use crate::workspace::Workspace;
+pub use end::SETTLE_STEPS;
 use state::Online;
 
 /// Steps a robot foresees a block keeping its velocity.
@@ -68,20 +71,21 @@ fn online(
 ) -> (Run, bool) {
     let past = || deadline.is_some_and(|d| std::time::Instant::now() >= d);
     let mut s = Online::start(sc, ws, paths);
-    let mut timed_out = false;
+    let mut end = End::MaxSteps;
     for t in 1..=sc.sim.max_steps as usize {
         if t > 1 && s.all_home() {
+            end = End::Arrived;
             break;
         }
         if past() {
-            timed_out = true;
+            end = End::TimeLimit;
             break;
         }
         s.extend_routes();
         s.index();
         s.plan_fleet(t, deadline);
         if past() {
-            timed_out = true;
+            end = End::TimeLimit;
             break;
         }
         s.check_fleet();
@@ -92,6 +96,12 @@ fn online(
         s.record(&modes);
         s.advance_blocks(t);
         progress(t);
+        if s.settled(t) {
+            end = End::Settled;
+            break;
+        }
     }
-    (s.finish(), timed_out)
+    let run = s.finish(end);
+    let timed_out = end == End::TimeLimit;
+    (run, timed_out)
 }

@@ -12,13 +12,14 @@ use crate::online::bot::Bot;
 use crate::online::csa;
 use crate::online::deadlock;
 use crate::online::detect::SpatialHash;
+use crate::online::end::{self, Watch};
 use crate::online::fleet::{FleetPlan, Planner};
 use crate::online::navigate::GoalFields;
 use crate::online::obstacles::Blocks;
 use crate::online::step::Step;
 use crate::online::view::{BlockIndex, StepView};
 use crate::online::LOOKAHEAD;
-use crate::run::{Mode, RobotTrack, Run};
+use crate::run::{End, Mode, RobotTrack, Run};
 use crate::scenario::{Method, Scenario};
 use crate::workspace::Workspace;
 
@@ -53,6 +54,8 @@ pub(super) struct Online<'a> {
     /// This step's frame, made by [`Online::index`]: positions and the blocks' foreseen centres.
     pos: Vec<Point>,
     future_now: Vec<Vec<Point>>,
+    /// Whether anything still changes (see [`end`]).
+    watch: Watch,
 }
 
 impl<'a> Online<'a> {
@@ -93,7 +96,10 @@ impl<'a> Online<'a> {
                 ..RobotTrack::default()
             })
             .collect();
-        let block_tracks = future[0].iter().map(|&c| vec![c]).collect();
+        let block_tracks: Vec<Vec<Point>> = future[0].iter().map(|&c| vec![c]).collect();
+        let starts: Vec<Point> = bots.iter().map(|b| b.pos).collect();
+        let goals: Vec<Point> = bots.iter().map(|b| b.goal).collect();
+        let watch = Watch::new(&starts, &goals, &future[0]);
         let (lo, hi) = (
             Point::splat(-1.0),
             Point::new(sc.world.width, sc.world.height) + Point::splat(1.0),
@@ -122,14 +128,26 @@ impl<'a> Online<'a> {
             fleet: None,
             pos: Vec::new(),
             future_now: Vec::new(),
+            watch,
         }
     }
 
-    /// Whether every robot is home with nothing left to do (no evasion, no scripted moves).
+    /// Whether every robot is home with nothing left to do (on its goal, no evasion, no
+    /// scripted moves).
     pub(super) fn all_home(&self) -> bool {
-        self.bots
-            .iter()
-            .all(|b| b.arrived && b.evade.is_none() && b.script.is_empty())
+        self.bots.iter().all(|b| {
+            b.arrived
+                && b.pos.distance(b.goal) <= SAME_POINT
+                && b.evade.is_none()
+                && b.script.is_empty()
+        })
+    }
+
+    /// Whether nothing can change any more after step `t` (see [`end`]).
+    pub(super) fn settled(&mut self, t: usize) -> bool {
+        let pos: Vec<Point> = self.bots.iter().map(|b| b.pos).collect();
+        let goals: Vec<Point> = self.bots.iter().map(|b| b.goal).collect();
+        self.watch.observe(t, &pos, &goals, &self.future[0])
     }
 
     /// Robots whose plan is a replanned route's first points get its next points (Step 6.6).
@@ -291,19 +309,26 @@ impl<'a> Online<'a> {
             } else if !b.arrived {
                 b.stall += 1;
             }
-            if b.evade.is_none() && b.pos.distance(b.goal) <= SAME_POINT {
+            let home = b.pos.distance(b.goal) <= SAME_POINT;
+            if b.evade.is_none() && home {
                 b.arrived = true;
                 b.stall = 0;
+            } else if b.arrived && !home && b.evade.is_none() && b.script.is_empty() {
+                // Moved off its goal (a dodge or a push) with nothing to bring it back: it is
+                // not arrived any more, and heads home again.
+                b.arrived = false;
+                b.replan(i, self.ws, &mut self.fields);
             }
             b.age = if b.pos.distance(b.goal) <= SAME_POINT {
                 0
             } else {
                 b.age + 1
             };
-            let mode = if b.arrived && modes[i] == Mode::Wait {
-                Mode::Arrived
-            } else {
-                modes[i]
+            // `arrived` means on the goal: a robot elsewhere that stood still waited.
+            let mode = match modes[i] {
+                Mode::Wait | Mode::Arrived if b.arrived && home => Mode::Arrived,
+                Mode::Arrived => Mode::Wait,
+                m => m,
             };
             let tr = &mut self.tracks[i];
             match mode {
@@ -328,8 +353,19 @@ impl<'a> Online<'a> {
         self.run.steps = t;
     }
 
-    /// The run: every robot's and block's track.
-    pub(super) fn finish(mut self) -> Run {
+    /// The run: every robot's and block's track, why it ended, and why each robot not on its
+    /// goal is not.
+    pub(super) fn finish(mut self, end: End) -> Run {
+        let pos: Vec<Point> = self.bots.iter().map(|b| b.pos).collect();
+        self.run.why = end::reasons(
+            self.sc,
+            self.ws,
+            &pos,
+            &self.watch.new_at,
+            end,
+            self.run.steps,
+        );
+        self.run.end = end;
         if std::env::var_os("CATSWARM_DEBUG_FIELDS").is_some() {
             let made = self.fields.settled();
             eprintln!(
