@@ -54,7 +54,9 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
     };
     let total = cases.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let rows = bench::run_suite(&cases, jobs, Some(limit_d), |row: &mut Row| {
+    crate::interrupt::enter(crate::interrupt::Phase::Stoppable);
+    let stop = &crate::interrupt::STOP;
+    let rows = bench::run_suite_until(&cases, jobs, Some(limit_d), stop, |row: &mut Row| {
         row.peak_rss_mb = peak_rss_mb();
         let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
         match &bar {
@@ -70,11 +72,15 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
         b.finish_and_clear();
     }
 
+    crate::interrupt::enter(crate::interrupt::Phase::Other);
+    let interrupted = crate::interrupt::requested();
     let info = RunInfo {
         suite: &suite.name,
         time_limit: limit,
         jobs,
+        interrupted_of: interrupted.then_some(total),
     };
+    crate::interrupt::enter(crate::interrupt::Phase::Writing);
     let files = output::write(
         &opts.out,
         &[
@@ -82,8 +88,18 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
             ("summary.md", bench::summary_md(&rows, info).into_bytes()),
             ("scaling.svg", catswarm_viz::scaling_svg(&rows).into_bytes()),
         ],
-    )?;
+    );
+    crate::interrupt::enter(crate::interrupt::Phase::Other);
+    let files = files?;
     let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
+    if interrupted {
+        output::print(&format!(
+            "bench {}: interrupted (Ctrl-C): {} of {} instances finished and written\n",
+            suite.name,
+            rows.len(),
+            total
+        ));
+    }
     let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
     output::print(&format!(
         "bench {}: {} instances, {} solved, {} incomplete, {} timeout, {} error\nwrote {}\n",
@@ -95,7 +111,9 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
         count(Status::Error),
         names.join(", ")
     ));
-    Ok(if count(Status::Solved) == rows.len() {
+    Ok(if interrupted {
+        Outcome::Interrupted
+    } else if count(Status::Solved) == rows.len() {
         Outcome::Success
     } else {
         Outcome::Incomplete

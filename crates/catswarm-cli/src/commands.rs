@@ -6,11 +6,13 @@ use std::time::Instant;
 
 use catswarm_core::offline::{plan_all, OfflinePath};
 use catswarm_core::report::{self, PlanReport, RunReport, Timings};
+use catswarm_core::run::End;
 use catswarm_core::{online, verify, Workspace};
 use catswarm_viz::Scene;
 
 use crate::args::{Command, OutOpts, RunOpts};
 use crate::input::{self, Loaded};
+use crate::interrupt::{self, Phase};
 use crate::progress::Progress;
 use crate::{figures, output, table, Fatal, Outcome};
 
@@ -63,8 +65,13 @@ fn run(mut loaded: Loaded, opts: &RunOpts) -> Result<Outcome, Fatal> {
 
     let t = Instant::now();
     let mut bar = Progress::new("online phase", u64::from(sc.sim.max_steps));
-    let run = online::simulate_with(sc, &ws, &paths, &mut |step| bar.set(step as u64));
+    interrupt::enter(Phase::Stoppable);
+    let run = online::simulate_stoppable(sc, &ws, &paths, &interrupt::STOP, &mut |step| {
+        bar.set(step as u64)
+    });
+    interrupt::enter(Phase::Other);
     bar.finish();
+    let interrupted = run.end == End::Interrupted;
     let online_seconds = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
@@ -88,7 +95,8 @@ fn run(mut loaded: Loaded, opts: &RunOpts) -> Result<Outcome, Fatal> {
         ("report.json", rep.to_json().into_bytes()),
         ("trajectories.csv", csv.into_bytes()),
     ];
-    if !opts.no_figures {
+    // An interrupted run is written without figures: drawing takes long, and it was asked to stop.
+    if !opts.no_figures && !interrupted {
         let scene = Scene {
             scenario: sc,
             workspace: &ws,
@@ -98,13 +106,21 @@ fn run(mut loaded: Loaded, opts: &RunOpts) -> Result<Outcome, Fatal> {
         };
         outputs.extend(figures::render(&scene, field_robot));
     }
-    let files = output::write(&opts.out.out, &outputs)?;
-    if opts.no_figures {
-        output::remove_stale(&opts.out.out, &figures::NAMES)?;
-    }
+    interrupt::enter(Phase::Writing);
+    let files = output::write(&opts.out.out, &outputs);
+    let stale = if opts.no_figures || interrupted {
+        output::remove_stale(&opts.out.out, &figures::NAMES)
+    } else {
+        Ok(())
+    };
+    interrupt::enter(Phase::Other);
+    let files = files?;
+    stale?;
 
     output::print(&table::run(&rep, &measured, &files));
-    Ok(if rep.success() {
+    Ok(if interrupted {
+        Outcome::Interrupted
+    } else if rep.success() {
         Outcome::Success
     } else {
         Outcome::Incomplete
@@ -115,7 +131,10 @@ fn plan(loaded: Loaded, out: &OutOpts) -> Result<Outcome, Fatal> {
     let (_, paths, seconds) = offline(&loaded)?;
     let written = if out.reproducible { 0.0 } else { seconds };
     let rep = PlanReport::new(&loaded.scenario, &paths, written);
-    let files = output::write(&out.out, &[("report.json", rep.to_json().into_bytes())])?;
+    interrupt::enter(Phase::Writing);
+    let files = output::write(&out.out, &[("report.json", rep.to_json().into_bytes())]);
+    interrupt::enter(Phase::Other);
+    let files = files?;
     output::print(&table::plan(&rep, seconds, &files));
     Ok(Outcome::Success)
 }

@@ -6,6 +6,7 @@ mod bench;
 mod commands;
 mod figures;
 mod input;
+mod interrupt;
 mod output;
 mod progress;
 mod table;
@@ -25,14 +26,18 @@ pub enum Outcome {
     Success,
     /// Exit 1: finished, but some robot did not arrive or a violation was found.
     Incomplete,
+    /// Exit 130: Ctrl-C stopped it; what was done is written, marked as interrupted.
+    Interrupted,
 }
 
 fn main() -> ExitCode {
     // Clap prints its own usage errors and exits 2 (0 for --help and --version).
     let cli = args::Cli::parse();
+    interrupt::install();
     match commands::dispatch(cli.command) {
         Ok(Outcome::Success) => ExitCode::SUCCESS,
         Ok(Outcome::Incomplete) => ExitCode::from(1),
+        Ok(Outcome::Interrupted) => ExitCode::from(interrupt::EXIT),
         Err(Fatal(msg)) => {
             eprintln!("catswarm: error: {msg}");
             ExitCode::from(2)

@@ -6,7 +6,8 @@ use std::path::PathBuf;
 use catswarm_core::report::{PlanReport, RunReport, Timings, Xy};
 use catswarm_core::verify::Verdict;
 
-/// At most this many violations are listed on stdout; report.json has them all.
+/// At most this many violations (and robots off their goals) are listed on stdout; report.json
+/// has them all.
 const SHOWN_VIOLATIONS: usize = 10;
 
 /// Columns padded to their widest cell; the first `left` columns left-aligned, the rest right.
@@ -139,10 +140,16 @@ pub fn run(rep: &RunReport, t: &Timings, files: &[PathBuf]) -> String {
         s.steps, s.sum_of_costs
     );
     let _ = writeln!(out, "the run ended: {}", end_line(s.end, s.steps));
-    for r in &rep.robots {
-        if let Some(why) = &r.why {
-            let _ = writeln!(out, "{}: {why}", r.name);
-        }
+    let held: Vec<_> = rep.robots.iter().filter(|r| r.why.is_some()).collect();
+    for r in held.iter().take(SHOWN_VIOLATIONS) {
+        let _ = writeln!(out, "{}: {}", r.name, r.why.as_deref().unwrap_or_default());
+    }
+    if held.len() > SHOWN_VIOLATIONS {
+        let _ = writeln!(
+            out,
+            "... and {} more robots off their goals (report.json says why for each)",
+            held.len() - SHOWN_VIOLATIONS
+        );
     }
     for v in rep.violations.iter().take(SHOWN_VIOLATIONS) {
         out.push_str(&violation_line(v.kind, v.step, &v.agents, v.distance));

@@ -341,6 +341,7 @@ fn suite_results_come_in_suite_order_whatever_the_threads() {
             suite: "tiny",
             time_limit: 30.0,
             jobs: 1,
+            interrupted_of: None,
         },
     );
     assert_eq!(
@@ -408,4 +409,43 @@ fn a_suite_runs_the_paper_method_beside_catswarms() {
     )
     .unwrap_err()
     .contains("is not a method"));
+}
+
+#[test]
+fn a_stopped_suite_returns_the_instances_finished_in_order() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let suite = Suite::parse(
+        "[[maps]]\nname = \"empty-8-8\"\nrobots = \"2,3,4\"\n",
+        "tiny",
+    )
+    .unwrap();
+    let cases: Vec<(Instance, Scenario)> = suite
+        .instances()
+        .into_iter()
+        .map(|i| {
+            let sc = scenario(&i);
+            (i, sc)
+        })
+        .collect();
+    let stop = AtomicBool::new(false);
+    // Ctrl-C as the first instance ends: one worker starts nothing more.
+    let rows = bench::run_suite_until(&cases, 1, None, &stop, |_| {
+        stop.store(true, Ordering::SeqCst)
+    });
+    assert_eq!(rows.len(), 1);
+    assert_eq!(rows[0].instance.robots, 2);
+}
+
+#[test]
+fn a_stopped_run_ends_at_the_end_of_its_step_marked_interrupted() {
+    use catswarm_core::run::End;
+    use std::sync::atomic::AtomicBool;
+    let sc = scenario(&instance("empty-8-8", 4, 0, 8, 1));
+    let ws = Workspace::for_scenario(&sc);
+    let paths = plan_all(&ws, &sc.robots, &sc.apf).unwrap();
+    let stop = AtomicBool::new(true);
+    let run = catswarm_core::online::simulate_stoppable(&sc, &ws, &paths, &stop, &mut |_| {});
+    assert_eq!((run.steps, run.end), (1, End::Interrupted));
+    assert!(run.robots.iter().all(|r| r.positions.len() == 2));
+    assert!(run.blocks.iter().all(|b| b.len() == 2));
 }

@@ -410,3 +410,57 @@ fn a_deadlocked_corridor_says_per_robot_why_on_stdout_and_in_the_report() {
     );
     assert_eq!(rep["interrupted"], false);
 }
+
+/// A run that does not end by itself: a block keeps moving beside two robots that cannot swap
+/// in a corridor, and `max_steps` is the largest allowed.
+const ENDLESS: &str = "[workspace]\nwidth = 12.0\nheight = 9.0\nspherical = false\n\
+     [[obstacles]]\nrect = { min = [0.0, 0.0], max = [12.0, 2.0] }\n\
+     [[obstacles]]\nrect = { min = [0.0, 3.0], max = [12.0, 5.0] }\n\
+     [[moving_obstacles]]\nname = \"M\"\ncenter = [6.0, 7.0]\nvelocity = [1.0, 0.0]\n\
+     [[robots]]\nname = \"A\"\nstart = [2.0, 2.5]\ngoal = [9.0, 2.5]\n\
+     [[robots]]\nname = \"B\"\nstart = [9.0, 2.5]\ngoal = [2.0, 2.5]\n\
+     [sim]\nmethod = \"reactive\"\nmax_steps = 10000000\n";
+
+#[test]
+fn ctrl_c_stops_a_run_at_the_end_of_a_step_and_writes_one_consistent_partial_run() {
+    let case = Case::new();
+    case.file("e.toml", ENDLESS);
+    // An earlier run's files, which must not survive beside the partial one.
+    catswarm(case.path(), &["demo", "--out", "out"]);
+    let child = Command::new(BIN)
+        .args(["run", "e.toml", "--out", "out"])
+        .current_dir(case.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    std::thread::sleep(Duration::from_millis(1500));
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .is_ok_and(|s| s.success());
+    assert!(sent, "kill -INT works here");
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", stderr(&out));
+    assert!(stderr(&out).contains("stopping at the end of this step"));
+    let mut names: Vec<String> = std::fs::read_dir(case.out())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["report.json", "trajectories.csv"]);
+    let rep = read_report(&case.out());
+    assert_eq!(rep["interrupted"], true);
+    assert_eq!(rep["summary"]["end"], "interrupted");
+    let steps = rep["summary"]["steps"].as_u64().unwrap();
+    assert!(steps > 0);
+    // The csv is the report's run: verify reads it whole and finds what the report says.
+    let v = catswarm(case.path(), &["verify", "e.toml", "out"]);
+    assert_eq!(v.status.code(), Some(1), "{}", stderr(&v));
+    let last = std::fs::read_to_string(case.out().join("trajectories.csv")).unwrap();
+    assert!(last
+        .lines()
+        .last()
+        .unwrap()
+        .starts_with(&format!("{steps},M,")));
+}

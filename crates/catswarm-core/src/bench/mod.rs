@@ -19,7 +19,7 @@ mod instance;
 mod suite;
 mod table;
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
@@ -325,6 +325,21 @@ pub fn run_suite<F>(
 where
     F: Fn(&mut Row) + Sync,
 {
+    run_suite_until(cases, jobs, time_limit, &AtomicBool::new(false), after)
+}
+
+/// [`run_suite`] that starts no instance once `stop` is true (Ctrl-C in the CLI); the running
+/// ones finish. Returns the rows of the instances run, in the order given.
+pub fn run_suite_until<F>(
+    cases: &[(Instance, Scenario)],
+    jobs: usize,
+    time_limit: Option<Duration>,
+    stop: &AtomicBool,
+    after: F,
+) -> Vec<Row>
+where
+    F: Fn(&mut Row) + Sync,
+{
     let jobs = jobs.clamp(1, cases.len().max(1));
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let inner = (cores / jobs).max(1);
@@ -337,7 +352,7 @@ where
                     .num_threads(inner)
                     .build()
                     .expect("a rayon pool for the bench worker");
-                loop {
+                while !stop.load(Ordering::Relaxed) {
                     let k = next.fetch_add(1, Ordering::Relaxed);
                     let Some((inst, sc)) = cases.get(k) else {
                         break;
@@ -352,6 +367,6 @@ where
     rows.into_inner()
         .expect("no worker panicked")
         .into_iter()
-        .map(|r| r.expect("every instance ran"))
+        .flatten()
         .collect()
 }

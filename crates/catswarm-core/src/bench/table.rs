@@ -125,6 +125,8 @@ pub struct RunInfo<'a> {
     pub suite: &'a str,
     pub time_limit: f64,
     pub jobs: usize,
+    /// `Some(total)`: Ctrl-C stopped the suite; `rows` are the instances finished of `total`.
+    pub interrupted_of: Option<usize>,
 }
 
 fn cell(v: Option<f64>, digits: usize) -> String {
@@ -146,6 +148,13 @@ pub fn summary_md(rows: &[Row], info: RunInfo<'_>) -> String {
         info.time_limit,
         info.jobs
     );
+    if let Some(total) = info.interrupted_of {
+        let _ = writeln!(
+            s,
+            "**Interrupted** (Ctrl-C): {} of the suite's {total} instances finished; the rest did not run.\n",
+            rows.len()
+        );
+    }
     s.push_str(
         "- *solved*: every robot on its goal and no violation found by the verifier; *success* is \
          solved / instances.\n\

@@ -17,6 +17,8 @@ use crate::workspace::{Node, Workspace};
 /// repeats itself for this long has tried what it has.
 pub const SETTLE_STEPS: usize = 200;
 
+/// A robot that stood somewhere new within this many steps of the end is still on its way.
+const HELD_STEPS: usize = 20;
 /// Robots whose blocker is searched for; the others are only said to make no progress.
 const MAX_ANALYSED: usize = 256;
 /// Nodes one such search may reach.
@@ -119,6 +121,9 @@ pub(super) fn reasons(
         .map(|i| {
             if pos[i].distance(sc.robots[i].goal) <= 1e-6 {
                 return None;
+            }
+            if end != End::Settled && t - new_at[i] < HELD_STEPS {
+                return Some(format!("still on its way at {}{stopped}", at(pos[i])));
             }
             // A search per robot held: bounded, for a crowd on a huge map.
             analysed += 1;

@@ -22,6 +22,8 @@ mod state;
 mod step;
 mod view;
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use crate::offline::OfflinePath;
 use crate::run::End;
 use crate::run::Run;
@@ -45,7 +47,19 @@ pub fn simulate_with(
     paths: &[OfflinePath],
     progress: &mut dyn FnMut(usize),
 ) -> Run {
-    online(sc, ws, paths, None, progress).0
+    online(sc, ws, paths, None, &AtomicBool::new(false), progress).0
+}
+
+/// [`simulate_with`] that stops at the end of the step during which `stop` became true (Ctrl-C
+/// in the CLI): the `Run` then holds every step done, and its `end` is `Interrupted`.
+pub fn simulate_stoppable(
+    sc: &Scenario,
+    ws: &Workspace,
+    paths: &[OfflinePath],
+    stop: &AtomicBool,
+    progress: &mut dyn FnMut(usize),
+) -> Run {
+    online(sc, ws, paths, None, stop, progress).0
 }
 
 /// [`simulate`] with a cooperative deadline, checked once before each step: when the clock has
@@ -57,7 +71,14 @@ pub fn simulate_until(
     paths: &[OfflinePath],
     deadline: Option<std::time::Instant>,
 ) -> (Run, bool) {
-    online(sc, ws, paths, deadline, &mut |_| {})
+    online(
+        sc,
+        ws,
+        paths,
+        deadline,
+        &AtomicBool::new(false),
+        &mut |_| {},
+    )
 }
 
 /// [`simulate_with`] and [`simulate_until`] in one: the run, and whether the deadline stopped it.
@@ -67,6 +88,7 @@ fn online(
     ws: &Workspace,
     paths: &[OfflinePath],
     deadline: Option<std::time::Instant>,
+    stop: &AtomicBool,
     progress: &mut dyn FnMut(usize),
 ) -> (Run, bool) {
     let past = || deadline.is_some_and(|d| std::time::Instant::now() >= d);
@@ -98,6 +120,10 @@ fn online(
         progress(t);
         if s.settled(t) {
             end = End::Settled;
+            break;
+        }
+        if stop.load(Ordering::Relaxed) {
+            end = End::Interrupted;
             break;
         }
     }
