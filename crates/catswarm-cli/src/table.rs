@@ -80,6 +80,10 @@ fn end_line(end: &str, steps: usize) -> String {
         "max-steps" => format!("max_steps ran out at step {steps}"),
         "time-limit" => format!("the time limit stopped it at step {steps}"),
         "interrupted" => format!("interrupted (Ctrl-C) at the end of step {steps}"),
+        "memory-limit" => format!(
+            "at step {steps}, as many steps as memory allows ({} agent-steps)",
+            catswarm_core::limits::MAX_AGENT_STEPS
+        ),
         other => format!("{other} at step {steps}"),
     }
 }

@@ -28,11 +28,27 @@ pub const NAME_BYTES: usize = 256;
 /// two numbers of at most 25 characters each as catswarm writes them, mode, commas. Generous.
 pub const CSV_ROW_BYTES: u64 = 512;
 
-/// The largest `trajectories.csv` a run of `agents` agents over at most `max_steps` steps can
-/// write, with [`CSV_ROW_BYTES`] per row, and a header line.
+/// Agent-steps (one agent's position at one step) a run may keep: its positions, modes and
+/// `trajectories.csv` take about [`BYTES_PER_AGENT_STEP`] each, so this holds a run to about
+/// 4 GB whatever `max_steps` says. A run that would go further stops at the last step that fits
+/// (`summary.end` = `memory-limit`); validation warns when `max_steps` allows that.
+pub const MAX_AGENT_STEPS: u64 = 40_000_000;
+
+/// What one agent-step costs in memory, about: a position (16 bytes), a mode, the csv row (~50
+/// bytes), the figures' share.
+pub const BYTES_PER_AGENT_STEP: u64 = 100;
+
+/// The most steps a run of `agents` agents may keep (step 0 included), at least 2.
+pub fn max_kept_steps(agents: usize) -> u64 {
+    (MAX_AGENT_STEPS / (agents.max(1) as u64)).max(2)
+}
+
+/// The largest `trajectories.csv` a verifier reads: a file for `agents` agents over at most
+/// `max_steps` steps (no more than a run may keep), with [`CSV_ROW_BYTES`] per row, and a header.
 pub fn csv_bytes(agents: usize, max_steps: u32) -> u64 {
+    let steps = (u64::from(max_steps) + 1).min(max_kept_steps(agents));
     (agents as u64)
-        .saturating_mul(u64::from(max_steps) + 1)
+        .saturating_mul(steps)
         .saturating_mul(CSV_ROW_BYTES)
         .saturating_add(CSV_ROW_BYTES)
 }
@@ -84,8 +100,12 @@ mod tests {
     }
 
     #[test]
-    fn the_csv_bound_saturates() {
-        assert_eq!(csv_bytes(usize::MAX, u32::MAX), u64::MAX);
+    fn the_csv_bound_is_what_a_run_may_keep() {
         assert_eq!(csv_bytes(1, 0), 2 * CSV_ROW_BYTES);
+        assert_eq!(
+            csv_bytes(1000, u32::MAX),
+            MAX_AGENT_STEPS * CSV_ROW_BYTES + CSV_ROW_BYTES
+        );
+        assert!(csv_bytes(usize::MAX, u32::MAX) < u64::MAX);
     }
 }

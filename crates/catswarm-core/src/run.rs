@@ -83,6 +83,8 @@ pub enum End {
     TimeLimit,
     /// The caller asked it to stop (Ctrl-C), at the end of a step.
     Interrupted,
+    /// The run kept as many steps as memory allows ([`crate::limits::MAX_AGENT_STEPS`]).
+    MemoryLimit,
 }
 
 impl End {
@@ -94,6 +96,7 @@ impl End {
             End::MaxSteps => "max-steps",
             End::TimeLimit => "time-limit",
             End::Interrupted => "interrupted",
+            End::MemoryLimit => "memory-limit",
         }
     }
 }

@@ -464,3 +464,40 @@ fn ctrl_c_stops_a_run_at_the_end_of_a_step_and_writes_one_consistent_partial_run
         .unwrap()
         .starts_with(&format!("{steps},M,")));
 }
+
+#[test]
+fn a_max_steps_beyond_what_memory_holds_warns_with_the_steps_kept() {
+    let case = Case::new();
+    let robots: String = (0..10)
+        .map(|k| {
+            format!(
+                "[[robots]]\nname = \"R{k}\"\nstart = [{}.0, 1.0]\ngoal = [{}.0, 8.0]\n",
+                k % 5 * 2,
+                k % 5 * 2
+            )
+        })
+        .enumerate()
+        .map(|(k, r)| {
+            if k >= 5 {
+                r.replace(", 1.0]", ", 3.0]").replace(", 8.0]", ", 6.0]")
+            } else {
+                r
+            }
+        })
+        .collect();
+    case.file(
+        "s.toml",
+        &format!("{WS}{robots}[sim]\nmax_steps = 10000000\n"),
+    );
+    let out = catswarm(
+        case.path(),
+        &["run", "s.toml", "--out", "out", "--no-figures"],
+    );
+    assert_ne!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("warning: s.toml:")
+            && stderr(&out).contains("keeps at most 3999999 steps in memory"),
+        "{}",
+        stderr(&out)
+    );
+}

@@ -116,6 +116,7 @@ pub(super) fn reasons(
         End::MaxSteps => format!(" (max_steps = {} ran out)", sc.sim.max_steps),
         End::TimeLimit => format!(" (the time limit stopped the run at step {t})"),
         End::Interrupted => format!(" (the run was interrupted at step {t})"),
+        End::MemoryLimit => format!(" (the run kept as many steps as memory allows: {t})"),
     };
     (0..pos.len())
         .map(|i| {

@@ -94,7 +94,14 @@ fn online(
     let past = || deadline.is_some_and(|d| std::time::Instant::now() >= d);
     let mut s = Online::start(sc, ws, paths);
     let mut end = End::MaxSteps;
+    // Memory stays bounded whatever max_steps says: the run keeps at most this many steps.
+    let agents = sc.robots.len() + sc.moving.len();
+    let kept = crate::limits::max_kept_steps(agents).saturating_sub(1);
     for t in 1..=sc.sim.max_steps as usize {
+        if t as u64 > kept {
+            end = End::MemoryLimit;
+            break;
+        }
         if t > 1 && s.all_home() {
             end = End::Arrived;
             break;

@@ -227,6 +227,21 @@ fn build(
     let moving = agents::build_blocks(cx, &raw.moving_obstacles, &world)?;
     check_names(cx, &robots, &robot_lines, &moving)?;
     agents::check_robots(&world, &robots, &robot_lines, &moving, &sim)?;
+    let kept = limits::max_kept_steps(robots.len() + moving.len());
+    if u64::from(sim.max_steps) + 1 > kept {
+        warnings.push(format!(
+            "{}{}: sim.max_steps = {}: a run of {} agents keeps at most {} steps in memory \
+             (about {} GB); it stops there if it gets that far",
+            cx.path,
+            cx.key_line("max_steps")
+                .map(|l| format!(":{l}"))
+                .unwrap_or_default(),
+            sim.max_steps,
+            robots.len() + moving.len(),
+            kept - 1,
+            limits::MAX_AGENT_STEPS * limits::BYTES_PER_AGENT_STEP / 1_000_000_000
+        ));
+    }
     Ok(Scenario {
         name,
         seed: raw.seed.unwrap_or(0),
