@@ -14,6 +14,8 @@ use crate::{output, Fatal, Outcome};
 
 /// Where `--data` points when it is not given, relative to the current folder.
 const DEFAULT_DATA: &str = "../shared/data/mapf";
+/// The most instances run at a time (each is a thread).
+const MAX_JOBS: usize = 1024;
 /// Seconds per instance when neither the flag nor the suite sets it.
 const DEFAULT_TIME_LIMIT: f64 = 10.0;
 
@@ -32,6 +34,12 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
     let limit_d = bench::check_time_limit(limit).map_err(|e| Fatal(format!("{field}: {e}")))?;
     let jobs = match opts.jobs {
         Some(0) => return Err(Fatal("--jobs: must be at least 1".into())),
+        // One thread each: more than this is a typo, not a machine.
+        Some(n) if n > MAX_JOBS => {
+            return Err(Fatal(format!(
+                "--jobs: {n} is more than {MAX_JOBS}; give the number of cores or fewer"
+            )))
+        }
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
