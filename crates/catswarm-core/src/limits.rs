@@ -106,6 +106,7 @@ mod tests {
             csv_bytes(1000, u32::MAX),
             MAX_AGENT_STEPS * CSV_ROW_BYTES + CSV_ROW_BYTES
         );
-        assert!(csv_bytes(usize::MAX, u32::MAX) < u64::MAX);
+        // Absurd counts saturate instead of overflowing.
+        assert_eq!(csv_bytes(usize::MAX, u32::MAX), u64::MAX);
     }
 }
