@@ -2,8 +2,10 @@
 //! subject.
 
 mod bench;
+mod continuous;
 mod fuzz;
 mod lacam;
 mod online;
+mod paper;
 mod suite;
 mod verify;

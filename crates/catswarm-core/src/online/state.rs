@@ -10,7 +10,7 @@ use crate::geometry::{Point, SAME_POINT};
 use crate::offline::OfflinePath;
 use crate::online::bot::Bot;
 use crate::online::csa;
-use crate::online::deadlock;
+use crate::online::deadlock::{self, STALL_STEPS};
 use crate::online::detect::SpatialHash;
 use crate::online::end::{self, Watch};
 use crate::online::fleet::{FleetPlan, Planner};
@@ -20,7 +20,7 @@ use crate::online::step::Step;
 use crate::online::view::{BlockIndex, StepView};
 use crate::online::LOOKAHEAD;
 use crate::run::{End, Mode, RobotTrack, Run};
-use crate::scenario::{Method, Scenario};
+use crate::scenario::{Method, Scenario, SeekCount};
 use crate::workspace::Workspace;
 
 /// Everything the online phase carries from one step to the next.
@@ -250,10 +250,13 @@ impl<'a> Online<'a> {
     /// beyond the paper, then every robot settles its move in turn (Algorithm 4).
     pub(super) fn settle_all(&mut self, t: usize) -> Vec<Mode> {
         let n = self.bots.len();
+        // Eq. 10–11's `n`: the paper counts every robot; catswarm counts those not yet home, so
+        // that the last robots moving still get a seek-mode share (docs/method.md).
+        let all = self.sc.csa.count == SeekCount::All;
         let remaining: Vec<Option<f64>> = self
             .bots
             .iter()
-            .map(|b| (!b.arrived).then(|| b.remaining()))
+            .map(|b| (all || !b.arrived).then(|| b.remaining()))
             .collect();
         let flags = csa::assign_flags(&remaining, self.sc.csa.mixture_ratio, &mut self.rng);
         if self.extended {
@@ -318,6 +321,12 @@ impl<'a> Online<'a> {
                 // not arrived any more, and heads home again.
                 b.arrived = false;
                 b.replan(i, self.ws, &mut self.fields);
+            }
+            // In continuous worlds only: on a grid map the fleet's joint plan undoes such knots,
+            // and there the reactive layer's back-offs among blocks did more harm than good
+            // (bench/quick.toml: 5 fewer instances solved, 10% more robot–block violations).
+            if self.extended && self.sc.world.map.is_none() && b.book_arrival() {
+                b.stall = b.stall.max(STALL_STEPS);
             }
             b.age = if b.pos.distance(b.goal) <= SAME_POINT {
                 0

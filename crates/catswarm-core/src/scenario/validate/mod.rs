@@ -220,8 +220,8 @@ fn build(
     let name = scenario_name(cx, stem, &raw)?;
     let world = world::build_world(cx, &raw.workspace, &raw.obstacles, resolve)?;
     let apf = params::build_apf(cx, &raw.apf)?;
-    let csa = params::build_csa(cx, &raw.csa)?;
     let sim = params::build_sim(cx, &raw.sim)?;
+    let csa = params::build_csa(cx, &raw.csa, sim.method)?;
     let mut warnings = Vec::new();
     let (robots, robot_lines) = agents::build_robots(cx, &raw, &world, resolve, &mut warnings)?;
     let moving = agents::build_blocks(cx, &raw.moving_obstacles, &world)?;

@@ -3,7 +3,7 @@
 use super::{finite, positive, Ctx};
 use crate::limits::short_number;
 use crate::scenario::file::{ApfFile, CsaFile, SimFile};
-use crate::scenario::{ApfParams, CsaParams, InputError, Method, SimParams};
+use crate::scenario::{ApfParams, CsaParams, Fitness, InputError, Method, SeekCount, SimParams};
 
 pub(super) fn build_apf(cx: &Ctx, a: &ApfFile) -> Result<ApfParams, InputError> {
     let d = ApfParams::default();
@@ -24,8 +24,10 @@ pub(super) fn build_apf(cx: &Ctx, a: &ApfFile) -> Result<ApfParams, InputError> 
     })
 }
 
-pub(super) fn build_csa(cx: &Ctx, c: &CsaFile) -> Result<CsaParams, InputError> {
-    let d = CsaParams::default();
+/// The cat swarm's parameters; what the file leaves out is the method's default (the paper's
+/// for `method = "paper"`, see [`CsaParams::for_method`]).
+pub(super) fn build_csa(cx: &Ctx, c: &CsaFile, method: Method) -> Result<CsaParams, InputError> {
+    let d = CsaParams::for_method(method);
     let mr = finite(
         cx,
         "csa.mixture_ratio",
@@ -75,6 +77,28 @@ pub(super) fn build_csa(cx: &Ctx, c: &CsaFile) -> Result<CsaParams, InputError> 
         srd,
         cdc: cdc as u32,
         spc: c.spc.unwrap_or(d.spc),
+        count: match c.count.as_deref() {
+            None => d.count,
+            Some(name) => SeekCount::parse(name).ok_or_else(|| {
+                cx.err(
+                    cx.key_line("count"),
+                    "csa.count",
+                    format!("`{name}` is not a count"),
+                    "use \"all\" (eq. 10 over every robot, the paper) or \"moving\" (over the robots not yet home)",
+                )
+            })?,
+        },
+        fitness: match c.fitness.as_deref() {
+            None => d.fitness,
+            Some(name) => Fitness::parse(name).ok_or_else(|| {
+                cx.err(
+                    cx.key_line("fitness"),
+                    "csa.fitness",
+                    format!("`{name}` is not a fitness"),
+                    "use \"points\" (eq. 12 as written: points of the copy's path) or \"length\" (its length)",
+                )
+            })?,
+        },
     })
 }
 
