@@ -19,7 +19,55 @@ const MAX_JOBS: usize = 1024;
 /// Seconds per instance when neither the flag nor the suite sets it.
 const DEFAULT_TIME_LIMIT: f64 = 10.0;
 
+/// A suite that has run: its rows in the suite's order, and how it ran.
+pub struct Ran {
+    pub suite: Suite,
+    pub rows: Vec<Row>,
+    /// Seconds per instance.
+    pub time_limit: f64,
+    pub jobs: usize,
+    /// `Some(total)`: Ctrl-C stopped the suite after `rows.len()` of its `total` instances.
+    pub interrupted_of: Option<usize>,
+}
+
+/// `catswarm bench`: runs the suite, writes its files into `--out`, prints the tally.
 pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
+    let ran = run(opts, std::io::stderr().is_terminal(), Some(&opts.out))?;
+    let files = write(&ran, &opts.out)?;
+    let rows = &ran.rows;
+    let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
+    if let Some(total) = ran.interrupted_of {
+        output::print(&format!(
+            "bench {}: interrupted (Ctrl-C): {} of {total} instances finished and written\n",
+            ran.suite.name,
+            rows.len()
+        ));
+    }
+    let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
+    output::print(&format!(
+        "bench {}: {} instances, {} solved, {} incomplete, {} timeout, {} error\nwrote {}\n",
+        ran.suite.name,
+        rows.len(),
+        count(Status::Solved),
+        count(Status::Incomplete),
+        count(Status::Timeout),
+        count(Status::Error),
+        names.join(", ")
+    ));
+    Ok(if ran.interrupted_of.is_some() {
+        Outcome::Interrupted
+    } else if count(Status::Solved) == rows.len() {
+        Outcome::Success
+    } else {
+        Outcome::Incomplete
+    })
+}
+
+/// Reads the suite and its MovingAI files and runs every instance (`jobs` at a time). Progress
+/// goes to stderr: a bar when `bar` (a terminal), else one line per finished instance. `out`,
+/// where the results will be written, is checked once the inputs are good, before the first
+/// instance runs.
+pub fn run(opts: &BenchOpts, bar: bool, out: Option<&Path>) -> Result<Ran, Fatal> {
     let suite = suite(opts)?;
     let limit = opts
         .time_limit
@@ -51,9 +99,11 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
     };
     let cases = scenarios(&instances, &data)?;
     // Every input is good: find out now, not after the last instance, if --out is not writable.
-    output::check_writable(&opts.out)?;
+    if let Some(out) = out {
+        output::check_writable(out)?;
+    }
 
-    let bar = if std::io::stderr().is_terminal() {
+    let bar = if bar {
         let b = ProgressBar::new(cases.len() as u64);
         b.set_style(
             ProgressStyle::with_template(
@@ -68,6 +118,7 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
     };
     let total = cases.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
+    // Ctrl-C: the running instances finish, no other starts (see `interrupt`).
     crate::interrupt::enter(crate::interrupt::Phase::Stoppable);
     let stop = &crate::interrupt::STOP;
     let rows = bench::run_suite_until(&cases, jobs, Some(limit_d), stop, |row: &mut Row| {
@@ -82,56 +133,38 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
             None => eprintln!("{}", progress_line(k, total, row)),
         }
     });
+    crate::interrupt::enter(crate::interrupt::Phase::Other);
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-
-    crate::interrupt::enter(crate::interrupt::Phase::Other);
-    let interrupted = crate::interrupt::requested();
-    let info = RunInfo {
-        suite: &suite.name,
+    let interrupted_of = (rows.len() < total).then_some(total);
+    Ok(Ran {
+        suite,
+        rows,
         time_limit: limit,
         jobs,
-        interrupted_of: interrupted.then_some(total),
-    };
-    crate::interrupt::enter(crate::interrupt::Phase::Writing);
-    let files = output::write(
-        &opts.out,
-        &[
-            ("results.csv", bench::results_csv(&rows).into_bytes()),
-            ("summary.md", bench::summary_md(&rows, info).into_bytes()),
-            ("scaling.svg", catswarm_viz::scaling_svg(&rows).into_bytes()),
-        ],
-    );
-    crate::interrupt::enter(crate::interrupt::Phase::Other);
-    let files = files?;
-    let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
-    if interrupted {
-        output::print(&format!(
-            "bench {}: interrupted (Ctrl-C): {} of {} instances finished and written\n",
-            suite.name,
-            rows.len(),
-            total
-        ));
-    }
-    let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
-    output::print(&format!(
-        "bench {}: {} instances, {} solved, {} incomplete, {} timeout, {} error\nwrote {}\n",
-        suite.name,
-        rows.len(),
-        count(Status::Solved),
-        count(Status::Incomplete),
-        count(Status::Timeout),
-        count(Status::Error),
-        names.join(", ")
-    ));
-    Ok(if interrupted {
-        Outcome::Interrupted
-    } else if count(Status::Solved) == rows.len() {
-        Outcome::Success
-    } else {
-        Outcome::Incomplete
+        interrupted_of,
     })
+}
+
+/// Writes `results.csv`, `summary.md` and `scaling.svg` into `out`; returns their paths.
+pub fn write(ran: &Ran, out: &Path) -> Result<Vec<PathBuf>, Fatal> {
+    let rows = &ran.rows;
+    let info = RunInfo {
+        suite: &ran.suite.name,
+        time_limit: ran.time_limit,
+        jobs: ran.jobs,
+        interrupted_of: ran.interrupted_of,
+    };
+    let files = [
+        ("results.csv", bench::results_csv(rows).into_bytes()),
+        ("summary.md", bench::summary_md(rows, info).into_bytes()),
+        ("scaling.svg", catswarm_viz::scaling_svg(rows).into_bytes()),
+    ];
+    crate::interrupt::enter(crate::interrupt::Phase::Writing);
+    let written = output::write(out, &files);
+    crate::interrupt::enter(crate::interrupt::Phase::Other);
+    written
 }
 
 fn progress_line(k: usize, total: usize, r: &Row) -> String {

@@ -47,7 +47,11 @@ pub fn simulate_with(
     paths: &[OfflinePath],
     progress: &mut dyn FnMut(usize),
 ) -> Run {
-    online(sc, ws, paths, None, &AtomicBool::new(false), progress).0
+    online(sc, ws, paths, None, &mut |t| {
+        progress(t);
+        true
+    })
+    .0
 }
 
 /// [`simulate_with`] that stops at the end of the step during which `stop` became true (Ctrl-C
@@ -59,7 +63,11 @@ pub fn simulate_stoppable(
     stop: &AtomicBool,
     progress: &mut dyn FnMut(usize),
 ) -> Run {
-    online(sc, ws, paths, None, stop, progress).0
+    online(sc, ws, paths, None, &mut |t| {
+        progress(t);
+        !stop.load(Ordering::Relaxed)
+    })
+    .0
 }
 
 /// [`simulate`] with a cooperative deadline, checked once before each step: when the clock has
@@ -71,25 +79,31 @@ pub fn simulate_until(
     paths: &[OfflinePath],
     deadline: Option<std::time::Instant>,
 ) -> (Run, bool) {
-    online(
-        sc,
-        ws,
-        paths,
-        deadline,
-        &AtomicBool::new(false),
-        &mut |_| {},
-    )
+    online(sc, ws, paths, deadline, &mut |_| true)
 }
 
-/// [`simulate_with`] and [`simulate_until`] in one: the run, and whether the deadline stopped it.
-/// Each step runs the stages of [`Online`] in turn.
+/// [`simulate_until`] that also asks `keep_going(t)` after each step `t`; when it answers
+/// `false` the run stops there, as at a deadline (the flag is `true`). The caller's way to
+/// cancel (the Python module checks for Ctrl-C here); a hook that always answers `true` changes
+/// nothing.
+pub fn simulate_controlled(
+    sc: &Scenario,
+    ws: &Workspace,
+    paths: &[OfflinePath],
+    deadline: Option<std::time::Instant>,
+    keep_going: &mut dyn FnMut(usize) -> bool,
+) -> (Run, bool) {
+    online(sc, ws, paths, deadline, keep_going)
+}
+
+/// [`simulate_with`], [`simulate_until`] and [`simulate_controlled`] in one: the run, and whether
+/// the deadline or the caller stopped it. Each step runs the stages of [`Online`] in turn.
 fn online(
     sc: &Scenario,
     ws: &Workspace,
     paths: &[OfflinePath],
     deadline: Option<std::time::Instant>,
-    stop: &AtomicBool,
-    progress: &mut dyn FnMut(usize),
+    keep_going: &mut dyn FnMut(usize) -> bool,
 ) -> (Run, bool) {
     let past = || deadline.is_some_and(|d| std::time::Instant::now() >= d);
     let mut s = Online::start(sc, ws, paths);
@@ -124,17 +138,18 @@ fn online(
         };
         s.record(&modes);
         s.advance_blocks(t);
-        progress(t);
+        let go = keep_going(t);
         if s.settled(t) {
             end = End::Settled;
             break;
         }
-        if stop.load(Ordering::Relaxed) {
+        if !go {
             end = End::Interrupted;
             break;
         }
     }
     let run = s.finish(end);
-    let timed_out = end == End::TimeLimit;
+    // The caller's stop counts as a deadline for `simulate_controlled`'s flag.
+    let timed_out = matches!(end, End::TimeLimit | End::Interrupted);
     (run, timed_out)
 }
