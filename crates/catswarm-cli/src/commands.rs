@@ -4,10 +4,12 @@
 use std::path::Path;
 
 use catswarm_core::report::PlanReport;
+use catswarm_core::run::End;
 use catswarm_core::{solution, verify};
 
 use crate::args::{Command, OutOpts, RunOpts};
 use crate::input::{self, Loaded};
+use crate::interrupt::{self, Phase};
 use crate::progress::Progress;
 use crate::{output, pipeline, table, Fatal, Outcome};
 
@@ -48,18 +50,27 @@ fn run(mut loaded: Loaded, opts: &RunOpts) -> Result<Outcome, Fatal> {
     let field_robot = field_robot(&loaded, opts)?;
     let max_steps = u64::from(loaded.scenario.sim.max_steps);
     let mut bar = Progress::new("online phase", max_steps);
+    // Ctrl-C from here to the end of the online phase stops it at the end of a step.
+    interrupt::enter(Phase::Stoppable);
     let done = pipeline::execute(loaded, None, &mut |step| {
         bar.set(step as u64);
-        true
-    })?;
+        !interrupt::requested()
+    });
+    interrupt::enter(Phase::Other);
+    let done = done?;
     bar.finish();
+    let interrupted = done.run.end == End::Interrupted;
 
     let rep = done.report(opts.out.reproducible);
-    let figures = (!opts.no_figures).then_some(field_robot);
+    // An interrupted run is written without figures: drawing takes long, and it was asked to
+    // stop (an earlier run's figures are removed, so the folder holds one run).
+    let figures = (!opts.no_figures && !interrupted).then_some(field_robot);
     let files = done.save(&opts.out.out, &rep, figures)?;
 
     output::print(&table::run(&rep, &done.timings, &files));
-    Ok(if rep.success() {
+    Ok(if interrupted {
+        Outcome::Interrupted
+    } else if rep.success() {
         Outcome::Success
     } else {
         Outcome::Incomplete
@@ -70,7 +81,10 @@ fn plan(loaded: Loaded, out: &OutOpts) -> Result<Outcome, Fatal> {
     let (_, paths, seconds) = pipeline::offline(&loaded)?;
     let written = if out.reproducible { 0.0 } else { seconds };
     let rep = PlanReport::new(&loaded.scenario, &paths, written);
-    let files = output::write(&out.out, &[("report.json", rep.to_json().into_bytes())])?;
+    interrupt::enter(Phase::Writing);
+    let files = output::write(&out.out, &[("report.json", rep.to_json().into_bytes())]);
+    interrupt::enter(Phase::Other);
+    let files = files?;
     output::print(&table::plan(&rep, seconds, &files));
     Ok(Outcome::Success)
 }

@@ -8,6 +8,7 @@ pub mod bench;
 pub mod commands;
 pub mod figures;
 pub mod input;
+pub mod interrupt;
 pub mod output;
 pub mod pipeline;
 pub mod progress;
@@ -24,4 +25,6 @@ pub enum Outcome {
     Success,
     /// Exit 1: finished, but some robot did not arrive or a violation was found.
     Incomplete,
+    /// Exit 130: Ctrl-C stopped it; what was done is written, marked as interrupted.
+    Interrupted,
 }

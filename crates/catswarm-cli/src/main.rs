@@ -4,15 +4,17 @@
 
 use std::process::ExitCode;
 
-use catswarm_cli::{args, commands, Fatal, Outcome};
+use catswarm_cli::{args, commands, interrupt, Fatal, Outcome};
 use clap::Parser;
 
 fn main() -> ExitCode {
     // Clap prints its own usage errors and exits 2 (0 for --help and --version).
     let cli = args::Cli::parse();
+    interrupt::install();
     match commands::dispatch(cli.command) {
         Ok(Outcome::Success) => ExitCode::SUCCESS,
         Ok(Outcome::Incomplete) => ExitCode::from(1),
+        Ok(Outcome::Interrupted) => ExitCode::from(interrupt::EXIT),
         Err(Fatal(msg)) => {
             eprintln!("catswarm: error: {msg}");
             ExitCode::from(2)

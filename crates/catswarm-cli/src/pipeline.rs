@@ -131,7 +131,6 @@ impl Finished {
         figures: Option<usize>,
     ) -> Result<Vec<PathBuf>, Fatal> {
         let outputs = self.outputs(report, figures);
-        let files = output::write(dir, &outputs)?;
         let mut stale: Vec<&str> = Vec::new();
         if figures.is_none() {
             stale.extend(figures::NAMES);
@@ -139,7 +138,13 @@ impl Finished {
         if !outputs.iter().any(|(name, _)| *name == "solution.txt") {
             stale.push("solution.txt");
         }
-        output::remove_stale(dir, &stale)?;
+        // Drawn already: from here a Ctrl-C waits for the files to be in place.
+        crate::interrupt::enter(crate::interrupt::Phase::Writing);
+        let files = output::write(dir, &outputs);
+        let removed = files.is_ok().then(|| output::remove_stale(dir, &stale));
+        crate::interrupt::enter(crate::interrupt::Phase::Other);
+        let files = files?;
+        removed.unwrap_or(Ok(()))?;
         Ok(files)
     }
 }

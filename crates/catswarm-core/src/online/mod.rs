@@ -16,15 +16,20 @@ pub mod obstacles;
 
 mod bot;
 mod decide;
+mod end;
 mod fleet;
 mod state;
 mod step;
 mod view;
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use crate::offline::OfflinePath;
+use crate::run::End;
 use crate::run::Run;
 use crate::scenario::Scenario;
 use crate::workspace::Workspace;
+pub use end::SETTLE_STEPS;
 use state::Online;
 
 /// Steps a robot foresees a block keeping its velocity.
@@ -45,6 +50,22 @@ pub fn simulate_with(
     online(sc, ws, paths, None, &mut |t| {
         progress(t);
         true
+    })
+    .0
+}
+
+/// [`simulate_with`] that stops at the end of the step during which `stop` became true (Ctrl-C
+/// in the CLI): the `Run` then holds every step done, and its `end` is `Interrupted`.
+pub fn simulate_stoppable(
+    sc: &Scenario,
+    ws: &Workspace,
+    paths: &[OfflinePath],
+    stop: &AtomicBool,
+    progress: &mut dyn FnMut(usize),
+) -> Run {
+    online(sc, ws, paths, None, &mut |t| {
+        progress(t);
+        !stop.load(Ordering::Relaxed)
     })
     .0
 }
@@ -86,20 +107,28 @@ fn online(
 ) -> (Run, bool) {
     let past = || deadline.is_some_and(|d| std::time::Instant::now() >= d);
     let mut s = Online::start(sc, ws, paths);
-    let mut timed_out = false;
+    let mut end = End::MaxSteps;
+    // Memory stays bounded whatever max_steps says: the run keeps at most this many steps.
+    let agents = sc.robots.len() + sc.moving.len();
+    let kept = crate::limits::max_kept_steps(agents).saturating_sub(1);
     for t in 1..=sc.sim.max_steps as usize {
+        if t as u64 > kept {
+            end = End::MemoryLimit;
+            break;
+        }
         if t > 1 && s.all_home() {
+            end = End::Arrived;
             break;
         }
         if past() {
-            timed_out = true;
+            end = End::TimeLimit;
             break;
         }
         s.extend_routes();
         s.index();
         s.plan_fleet(t, deadline);
         if past() {
-            timed_out = true;
+            end = End::TimeLimit;
             break;
         }
         s.check_fleet();
@@ -109,10 +138,18 @@ fn online(
         };
         s.record(&modes);
         s.advance_blocks(t);
-        if !keep_going(t) {
-            timed_out = true;
+        let go = keep_going(t);
+        if s.settled(t) {
+            end = End::Settled;
+            break;
+        }
+        if !go {
+            end = End::Interrupted;
             break;
         }
     }
-    (s.finish(), timed_out)
+    let run = s.finish(end);
+    // The caller's stop counts as a deadline for `simulate_controlled`'s flag.
+    let timed_out = matches!(end, End::TimeLimit | End::Interrupted);
+    (run, timed_out)
 }
