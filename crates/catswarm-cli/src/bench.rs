@@ -4,7 +4,6 @@
 use std::collections::HashMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::time::Duration;
 
 use catswarm_core::bench::{self, Files, Group, Instance, Row, RunInfo, Status, Suite};
 use catswarm_core::Scenario;
@@ -15,29 +14,96 @@ use crate::{output, Fatal, Outcome};
 
 /// Where `--data` points when it is not given, relative to the current folder.
 const DEFAULT_DATA: &str = "../shared/data/mapf";
+/// The most instances run at a time (each is a thread).
+const MAX_JOBS: usize = 1024;
 /// Seconds per instance when neither the flag nor the suite sets it.
 const DEFAULT_TIME_LIMIT: f64 = 10.0;
 
+/// A suite that has run: its rows in the suite's order, and how it ran.
+pub struct Ran {
+    pub suite: Suite,
+    pub rows: Vec<Row>,
+    /// Seconds per instance.
+    pub time_limit: f64,
+    pub jobs: usize,
+    /// `Some(total)`: Ctrl-C stopped the suite after `rows.len()` of its `total` instances.
+    pub interrupted_of: Option<usize>,
+}
+
+/// `catswarm bench`: runs the suite, writes its files into `--out`, prints the tally.
 pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
-    let data = data_dir(opts.data.as_deref())?;
+    let ran = run(opts, std::io::stderr().is_terminal(), Some(&opts.out))?;
+    let files = write(&ran, &opts.out)?;
+    let rows = &ran.rows;
+    let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
+    if let Some(total) = ran.interrupted_of {
+        output::print(&format!(
+            "bench {}: interrupted (Ctrl-C): {} of {total} instances finished and written\n",
+            ran.suite.name,
+            rows.len()
+        ));
+    }
+    let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
+    output::print(&format!(
+        "bench {}: {} instances, {} solved, {} incomplete, {} timeout, {} error\nwrote {}\n",
+        ran.suite.name,
+        rows.len(),
+        count(Status::Solved),
+        count(Status::Incomplete),
+        count(Status::Timeout),
+        count(Status::Error),
+        names.join(", ")
+    ));
+    Ok(if ran.interrupted_of.is_some() {
+        Outcome::Interrupted
+    } else if count(Status::Solved) == rows.len() {
+        Outcome::Success
+    } else {
+        Outcome::Incomplete
+    })
+}
+
+/// Reads the suite and its MovingAI files and runs every instance (`jobs` at a time). Progress
+/// goes to stderr: a bar when `bar` (a terminal), else one line per finished instance. `out`,
+/// where the results will be written, is checked once the inputs are good, before the first
+/// instance runs.
+pub fn run(opts: &BenchOpts, bar: bool, out: Option<&Path>) -> Result<Ran, Fatal> {
     let suite = suite(opts)?;
     let limit = opts
         .time_limit
         .or(suite.time_limit)
         .unwrap_or(DEFAULT_TIME_LIMIT);
-    if !(limit.is_finite() && limit > 0.0) {
-        return Err(Fatal(format!(
-            "--time-limit: must be a positive number of seconds, is {limit}"
-        )));
-    }
+    let field = if opts.time_limit.is_some() {
+        "--time-limit"
+    } else {
+        "time_limit"
+    };
+    let limit_d = bench::check_time_limit(limit).map_err(|e| Fatal(format!("{field}: {e}")))?;
     let jobs = match opts.jobs {
         Some(0) => return Err(Fatal("--jobs: must be at least 1".into())),
+        // One thread each: more than this is a typo, not a machine.
+        Some(n) if n > MAX_JOBS => {
+            return Err(Fatal(format!(
+                "--jobs: {n} is more than {MAX_JOBS}; give the number of cores or fewer"
+            )))
+        }
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let cases = scenarios(&suite.instances(), &data)?;
+    let instances = suite.instances();
+    // The MovingAI folder is needed only when some instance is read from its files.
+    let data = if instances.iter().all(|i| bench::is_generated(&i.map)) {
+        PathBuf::new()
+    } else {
+        data_dir(opts.data.as_deref())?
+    };
+    let cases = scenarios(&instances, &data)?;
+    // Every input is good: find out now, not after the last instance, if --out is not writable.
+    if let Some(out) = out {
+        output::check_writable(out)?;
+    }
 
-    let bar = if std::io::stderr().is_terminal() {
+    let bar = if bar {
         let b = ProgressBar::new(cases.len() as u64);
         b.set_style(
             ProgressStyle::with_template(
@@ -52,57 +118,53 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
     };
     let total = cases.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let rows = bench::run_suite(
-        &cases,
-        jobs,
-        Some(Duration::from_secs_f64(limit)),
-        |row: &mut Row| {
-            row.peak_rss_mb = peak_rss_mb();
-            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            match &bar {
-                Some(b) => {
-                    b.set_message(row.instance.name());
-                    b.inc(1);
-                }
-                // Not a terminal: one line per finished instance, for logs of long runs.
-                None => eprintln!("{}", progress_line(k, total, row)),
+    // Ctrl-C: the running instances finish, no other starts (see `interrupt`).
+    crate::interrupt::enter(crate::interrupt::Phase::Stoppable);
+    let stop = &crate::interrupt::STOP;
+    let rows = bench::run_suite_until(&cases, jobs, Some(limit_d), stop, |row: &mut Row| {
+        row.peak_rss_mb = peak_rss_mb();
+        let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        match &bar {
+            Some(b) => {
+                b.set_message(row.instance.name());
+                b.inc(1);
             }
-        },
-    );
+            // Not a terminal: one line per finished instance, for logs of long runs.
+            None => eprintln!("{}", progress_line(k, total, row)),
+        }
+    });
+    crate::interrupt::enter(crate::interrupt::Phase::Other);
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-
-    let info = RunInfo {
-        suite: &suite.name,
+    let interrupted_of = (rows.len() < total).then_some(total);
+    Ok(Ran {
+        suite,
+        rows,
         time_limit: limit,
         jobs,
-    };
-    let files = output::write(
-        &opts.out,
-        &[
-            ("results.csv", bench::results_csv(&rows).into_bytes()),
-            ("summary.md", bench::summary_md(&rows, info).into_bytes()),
-            ("scaling.svg", catswarm_viz::scaling_svg(&rows).into_bytes()),
-        ],
-    )?;
-    let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
-    let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
-    output::print(&format!(
-        "bench {}: {} instances, {} solved, {} incomplete, {} timeout, {} error\nwrote {}\n",
-        suite.name,
-        rows.len(),
-        count(Status::Solved),
-        count(Status::Incomplete),
-        count(Status::Timeout),
-        count(Status::Error),
-        names.join(", ")
-    ));
-    Ok(if count(Status::Solved) == rows.len() {
-        Outcome::Success
-    } else {
-        Outcome::Incomplete
+        interrupted_of,
     })
+}
+
+/// Writes `results.csv`, `summary.md` and `scaling.svg` into `out`; returns their paths.
+pub fn write(ran: &Ran, out: &Path) -> Result<Vec<PathBuf>, Fatal> {
+    let rows = &ran.rows;
+    let info = RunInfo {
+        suite: &ran.suite.name,
+        time_limit: ran.time_limit,
+        jobs: ran.jobs,
+        interrupted_of: ran.interrupted_of,
+    };
+    let files = [
+        ("results.csv", bench::results_csv(rows).into_bytes()),
+        ("summary.md", bench::summary_md(rows, info).into_bytes()),
+        ("scaling.svg", catswarm_viz::scaling_svg(rows).into_bytes()),
+    ];
+    crate::interrupt::enter(crate::interrupt::Phase::Writing);
+    let written = output::write(out, &files);
+    crate::interrupt::enter(crate::interrupt::Phase::Other);
+    written
 }
 
 fn progress_line(k: usize, total: usize, r: &Row) -> String {
@@ -141,7 +203,7 @@ fn data_dir(given: Option<&Path>) -> Result<PathBuf, Fatal> {
 fn suite(opts: &BenchOpts) -> Result<Suite, Fatal> {
     if let Some(path) = &opts.suite {
         let shown = path.display();
-        let text = std::fs::read_to_string(path).map_err(|e| {
+        let text = crate::input::read_text(path, &crate::input::SUITE).map_err(|e| {
             Fatal(format!(
                 "{shown}: cannot read the suite: {e}; check the path"
             ))
@@ -227,7 +289,8 @@ fn suite(opts: &BenchOpts) -> Result<Suite, Fatal> {
     })
 }
 
-/// Reads each map and `.scen` file once and builds every instance's scenario.
+/// Reads each map and `.scen` file once and builds every instance's scenario (a generated
+/// continuous world, `@ring` or `@disc`, reads no file).
 fn scenarios(instances: &[Instance], data: &Path) -> Result<Vec<(Instance, Scenario)>, Fatal> {
     let mut texts: HashMap<String, (String, String)> = HashMap::new();
     let mut read = |name: String| -> Result<(String, String), Fatal> {
@@ -236,7 +299,12 @@ fn scenarios(instances: &[Instance], data: &Path) -> Result<Vec<(Instance, Scena
         }
         let p = data.join(&name);
         let shown = p.display().to_string();
-        let text = std::fs::read_to_string(&p).map_err(|e| {
+        let kind = if name.ends_with(".scen") {
+            &crate::input::SCEN
+        } else {
+            &crate::input::MAP
+        };
+        let text = crate::input::read_text(&p, kind).map_err(|e| {
             Fatal(format!(
                 "{shown}: cannot read: {e}; check the map name and scen numbers, or pass --data DIR"
             ))
@@ -246,6 +314,11 @@ fn scenarios(instances: &[Instance], data: &Path) -> Result<Vec<(Instance, Scena
     };
     let mut out = Vec::with_capacity(instances.len());
     for inst in instances {
+        if bench::is_generated(&inst.map) {
+            let sc = bench::continuous_scenario(inst).map_err(|e| Fatal(e.to_string()))?;
+            out.push((inst.clone(), sc));
+            continue;
+        }
         let (map_path, map_text) = read(inst.map_file())?;
         let (scen_path, scen_text) = read(inst.scen_file())?;
         let files = Files {

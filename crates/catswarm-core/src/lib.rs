@@ -9,6 +9,7 @@
 //! | --- | --- | --- |
 //! | [`scenario`] | — | scenario files, validated once into types that hold no bad value |
 //! | [`mapf`] | — | MovingAI `.map` and `.scen` text formats |
+//! | [`limits`] | — | how large an input may be (file sizes, names, agents) |
 //! | [`geometry`] | — | points, shapes, each distance test once; the planners' tolerances |
 //! | [`grid`] | — | a flat row-major grid |
 //! | [`workspace`] | Alg. 1 step 1 | the prepared (spherical) workspace and planning grid, read by both phases |
@@ -27,6 +28,7 @@
 //! | [`lacam`] | beyond the paper | the fleet's joint plan on a grid map: LaCAM over PIBT (grid and geometry only) |
 //! | [`run`] | — | what the online phase produced: positions and modes per step |
 //! | [`verify`] | — | the independent verifier of the contract's rules |
+//! | [`solution`] | — | mapf-visualizer's `solution.txt` (LaCAM3's step lines): written from a run, read for the verifier |
 //! | [`report`] | Table 1 | `report.json` and `trajectories.csv` as data (the CLI writes them) |
 //! | [`bench`] | — | benchmark suites on MovingAI maps: instances, deadline, results tables |
 #![forbid(unsafe_code)]
@@ -34,6 +36,7 @@
 // Leaves first, then the phases in the order the data goes through them.
 pub mod geometry;
 pub mod grid;
+pub mod limits;
 pub mod mapf;
 pub mod scenario;
 pub mod workspace;
@@ -47,6 +50,7 @@ pub mod run;
 pub mod verify;
 
 pub mod report;
+pub mod solution;
 
 pub mod bench;
 

@@ -2,8 +2,11 @@
 //! subject.
 
 mod bench;
+mod continuous;
+mod fuzz;
 mod lacam;
 mod online;
+mod paper;
 mod props;
 mod report;
 mod suite;

@@ -10,19 +10,22 @@
 //! | --- | --- |
 //! | [`Suite`] | the suite file and its instances, in suite order |
 //! | [`build_scenario`], [`place_blocks`] | an instance as a validated scenario, its blocks from the seed |
+//! | [`continuous_scenario`] | the generated continuous worlds `@ring` and `@disc` (no files) |
 //! | [`lower_bound`] | the sum of each robot's own shortest path, in steps, under the same move rule |
 //! | [`run_instance`], [`run_suite`] | one instance with a deadline; many in parallel, results in suite order |
 //! | [`results_csv`], [`summary_md`] | `results.csv`, `summary.md` |
 //! | [`groups`], [`median`] | the rows a summary line (or a figure's point) stands for |
 
+mod continuous;
 mod instance;
 mod suite;
 mod table;
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
+pub use continuous::{continuous_scenario, is_generated, DISC, RING};
 pub use instance::{
     build_scenario, lower_bound, place_blocks, scenario_toml, Bfs, Files, BLOCK_START_DISTANCE,
 };
@@ -224,6 +227,22 @@ impl Row {
     }
 }
 
+/// The longest time limit per instance, in seconds (about 11.6 days): beyond it a limit means
+/// nothing, and `Duration` cannot hold every `f64`.
+pub const MAX_TIME_LIMIT: f64 = 1e6;
+
+/// A time limit per instance in seconds: positive, finite, at most [`MAX_TIME_LIMIT`].
+pub fn check_time_limit(t: f64) -> Result<Duration, String> {
+    if t.is_finite() && t > 0.0 && t <= MAX_TIME_LIMIT {
+        Ok(Duration::from_secs_f64(t))
+    } else {
+        Err(format!(
+            "must be a positive number of seconds up to {MAX_TIME_LIMIT:e}, is {}",
+            crate::limits::short_number(t)
+        ))
+    }
+}
+
 /// Runs one instance: the offline phase (on a workspace built for the scenario's move rule), the
 /// online phase until every robot arrives, `max_steps` runs out or the deadline `time_limit`
 /// after the start passes (checked once per step, and once after the offline phase), then the
@@ -238,7 +257,8 @@ pub fn run_instance(inst: &Instance, sc: &Scenario, time_limit: Option<Duration>
 
 fn run_timed(inst: &Instance, sc: &Scenario, time_limit: Option<Duration>) -> (Row, Workspace) {
     let start = Instant::now();
-    let deadline = time_limit.map(|d| start + d);
+    // A deadline past what the clock can hold is no deadline.
+    let deadline = time_limit.and_then(|d| start.checked_add(d));
     // The offline phase as `catswarm run` times it: the prepared workspace and every path.
     let ws = Workspace::for_scenario(sc);
     let planned = plan_all(&ws, &sc.robots, &sc.apf);
@@ -308,6 +328,21 @@ pub fn run_suite<F>(
 where
     F: Fn(&mut Row) + Sync,
 {
+    run_suite_until(cases, jobs, time_limit, &AtomicBool::new(false), after)
+}
+
+/// [`run_suite`] that starts no instance once `stop` is true (Ctrl-C in the CLI); the running
+/// ones finish. Returns the rows of the instances run, in the order given.
+pub fn run_suite_until<F>(
+    cases: &[(Instance, Scenario)],
+    jobs: usize,
+    time_limit: Option<Duration>,
+    stop: &AtomicBool,
+    after: F,
+) -> Vec<Row>
+where
+    F: Fn(&mut Row) + Sync,
+{
     let jobs = jobs.clamp(1, cases.len().max(1));
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let inner = (cores / jobs).max(1);
@@ -320,7 +355,7 @@ where
                     .num_threads(inner)
                     .build()
                     .expect("a rayon pool for the bench worker");
-                loop {
+                while !stop.load(Ordering::Relaxed) {
                     let k = next.fetch_add(1, Ordering::Relaxed);
                     let Some((inst, sc)) = cases.get(k) else {
                         break;
@@ -335,6 +370,6 @@ where
     rows.into_inner()
         .expect("no worker panicked")
         .into_iter()
-        .map(|r| r.expect("every instance ran"))
+        .flatten()
         .collect()
 }
