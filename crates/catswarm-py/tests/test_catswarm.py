@@ -186,10 +186,13 @@ def test_repr_html_is_the_replay_page_in_a_frame():
 
 
 def long_scenario():
-    """About a second of online phase: the paper's method cannot clear a crowded room."""
+    """Seconds of online phase: the paper's method cannot clear a crowded room, and a block that
+    keeps moving keeps the run from ending as settled."""
     return catswarm.Scenario.from_toml(
         '[workspace]\nmap = "room-32-32-4.map"\n[robots_from_scen]\n'
-        'file = "room-32-32-4-random-1.scen"\ncount = 100\n[sim]\nmethod = "paper"\nmax_steps = 3000\n',
+        'file = "room-32-32-4-random-1.scen"\ncount = 100\n'
+        '[[moving_obstacles]]\nname = "M1"\ncenter = [30.0, 1.0]\nsize = [1.0, 1.0]\nvelocity = [1.0, 0.0]\n'
+        '[sim]\nmethod = "paper"\nmax_steps = 3000\n',
         base=DATA)
 
 
