@@ -47,6 +47,18 @@ pub struct RunReport {
     pub summary: RunSummary,
     pub robots: Vec<RobotRun>,
     pub violations: Vec<ViolationEntry>,
+    /// Robots the grid planner could not keep clear of the blocks at a step, and why (beyond
+    /// the contract; left out when there are none).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub cornered: Vec<CorneredEntry>,
+}
+
+/// A robot whose move at `step` no plan found kept clear of the blocks.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CorneredEntry {
+    pub step: usize,
+    pub robot: String,
+    pub reason: &'static str,
 }
 
 /// The run's figures.
@@ -235,6 +247,15 @@ impl RunReport {
             },
             robots,
             violations,
+            cornered: run
+                .cornered
+                .iter()
+                .map(|c| CorneredEntry {
+                    step: c.step,
+                    robot: sc.robots[c.robot].name.clone(),
+                    reason: c.reason,
+                })
+                .collect(),
         }
     }
 

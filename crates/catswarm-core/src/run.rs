@@ -83,4 +83,15 @@ pub struct Run {
     pub seek_decisions: usize,
     /// Time spent in the decisions that ended in a seek move (the paper reports 1.3082 s).
     pub seek_seconds: f64,
+    /// Robots the grid planner could not keep clear of the blocks, and why (beyond the paper).
+    pub cornered: Vec<CorneredAt>,
+}
+
+/// A robot whose move at `step` the grid planner could not keep clear of the blocks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CorneredAt {
+    pub step: usize,
+    pub robot: usize,
+    /// Why, as [`crate::lacam::Reason::as_str`] says it.
+    pub reason: &'static str,
 }

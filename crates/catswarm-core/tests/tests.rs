@@ -2,6 +2,7 @@
 //! subject.
 
 mod bench;
+mod dynamic;
 mod lacam;
 mod online;
 mod suite;

@@ -14,8 +14,12 @@ use crate::mapf::GridMap;
 use crate::scenario::{Format, InputError, MovingBlock, Robot, Scenario, Source};
 use crate::workspace::{Node, Workspace, DIRS};
 
-/// How far (Chebyshev, in cells) a block starts from every robot start, at least.
-pub const BLOCK_START_DISTANCE: i64 = 3;
+/// How far (Chebyshev, in cells) a block starts from every robot start, at least: 2, so that no
+/// block can reach a robot that stays during the first step, whichever way the block moves
+/// (a 1×1 block one cell from a robot's side is exactly `obstacle_clearance` = 0.5 away, which
+/// is allowed); getting out of its way afterwards is the planner's job. (It was 3, which left no
+/// cell for blocks on a 32 × 32 map from 200 robots on.)
+pub const BLOCK_START_DISTANCE: i64 = 2;
 
 /// The map and `.scen` files of an instance, as read by the caller: the path to show in
 /// messages and the text.
@@ -115,7 +119,7 @@ pub fn build_scenario(inst: &Instance, files: Files<'_>) -> Result<Scenario, Inp
 /// let starts = [Point::new(0.0, 0.0)];
 /// let a = place_blocks(&map, &starts, 3, 7).unwrap();
 /// assert_eq!(a, place_blocks(&map, &starts, 3, 7).unwrap());
-/// assert!(a.iter().all(|b| (b.center.x - 0.0).abs().max((b.center.y - 0.0).abs()) >= 3.0));
+/// assert!(a.iter().all(|b| (b.center.x - 0.0).abs().max((b.center.y - 0.0).abs()) >= 2.0));
 /// ```
 pub fn place_blocks(
     map: &GridMap,

@@ -10,7 +10,12 @@
 //! finds a plan whenever one exists, given the budget. Seeded: the same input, the same plan.
 
 mod graph;
+mod online;
 mod pibt;
+mod table;
+
+pub use online::{Cornered, Reason};
+pub use table::{BlockTable, MAX_HORIZON};
 
 use std::collections::{HashMap, VecDeque};
 use std::rc::Rc;
@@ -48,15 +53,39 @@ pub enum Outcome {
     Deadline,
 }
 
+/// A search among the moving blocks: every move of the plan's first steps clear of `table`.
+#[derive(Clone, Copy)]
+pub struct Among<'t> {
+    pub table: &'t BlockTable,
+    pub until: Until,
+    /// PIBT's priorities to start from (carried over from step to step by an online planner),
+    /// instead of each robot's distance to its goal.
+    pub priority: Option<&'t [f32]>,
+}
+
+/// Where a search among the blocks may end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Until {
+    /// Every robot on its goal (a whole plan).
+    Home,
+    /// That many steps, every one clear of the blocks (or every robot home before): a plan
+    /// that keeps the fleet safe while a whole one is out of reach.
+    Steps(usize),
+}
+
 /// One visited configuration.
 struct Visit {
     config: Rc<[u32]>,
     parent: u32,
+    /// Steps from the search's start.
+    depth: u32,
     /// PIBT's priorities: they grow with every step a robot spends off its goal.
     priority: Vec<f32>,
     order: Vec<u32>,
     /// Constraints still to try from here (indices into the constraint arena).
     tree: VecDeque<u32>,
+    /// Constraints tried from here that gave no configuration.
+    fails: u32,
 }
 
 /// One constraint: robot `who` goes to `node`, on top of its parent's constraints.
@@ -89,11 +118,36 @@ impl<'w> Fleet<'w> {
         }
     }
 
+    /// PIBT's priorities at `starts` before any step: nearer the goal, lower (below 1, so one
+    /// step off the goal outweighs any distance).
+    pub fn first_priority(&self, starts: &[Node]) -> Vec<f32> {
+        let len = self.g.ws.len() as f32 + 1.0;
+        (0..starts.len())
+            .map(|i| self.dist[i][starts[i]] as f32 / len)
+            .collect()
+    }
+
+    /// The robots' goals.
+    pub fn goals(&self) -> &[Node] {
+        &self.goals
+    }
+
     /// Searches a joint plan from `starts`; with the robot moves the search spent.
     pub fn solve(&self, starts: &[Node], seed: u64, budget: Budget) -> (Outcome, u64) {
+        self.solve_among(starts, seed, budget, None)
+    }
+
+    /// [`Self::solve`], among the moving blocks when `among` is given.
+    pub fn solve_among(
+        &self,
+        starts: &[Node],
+        seed: u64,
+        budget: Budget,
+        among: Option<Among<'_>>,
+    ) -> (Outcome, u64) {
         let goals = &self.goals[..];
         let mut spent: u64 = 0;
-        let first = search(self, starts, (seed, 2), budget, &mut spent);
+        let first = search(self, starts, (seed, 2), budget, among, &mut spent);
         let Outcome::Solved(mut best) = first else {
             return (first, spent);
         };
@@ -112,7 +166,7 @@ impl<'w> Fleet<'w> {
                 robot_moves: spent + once,
                 ..budget
             };
-            match search(self, starts, (seed, 3 + k), retry, &mut spent) {
+            match search(self, starts, (seed, 3 + k), retry, among, &mut spent) {
                 Outcome::Solved(plan) => {
                     let c = cost(&plan, goals);
                     if c < best_cost {
@@ -141,6 +195,11 @@ pub fn solve(
     Fleet::new(ws, goals, sep).solve(starts, seed, budget)
 }
 
+/// Failed constraints after which a search among blocks gives a configuration up.
+pub const NODE_FAILS: u32 = 8;
+/// Steps ahead a block near a robot puts it early in the order of a search among blocks.
+const NEAR_STEPS: usize = 4;
+
 /// Searches made after the first plan is found, each with its own random draws.
 pub const RETRIES: usize = 8;
 /// Robot moves all retries of one solve may spend together.
@@ -163,6 +222,7 @@ fn search(
     starts: &[Node],
     (seed, stream): (u64, u64),
     budget: Budget,
+    among: Option<Among<'_>>,
     spent: &mut u64,
 ) -> Outcome {
     let n = starts.len();
@@ -173,7 +233,21 @@ fn search(
     let goal: Vec<u32> = fleet.goals.iter().map(|&v| v as u32).collect();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(stream);
-    let mut pibt = Pibt::new(g, dist);
+    let table = among.map(|a| a.table);
+    let mut pibt = match table {
+        Some(t) => Pibt::among(g, dist, t),
+        None => Pibt::new(g, dist),
+    };
+    // Among the blocks a configuration is a different place at each step the table knows (its
+    // safe moves differ); from the horizon on, the same as without blocks.
+    let horizon = table.map_or(0, |t| t.horizon() as u32);
+    let key = |config: &Rc<[u32]>, depth: u32| -> Rc<[u32]> {
+        match table {
+            None => config.clone(),
+            Some(_) => config.iter().copied().chain([depth.min(horizon)]).collect(),
+        }
+    };
+    let until = among.map_or(Until::Home, |a| a.until);
     let mut visits: Vec<Visit> = Vec::new();
     let mut constraints: Vec<Constraint> = vec![Constraint {
         parent: ROOT,
@@ -184,11 +258,14 @@ fn search(
     let mut seen: HashMap<Rc<[u32]>, u32> = HashMap::new();
 
     let start: Rc<[u32]> = starts.iter().map(|&v| v as u32).collect();
-    let priority: Vec<f32> = (0..n)
-        .map(|i| dist[i][starts[i]] as f32 / (ws.len() as f32 + 1.0))
-        .collect();
-    visits.push(visit(start.clone(), ROOT, priority));
-    seen.insert(start, 0);
+    let priority: Vec<f32> = match among.and_then(|a| a.priority) {
+        Some(p) => p.to_vec(),
+        None => (0..n)
+            .map(|i| dist[i][starts[i]] as f32 / (ws.len() as f32 + 1.0))
+            .collect(),
+    };
+    seen.insert(key(&start, 0), 0);
+    visits.push(visit(start, ROOT, 0, priority, table));
     let mut open: Vec<u32> = vec![0];
     let mut fixed: Vec<(u32, u32)> = Vec::new();
     let mut rounds: u64 = 0;
@@ -206,7 +283,8 @@ fn search(
             return Outcome::Budget;
         }
         let v = &mut visits[top as usize];
-        if *v.config == *goal {
+        let far_enough = matches!(until, Until::Steps(d) if v.depth as usize >= d);
+        if *v.config == *goal || far_enough {
             return Outcome::Solved(backtrack(&visits, top));
         }
         let Some(c) = v.tree.pop_front() else {
@@ -220,6 +298,11 @@ fn search(
             let at = v.config[who as usize];
             let mut next: Vec<u32> = g.neighbors(at).to_vec();
             next.push(at);
+            if let Some(t) = table {
+                // A move the blocks cut can never be part of a valid configuration.
+                let s = v.depth as usize + 1;
+                next.retain(|&w| t.safe(s, at, w));
+            }
             next.shuffle(&mut rng);
             for node in next {
                 v.tree.push_back(constraints.len() as u32);
@@ -240,11 +323,25 @@ fn search(
         }
         let config = visits[top as usize].config.clone();
         let order = std::mem::take(&mut visits[top as usize].order);
+        let depth = visits[top as usize].depth;
+        pibt.step = depth as usize + 1;
         let next = pibt.generate(&config, &order, &fixed, &mut rng);
         visits[top as usize].order = order;
         *spent += n as u64;
-        let Some(next) = next else { continue };
-        if let Some(&id) = seen.get(&next[..]) {
+        let Some(next) = next else {
+            // Among blocks a configuration can be a trap that only a deep tree of constraints
+            // would get out of: after a few failures the search backs up and leaves it another
+            // way (not complete any more, but a whole tree of 9^k constraints never ends).
+            let v = &mut visits[top as usize];
+            v.fails += 1;
+            if table.is_some() && v.fails >= NODE_FAILS {
+                v.tree.clear();
+            }
+            continue;
+        };
+        let next: Rc<[u32]> = next.into();
+        let next_key = key(&next, depth + 1);
+        if let Some(&id) = seen.get(&next_key) {
             open.push(id);
             continue;
         }
@@ -259,25 +356,44 @@ fn search(
                 }
             })
             .collect();
-        let next: Rc<[u32]> = next.into();
         let id = visits.len() as u32;
-        visits.push(visit(next.clone(), top, priority));
-        seen.insert(next, id);
+        visits.push(visit(next, top, depth + 1, priority, table));
+        seen.insert(next_key, id);
         open.push(id);
     }
     Outcome::NoPlan
 }
 
-/// A new visit with its root constraint (none fixed) and its order: highest priority first.
-fn visit(config: Rc<[u32]>, parent: u32, priority: Vec<f32>) -> Visit {
+/// A new visit with its root constraint (none fixed) and its order: highest priority first,
+/// robots that must leave their node (`first`: a block takes it) before all others.
+fn visit(
+    config: Rc<[u32]>,
+    parent: u32,
+    depth: u32,
+    priority: Vec<f32>,
+    table: Option<&BlockTable>,
+) -> Visit {
     let mut order: Vec<u32> = (0..config.len() as u32).collect();
     order.sort_by(|&a, &b| priority[b as usize].total_cmp(&priority[a as usize]));
+    if let Some(t) = table {
+        // A stable sort: among the robots that must leave, and among the rest, priority decides.
+        // Robots a block comes near over the next few steps next: the constraints LaCAM grows
+        // one robot at a time then reach them first, where a trap among the blocks is undone.
+        let s = depth as usize + 1;
+        let soon = |v: u32| (s..s + NEAR_STEPS).any(|k| t.near(k, v));
+        order.sort_by_key(|&i| {
+            let v = config[i as usize];
+            (t.safe(s, v, v), !soon(v))
+        });
+    }
     Visit {
         config,
         parent,
+        depth,
         priority,
         order,
         tree: VecDeque::from([0]),
+        fails: 0,
     }
 }
 

@@ -13,8 +13,11 @@ use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 
 use super::graph::Graph;
+use super::table::BlockTable;
 
 const NONE: u32 = u32::MAX;
+/// PIBT passes again, late robots first, when one among blocks fails.
+const RETRIES_AMONG_BLOCKS: usize = 3;
 
 /// The generator's working arrays, reused from call to call.
 pub(crate) struct Pibt<'g> {
@@ -25,6 +28,12 @@ pub(crate) struct Pibt<'g> {
     occ_next: Vec<u32>,
     cur: Vec<u32>,
     next: Vec<u32>,
+    /// The blocks' foreseen motion, and the step (1: the first of the table) the configuration
+    /// being generated moves over; `soft`: a robot with no move clear of the blocks takes the
+    /// best of the others rather than failing the configuration (the last resort of a step).
+    blocks: Option<&'g BlockTable>,
+    pub step: usize,
+    pub soft: bool,
 }
 
 impl<'g> Pibt<'g> {
@@ -37,7 +46,24 @@ impl<'g> Pibt<'g> {
             occ_next: vec![NONE; g.ws.len()],
             cur: vec![NONE; n],
             next: vec![NONE; n],
+            blocks: None,
+            step: 1,
+            soft: false,
         }
+    }
+
+    /// The generator that keeps every move clear of `table` (see [`Self::step`]).
+    pub fn among(g: &'g Graph<'g>, dist: &'g [Vec<u32>], table: &'g BlockTable) -> Pibt<'g> {
+        Pibt {
+            blocks: Some(table),
+            ..Pibt::new(g, dist)
+        }
+    }
+
+    /// Whether the move `from`→`to` keeps clear of the blocks this step (always, without them).
+    #[inline]
+    fn clear_of_blocks(&self, from: u32, to: u32) -> bool {
+        self.blocks.is_none_or(|t| t.safe(self.step, from, to))
     }
 
     /// The next configuration from `cur`, robots deciding in `order`, with `fixed` robots' next
@@ -50,21 +76,60 @@ impl<'g> Pibt<'g> {
         rng: &mut ChaCha8Rng,
     ) -> Option<Vec<u32>> {
         self.cur.copy_from_slice(cur);
-        self.next.fill(NONE);
         for (i, &v) in cur.iter().enumerate() {
             self.occ_now[v as usize] = i as u32;
         }
-        let ok = self.fill(order, fixed, rng) && self.valid();
-        let out = ok.then(|| self.next.clone());
+        let mut out = self.attempt(order, fixed, rng);
+        // Among blocks a robot that decides late may find every move cut by a block or taken:
+        // it decides first the next time (a few times), as PIBT's priorities would have it
+        // once it had waited.
+        let mut again: Vec<u32> = Vec::new();
+        for _ in 0..RETRIES_AMONG_BLOCKS {
+            let Some(t) = self.blocks.filter(|_| out.is_none()) else {
+                break;
+            };
+            let late: Vec<u32> = (0..cur.len() as u32)
+                .filter(|&i| {
+                    let n = self.next[i as usize];
+                    n == NONE || !t.safe(self.step, cur[i as usize], n)
+                })
+                .filter(|i| !again.starts_with(std::slice::from_ref(i)))
+                .collect();
+            if late.is_empty() {
+                break;
+            }
+            let rest = order.iter().copied().filter(|i| !late.contains(i));
+            again = late.iter().copied().chain(rest).collect();
+            self.clear_next();
+            out = self.attempt(&again, fixed, rng);
+        }
         for &v in cur {
             self.occ_now[v as usize] = NONE;
         }
+        self.clear_next();
+        out
+    }
+
+    /// One PIBT pass in `order`: the configuration when it is valid.
+    fn attempt(
+        &mut self,
+        order: &[u32],
+        fixed: &[(u32, u32)],
+        rng: &mut ChaCha8Rng,
+    ) -> Option<Vec<u32>> {
+        self.next.fill(NONE);
+        let ok = self.fill(order, fixed, rng) && self.valid();
+        ok.then(|| self.next.clone())
+    }
+
+    /// Forgets the next nodes taken.
+    fn clear_next(&mut self) {
         for &v in &self.next {
             if v != NONE {
                 self.occ_next[v as usize] = NONE;
             }
         }
-        out
+        self.next.fill(NONE);
     }
 
     fn fill(&mut self, order: &[u32], fixed: &[(u32, u32)], rng: &mut ChaCha8Rng) -> bool {
@@ -97,12 +162,28 @@ impl<'g> Pibt<'g> {
         cands.shuffle(rng);
         let d = &self.dist[i as usize];
         let occ = &self.occ_now;
-        cands.sort_by_key(|&v| {
-            (
-                d[v as usize],
-                (occ[v as usize] != NONE && occ[v as usize] != i) as u8,
-            )
-        });
+        if let Some(t) = self.blocks {
+            // Moves that leave no way out of the blocks' way last, and of those the ones a
+            // block's sweep cuts now after the others; then nodes a block takes the step after (a robot there would have to leave at once);
+            // then as without blocks.
+            let s = self.step;
+            cands.sort_by_key(|&v| {
+                (
+                    !t.safe(s, here, v),
+                    !t.clear(s, here, v),
+                    t.near(s + 1, v) && !t.clear(s + 1, v, v),
+                    d[v as usize],
+                    (occ[v as usize] != NONE && occ[v as usize] != i) as u8,
+                )
+            });
+        } else {
+            cands.sort_by_key(|&v| {
+                (
+                    d[v as usize],
+                    (occ[v as usize] != NONE && occ[v as usize] != i) as u8,
+                )
+            });
+        }
         // Head-on in a corridor: neither robot can make way where it stands, so `i` backs off
         // (its preferences reversed) and pulls the other after it, until a side way opens.
         let best = cands[0];
@@ -123,6 +204,7 @@ impl<'g> Pibt<'g> {
             if self.occ_next[v as usize] != NONE
                 || (pusher != NONE && v == self.cur[pusher as usize])
                 || !self.compatible(i, here, v)
+                || (!self.soft && !self.clear_of_blocks(here, v))
             {
                 continue;
             }
@@ -137,6 +219,7 @@ impl<'g> Pibt<'g> {
                 && self.next[swap as usize] == NONE
                 && self.occ_next[here as usize] == NONE
                 && self.compatible(swap, best, here)
+                && (self.soft || self.clear_of_blocks(best, here))
             {
                 self.next[swap as usize] = here;
                 self.occ_next[here as usize] = swap;
@@ -230,14 +313,15 @@ impl<'g> Pibt<'g> {
     fn valid(&self) -> bool {
         (0..self.cur.len()).all(|i| {
             let (a0, a1) = (self.cur[i], self.next[i]);
-            self.g.around(a0, |w| {
-                let j = self.occ_now[w as usize];
-                j == NONE
-                    || j as usize <= i
-                    || !self
-                        .g
-                        .conflict(a0, a1, self.cur[j as usize], self.next[j as usize])
-            })
+            (self.soft || self.clear_of_blocks(a0, a1))
+                && self.g.around(a0, |w| {
+                    let j = self.occ_now[w as usize];
+                    j == NONE
+                        || j as usize <= i
+                        || !self
+                            .g
+                            .conflict(a0, a1, self.cur[j as usize], self.next[j as usize])
+                })
         })
     }
 }

@@ -131,7 +131,16 @@ fn online(
     // The paper's robots know the blocks' next positions only (Algorithm 2).
     let extended = sc.sim.method != Method::Paper;
     let lookahead = if extended { LOOKAHEAD } else { 0 };
-    for _ in 0..=lookahead {
+    let mut planner = plan::Planner::new(sc);
+    // Among blocks the grid planner foresees them further (its table); the reactive layer still
+    // sees `lookahead` steps of it.
+    let among = planner.among_blocks(sc);
+    let ahead = if among {
+        plan::TABLE_STEPS.max(lookahead)
+    } else {
+        lookahead
+    };
+    for _ in 0..=ahead {
         blocks.advance(&sc.world, &mut block_rng);
         future.push_back(blocks.centers.clone());
     }
@@ -155,7 +164,6 @@ fn online(
         Point::new(sc.world.width, sc.world.height) + Point::splat(1.0),
     );
     let mut run = Run::default();
-    let mut planner = plan::Planner::new(sc);
     let mut fleet: Option<plan::FleetPlan> = None;
     // A followed plan is checked against the blocks only, before anyone commits.
     let uncommitted: Vec<Option<Point>> = vec![None; n];
@@ -180,7 +188,8 @@ fn online(
                 }
             }
         }
-        let future_now: Vec<Vec<Point>> = future.iter().cloned().collect();
+        let future_all: Vec<Vec<Point>> = future.iter().cloned().collect();
+        let future_now = &future_all[..lookahead + 2];
         let sweep: Vec<(Point, Point)> = (0..half.len())
             .map(|k| {
                 let it = future_now.iter().map(|f| f[k]);
@@ -194,28 +203,39 @@ fn online(
 
         let pos: Vec<Point> = bots.iter().map(|b| b.pos).collect();
         hash.rebuild(&pos);
-        if fleet.is_none() {
+        let among_next = if among {
+            let table = crate::lacam::BlockTable::new(ws, &future_all, &half, clear);
+            planner.step_among(t, sc, ws, &bots, &table, deadline)
+        } else {
+            None
+        };
+        if among && deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+            timed_out = true;
+            break;
+        }
+        if fleet.is_none() && among_next.is_none() {
             fleet = planner.search(t, sc, ws, &bots, deadline);
             if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
                 timed_out = true;
                 break;
             }
         }
-        let follow = fleet.as_ref().is_some_and(|f| {
-            f.clear(&StepView {
-                ws,
-                sep,
-                clear,
-                pos: &pos,
-                committed: &uncommitted,
-                hash: &hash,
-                future: &future_now,
-                half: &half,
-                near_blocks: &near_blocks,
-                reach: hop,
-            })
-        });
-        if fleet.is_some() && !follow {
+        let follow = among_next.is_none()
+            && fleet.as_ref().is_some_and(|f| {
+                f.clear(&StepView {
+                    ws,
+                    sep,
+                    clear,
+                    pos: &pos,
+                    committed: &uncommitted,
+                    hash: &hash,
+                    future: future_now,
+                    half: &half,
+                    near_blocks: &near_blocks,
+                    reach: hop,
+                })
+            });
+        if among_next.is_none() && fleet.is_some() && !follow {
             // A block comes near the plan: the robots go on alone, each from its goal field.
             fleet = None;
             for (i, b) in bots.iter_mut().enumerate() {
@@ -223,23 +243,11 @@ fn online(
                 replan(b, i, ws, &mut fields);
             }
         }
-        let modes = if let Some(f) = fleet.as_mut() {
-            let next = f.advance();
-            let modes = bots
-                .iter_mut()
-                .zip(next)
-                .map(|(b, &q)| {
-                    let moved = q != b.pos;
-                    b.pos = q;
-                    // On the plan a robot may cross its goal and leave it again.
-                    b.arrived = false;
-                    if moved {
-                        Mode::Path
-                    } else {
-                        Mode::Wait
-                    }
-                })
-                .collect();
+        let modes = if let Some((next, cornered)) = among_next {
+            run.cornered.extend(cornered);
+            follow_plan(&mut bots, &next)
+        } else if let Some(f) = fleet.as_mut() {
+            let modes = follow_plan(&mut bots, f.advance());
             if f.done() {
                 fleet = None;
             }
@@ -263,7 +271,7 @@ fn online(
                 hop,
                 pos: &pos,
                 hash: &hash,
-                future: &future_now,
+                future: future_now,
                 half: &half,
                 near_blocks: &near_blocks,
                 flags: &flags,
@@ -346,6 +354,24 @@ fn online(
     run.robots = tracks;
     run.blocks = block_tracks;
     (run, timed_out)
+}
+
+/// Moves every robot to its next position on a joint plan: `path` when it moves, `wait` when not.
+fn follow_plan(bots: &mut [Bot], next: &[Point]) -> Vec<Mode> {
+    bots.iter_mut()
+        .zip(next)
+        .map(|(b, &q)| {
+            let moved = q != b.pos;
+            b.pos = q;
+            // On the plan a robot may cross its goal and leave it again.
+            b.arrived = false;
+            if moved {
+                Mode::Path
+            } else {
+                Mode::Wait
+            }
+        })
+        .collect()
 }
 
 /// The robot's distance-to-goal field, made on first use with its search aimed at `from`.

@@ -4,9 +4,15 @@
 //! block would come near a planned move within [`HORIZON`] steps, the plan is dropped and the
 //! reactive layer (collision detection, the cat swarm's seek and track modes, escapes, pushes)
 //! takes over; once every robot stands on a node again, the fleet is planned anew from there.
+//!
+//! Among moving blocks ([`Planner::step_among`]) the plan is made with the blocks: every step the
+//! blocks' foreseen motion is a [`BlockTable`], the plan being followed is checked against it, and
+//! when a block would cut it the fleet is planned again from where it stands, with the table;
+//! the reactive layer is not needed.
 
 use super::*;
-use crate::lacam::{self, Budget, Fleet, Outcome};
+use crate::lacam::{self, Among, BlockTable, Budget, Fleet, Outcome, Until};
+use crate::run::CorneredAt;
 
 /// Steps ahead a followed plan must be clear of the blocks (the reactive layer then has these
 /// steps to get a robot out of a block's way).
@@ -17,6 +23,17 @@ pub(crate) const REPLAN_EVERY: usize = 16;
 /// together: deterministic, and at most about 6 s here (PIBT makes about 1.3 million robot moves
 /// a second on this machine; a plan for 1,000 robots on Berlin_1_256 takes 0.3–0.7 million).
 pub(crate) const SEARCH_BUDGET: u64 = 8_000_000;
+
+/// Steps of the blocks' motion the planner foresees among blocks (the table's horizon).
+pub(crate) const TABLE_STEPS: usize = 62;
+/// Steps ahead a followed plan is checked against the blocks, every step, among blocks.
+pub(crate) const FOLLOW_CHECK: usize = 8;
+/// Steps a safe plan keeps the fleet clear of the blocks, when a whole plan is out of reach.
+pub(crate) const SAFE_STEPS: usize = 8;
+/// Configurations one whole search among blocks may generate (times the robots: its budget).
+pub(crate) const SEARCH_CONFIGS: u64 = 4_000;
+/// Configurations a safe search may generate.
+pub(crate) const SAFE_CONFIGS: u64 = 64;
 
 /// The plan being followed: every robot's position at each step, the current one at `at`.
 pub(super) struct FleetPlan {
@@ -59,6 +76,11 @@ pub(super) struct Planner<'w> {
     next_try: usize,
     /// Searches made so far.
     searches: usize,
+    /// Among blocks: the plan being followed (nodes, one configuration per step), its step, and
+    /// whether it is whole (to the goals) or only safe (a few steps, replaced every step).
+    among: Option<(Vec<Vec<Node>>, usize, bool)>,
+    /// Among blocks: PIBT's priorities, carried from step to step.
+    priority: Vec<f32>,
 }
 
 impl<'w> Planner<'w> {
@@ -70,7 +92,31 @@ impl<'w> Planner<'w> {
             left: SEARCH_BUDGET,
             next_try: 0,
             searches: 0,
+            among: None,
+            priority: Vec::new(),
         }
+    }
+
+    /// Whether the fleet moves by [`Self::step_among`]: a joint plan among moving blocks.
+    pub(super) fn among_blocks(&self, sc: &Scenario) -> bool {
+        self.enabled && !sc.moving.is_empty()
+    }
+
+    /// The grid and the distances, made at the first call; `None` when a goal is off the grid's
+    /// nodes (possible on a map only when written by hand), and then never again.
+    fn fleet(&mut self, sc: &Scenario, ws: &'w Workspace, bots: &[Bot]) -> Option<&Fleet<'w>> {
+        if self.fleet.is_none() && self.enabled {
+            let Some(goals) = bots
+                .iter()
+                .map(|b| ws.node_at(b.goal))
+                .collect::<Option<Vec<Node>>>()
+            else {
+                self.enabled = false;
+                return None;
+            };
+            self.fleet = Some(Fleet::new(ws, &goals, sc.sim.robot_separation));
+        }
+        self.fleet.as_ref()
     }
 
     /// A plan from where the robots stand at step `t`, when one may be searched now: every
@@ -97,18 +143,7 @@ impl<'w> Planner<'w> {
             .iter()
             .map(|b| ws.node_at(b.pos))
             .collect::<Option<_>>()?;
-        if self.fleet.is_none() {
-            let Some(goals) = bots
-                .iter()
-                .map(|b| ws.node_at(b.goal))
-                .collect::<Option<Vec<Node>>>()
-            else {
-                // A goal off the grid's nodes (possible on a map only when written by hand).
-                self.enabled = false;
-                return None;
-            };
-            self.fleet = Some(Fleet::new(ws, &goals, sc.sim.robot_separation));
-        }
+        self.fleet(sc, ws, bots)?;
         let fleet = self.fleet.as_ref()?;
         self.next_try = t + REPLAN_EVERY;
         self.searches += 1;
@@ -154,4 +189,139 @@ impl<'w> Planner<'w> {
             }
         }
     }
+}
+
+impl<'w> Planner<'w> {
+    /// The fleet's next positions among the blocks at step `t`, and the robots no plan kept clear
+    /// of them: the plan being followed while `table` leaves its next [`FOLLOW_CHECK`] steps
+    /// clear; else a whole plan searched from here with the table; else a plan of [`SAFE_STEPS`]
+    /// steps clear of the blocks; else one step by PIBT alone, which names the robots it could
+    /// not keep clear. `None` when a robot is off the grid's nodes.
+    pub(super) fn step_among(
+        &mut self,
+        t: usize,
+        sc: &Scenario,
+        ws: &'w Workspace,
+        bots: &[Bot],
+        table: &BlockTable,
+        deadline: Option<std::time::Instant>,
+    ) -> Option<(Vec<Point>, Vec<CorneredAt>)> {
+        let cur: Vec<Node> = bots
+            .iter()
+            .map(|b| ws.node_at(b.pos))
+            .collect::<Option<_>>()?;
+        self.fleet(sc, ws, bots)?;
+        if self.priority.is_empty() {
+            self.priority = self.fleet.as_ref()?.first_priority(&cur);
+        }
+        if let Some((plan, at, _)) = &self.among {
+            if !followable(plan, *at, table) {
+                self.among = None;
+            }
+        }
+        if self.among.is_none() {
+            self.among = self.plan_among(t, sc, &cur, table, deadline);
+        }
+        let mut cornered = Vec::new();
+        let next: Vec<Node> = match self.among.as_mut() {
+            Some((plan, at, whole)) => {
+                *at += 1;
+                let next = plan[*at].clone();
+                // A safe plan is searched again from each step, so that its end (where the
+                // blocks beyond it are unknown to it) stays SAFE_STEPS ahead.
+                if *at + 1 >= plan.len() || !*whole {
+                    self.among = None;
+                }
+                next
+            }
+            None => {
+                let seed = sc.seed ^ (t as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+                let fleet = self.fleet.as_ref()?;
+                let (next, left) = fleet.cornered_step(&cur, table, &self.priority, seed);
+                cornered = left
+                    .iter()
+                    .map(|c| CorneredAt {
+                        step: t,
+                        robot: c.robot,
+                        reason: c.reason.as_str(),
+                    })
+                    .collect();
+                next
+            }
+        };
+        // PIBT's rule, kept across steps: a robot off its goal rises, one on it drops back.
+        let goals = self.fleet.as_ref()?.goals();
+        for (i, p) in self.priority.iter_mut().enumerate() {
+            *p = if next[i] == goals[i] {
+                p.fract()
+            } else {
+                *p + 1.0
+            };
+        }
+        Some((next.iter().map(|&v| ws.node_point(v)).collect(), cornered))
+    }
+
+    /// A plan from `cur` among the blocks: a whole one when the budget allows (at most every
+    /// [`REPLAN_EVERY`] steps after one failed), else [`SAFE_STEPS`] safe steps.
+    fn plan_among(
+        &mut self,
+        t: usize,
+        sc: &Scenario,
+        cur: &[Node],
+        table: &BlockTable,
+        deadline: Option<std::time::Instant>,
+    ) -> Option<(Vec<Vec<Node>>, usize, bool)> {
+        let fleet = self.fleet.as_ref()?;
+        let n = cur.len() as u64;
+        let seed = sc.seed ^ (t as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let among = |until| Among {
+            table,
+            until,
+            priority: Some(&self.priority),
+        };
+        if t >= self.next_try && self.left > 0 {
+            self.searches += 1;
+            let budget = Budget {
+                robot_moves: self.left.min(SEARCH_CONFIGS * n),
+                retries: if self.searches == 1 {
+                    lacam::RETRIES
+                } else {
+                    0
+                },
+                deadline,
+            };
+            let (outcome, spent) = fleet.solve_among(cur, seed, budget, Some(among(Until::Home)));
+            self.left = self.left.saturating_sub(spent);
+            match outcome {
+                Outcome::Solved(c)
+                    if c.len() <= (sc.sim.max_steps as usize + 2).saturating_sub(t) =>
+                {
+                    return Some((c, 0, true));
+                }
+                Outcome::Deadline => self.next_try = usize::MAX,
+                _ => self.next_try = t + REPLAN_EVERY,
+            }
+        }
+        let budget = Budget {
+            robot_moves: SAFE_CONFIGS * n,
+            retries: 0,
+            deadline,
+        };
+        let until = Until::Steps(SAFE_STEPS.min(table.horizon()));
+        match fleet.solve_among(cur, seed, budget, Some(among(until))).0 {
+            Outcome::Solved(c) => Some((c, 0, false)),
+            _ => None,
+        }
+    }
+}
+
+/// Whether the plan's next [`FOLLOW_CHECK`] steps from `at` keep every robot clear of the table.
+fn followable(plan: &[Vec<Node>], at: usize, table: &BlockTable) -> bool {
+    let h = FOLLOW_CHECK.min(plan.len() - 1 - at).min(table.horizon());
+    (1..=h).all(|s| {
+        plan[at + s - 1]
+            .iter()
+            .zip(&plan[at + s])
+            .all(|(&a, &b)| table.clear(s, a as u32, b as u32))
+    })
 }

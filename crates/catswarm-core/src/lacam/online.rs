@@ -1,0 +1,87 @@
+//! The last resort of an online step among the blocks: when no configuration sequence clear of
+//! the blocks was found, the fleet still takes one step, every robot–robot rule kept, and each
+//! robot whose move a block's sweep cuts is named with the reason no clear move was open to it.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use super::pibt::Pibt;
+use super::table::BlockTable;
+use super::Fleet;
+use crate::workspace::Node;
+
+/// Why a robot's move this step could not keep the clearance from the blocks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reason {
+    /// Every move open to it this step (staying too) comes within the clearance of a block's
+    /// motion: no plan could have kept it clear from where it stood.
+    Surrounded,
+    /// Some move was clear of the blocks, but robots (which keep the separation from it) held
+    /// each such node or crossed each such move.
+    Crowded,
+}
+
+impl Reason {
+    /// The report's spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Reason::Surrounded => "surrounded: every move open to the robot (staying too) comes within the clearance of a block",
+            Reason::Crowded => "crowded: the moves clear of the blocks were held by other robots",
+        }
+    }
+}
+
+/// A robot that could not be kept clear of the blocks at a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Cornered {
+    pub robot: usize,
+    pub reason: Reason,
+}
+
+impl Fleet<'_> {
+    /// One step from `cur` by PIBT alone, in `priority` order (robots a block is about to reach
+    /// first), preferring moves clear of `table` but taking the best other when a robot has
+    /// none; with the robots left uncleared. Robot–robot separation holds as in every step.
+    pub fn cornered_step(
+        &self,
+        cur: &[Node],
+        table: &BlockTable,
+        priority: &[f32],
+        seed: u64,
+    ) -> (Vec<Node>, Vec<Cornered>) {
+        let cur: Vec<u32> = cur.iter().map(|&v| v as u32).collect();
+        let mut order: Vec<u32> = (0..cur.len() as u32).collect();
+        order.sort_by(|&a, &b| priority[b as usize].total_cmp(&priority[a as usize]));
+        order.sort_by_key(|&i| table.safe(1, cur[i as usize], cur[i as usize]));
+        let mut pibt = Pibt::among(&self.g, &self.dist, table);
+        pibt.soft = true;
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(2);
+        // PIBT's configuration keeps the separation by construction; should it fail its own
+        // last check, everyone staying does too.
+        let next = pibt
+            .generate(&cur, &order, &[], &mut rng)
+            .unwrap_or_else(|| cur.clone());
+        let cornered = (0..cur.len())
+            .filter(|&i| !table.clear(1, cur[i], next[i]))
+            .map(|i| {
+                let v = cur[i];
+                let open = self
+                    .g
+                    .neighbors(v)
+                    .iter()
+                    .chain([&v])
+                    .any(|&w| table.clear(1, v, w));
+                Cornered {
+                    robot: i,
+                    reason: if open {
+                        Reason::Crowded
+                    } else {
+                        Reason::Surrounded
+                    },
+                }
+            })
+            .collect();
+        (next.iter().map(|&v| v as Node).collect(), cornered)
+    }
+}

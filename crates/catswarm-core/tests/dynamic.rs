@@ -1,0 +1,254 @@
+//! The grid planner among moving blocks: the blocks' table against brute force, plans clear of
+//! it, a block crossing a robot's way, a robot stepping out of a block's lane and back, and a
+//! robot no plan could save, with the reason the report gives.
+
+use catswarm_core::lacam::{Among, BlockTable, Budget, Fleet, Outcome, Until};
+use catswarm_core::obstacles::{robot_block_distance, Blocks};
+use catswarm_core::offline::plan_all;
+use catswarm_core::report::{self, RunReport, Timings};
+use catswarm_core::run::Run;
+use catswarm_core::scenario::{Format, Scenario, Source};
+use catswarm_core::sim::simulate;
+use catswarm_core::verify::{verify, Verdict};
+use catswarm_core::workspace::Node;
+use catswarm_core::{Point, Workspace};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// A scenario on a map given as text (`map.map`), or from tests/data.
+fn load(text: &str, map: Option<&str>) -> Scenario {
+    let src = Source {
+        path: "test.toml",
+        stem: "test",
+        text,
+        format: Format::Toml,
+    };
+    let mut resolve = |name: &str| -> Result<(String, String), String> {
+        if let (Some(m), "map.map") = (map, name) {
+            return Ok((name.to_string(), m.to_string()));
+        }
+        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data")
+            .join(name);
+        std::fs::read_to_string(&p)
+            .map(|t| (p.display().to_string(), t))
+            .map_err(|e| e.to_string())
+    };
+    Scenario::load(src, &mut resolve).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn run(sc: &Scenario) -> (Run, Verdict, RunReport) {
+    let ws = Workspace::for_scenario(sc);
+    let paths = plan_all(&ws, &sc.robots, &sc.apf).unwrap();
+    let run = simulate(sc, &ws, &paths);
+    let verdict = verify(sc, &report::trajectories(sc, &run));
+    let rep = RunReport::new(sc, &paths, &run, &verdict, Timings::default());
+    (run, verdict, rep)
+}
+
+/// The blocks' centres at steps `0..=steps`, by their own rule.
+fn foresee(sc: &Scenario, steps: usize) -> (Vec<Vec<Point>>, Vec<Point>) {
+    let mut blocks = Blocks::new(&sc.moving);
+    let mut rng = ChaCha8Rng::seed_from_u64(sc.seed);
+    rng.set_stream(1);
+    let mut out = vec![blocks.centers.clone()];
+    for _ in 0..steps {
+        blocks.advance(&sc.world, &mut rng);
+        out.push(blocks.centers.clone());
+    }
+    (out, blocks.half.clone())
+}
+
+/// The move over step `s` keeps the clearance from every block: all of them, no index.
+fn brute_clear(
+    ws: &Workspace,
+    future: &[Vec<Point>],
+    half: &[Point],
+    s: usize,
+    a: Node,
+    b: Node,
+) -> bool {
+    let (p, q) = (ws.node_point(a), ws.node_point(b));
+    (0..half.len())
+        .all(|k| robot_block_distance(p, q, future[s - 1][k], future[s][k], half[k]) >= 0.5 - 1e-9)
+}
+
+fn random_map_with_blocks(robots: usize, blocks: usize) -> Scenario {
+    let inst = catswarm_core::bench::Instance {
+        map: "random-32-32-10".into(),
+        scen_kind: "random".into(),
+        scen: 1,
+        robots,
+        blocks,
+        seed: 1,
+        moves: 8,
+        method: catswarm_core::scenario::Method::Catswarm,
+        separation: catswarm_core::bench::Separation::new(0.7).unwrap(),
+        max_steps: None,
+    };
+    let read = |n: String| {
+        std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("tests/data")
+                .join(n),
+        )
+        .unwrap()
+    };
+    let (m, s) = (read(inst.map_file()), read(inst.scen_file()));
+    let files = catswarm_core::bench::Files {
+        map_path: "map",
+        map_text: &m,
+        scen_path: "scen",
+        scen_text: &s,
+    };
+    catswarm_core::bench::build_scenario(&inst, files).unwrap()
+}
+
+#[test]
+fn the_blocks_table_says_what_brute_force_says_for_every_move() {
+    let sc = random_map_with_blocks(50, 20);
+    let ws = Workspace::for_scenario(&sc);
+    let (future, half) = foresee(&sc, 12);
+    let table = BlockTable::new(&ws, &future, &half, 0.5);
+    assert_eq!(table.horizon(), 12);
+    let (mut cut, mut checked) = (0, 0);
+    for s in 1..=12 {
+        for a in (0..ws.len()).filter(|&n| ws.free.data[n]) {
+            for b in ws.neighbors(a).map(|(m, _)| m).chain([a]) {
+                let want = brute_clear(&ws, &future, &half, s, a, b);
+                assert_eq!(
+                    table.clear(s, a as u32, b as u32),
+                    want,
+                    "step {s}, {a}->{b}"
+                );
+                cut += !want as usize;
+                checked += 1;
+            }
+        }
+    }
+    assert!(
+        cut > 100 && cut < checked / 4,
+        "{cut} of {checked} moves cut"
+    );
+}
+
+#[test]
+fn a_plan_among_blocks_keeps_every_move_clear_of_them_by_brute_force() {
+    let sc = random_map_with_blocks(100, 20);
+    let ws = Workspace::for_scenario(&sc);
+    let (future, half) = foresee(&sc, 40);
+    let table = BlockTable::new(&ws, &future, &half, 0.5);
+    let at = |p| ws.node_at(p).unwrap();
+    let starts: Vec<Node> = sc.robots.iter().map(|r| at(r.start)).collect();
+    let goals: Vec<Node> = sc.robots.iter().map(|r| at(r.goal)).collect();
+    let fleet = Fleet::new(&ws, &goals, 0.7);
+    let budget = Budget {
+        robot_moves: 4_000_000,
+        retries: 0,
+        deadline: None,
+    };
+    for until in [Until::Home, Until::Steps(20)] {
+        let among = Among {
+            table: &table,
+            until,
+            priority: None,
+        };
+        let (out, _) = fleet.solve_among(&starts, 1, budget, Some(among));
+        let Outcome::Solved(plan) = out else {
+            panic!("{until:?}: {out:?}")
+        };
+        assert_eq!(plan[0], starts);
+        // The static plan would be hit: the blocks matter here.
+        let moves = plan.windows(2).take(40).enumerate();
+        let mut near = 0;
+        for (t, w) in moves {
+            for (i, (&a, &b)) in w[0].iter().zip(&w[1]).enumerate() {
+                assert!(
+                    brute_clear(&ws, &future, &half, t + 1, a, b),
+                    "{until:?}: step {}, robot {i}",
+                    t + 1
+                );
+                near += table.near(t + 1, a as u32) as usize;
+            }
+        }
+        assert!(near > 0, "no move of the plan came near a block");
+    }
+    let (static_plan, _) = fleet.solve(&starts, 1, budget);
+    let Outcome::Solved(static_plan) = static_plan else {
+        panic!()
+    };
+    let hit = static_plan.windows(2).take(40).enumerate().any(|(t, w)| {
+        (0..starts.len()).any(|i| !brute_clear(&ws, &future, &half, t + 1, w[0][i], w[1][i]))
+    });
+    assert!(hit, "the plan that ignores the blocks is hit by one");
+}
+
+/// An empty 9 × 5 map.
+const OPEN: &str =
+    "type octile\nheight 5\nwidth 9\nmap\n.........\n.........\n.........\n.........\n.........\n";
+
+#[test]
+fn a_block_crossing_a_robots_way_is_avoided_with_no_violation() {
+    // R1 drives along row 2; M1 comes down column 4 and bounces between the map's edges, so it
+    // crosses the row again and again.
+    let text = "seed = 1\n[workspace]\nmap = \"map.map\"\n[sim]\nrobot_separation = 0.7\n\
+        [[robots]]\nname = \"R1\"\nstart = [2.0, 2.0]\ngoal = [8.0, 2.0]\n\
+        [[moving_obstacles]]\nname = \"M1\"\ncenter = [4.0, 0.0]\nsize = [1.0, 1.0]\nvelocity = [0.0, 1.0]\n";
+    let sc = load(text, Some(OPEN));
+    let ws = Workspace::for_scenario(&sc);
+    // Driving straight on at full speed, the robot's shortest way, meets the block.
+    let (future, half) = foresee(&sc, 6);
+    let node = |x: usize| ws.node_at(Point::new(x as f64, 2.0)).unwrap();
+    let straight_hit =
+        (1..=6).any(|t| !brute_clear(&ws, &future, &half, t, node(1 + t), node(2 + t)));
+    assert!(straight_hit);
+    let (_, verdict, rep) = run(&sc);
+    assert!(verdict.violations.is_empty(), "{:?}", verdict.violations);
+    assert!(
+        rep.success() && rep.cornered.is_empty(),
+        "{:?}",
+        rep.summary
+    );
+}
+
+#[test]
+fn a_robot_whose_goal_is_in_a_blocks_lane_steps_aside_and_comes_back() {
+    // R1 stands on its goal (4, 2); M1 runs along row 2 and reaches it at step 3. R2 has a long
+    // way to go, so the run lasts until M1 has passed.
+    let text = "seed = 1\n[workspace]\nmap = \"map.map\"\n[sim]\nrobot_separation = 0.7\n\
+        [[robots]]\nname = \"R1\"\nstart = [4.0, 2.0]\ngoal = [4.0, 2.0]\n\
+        [[robots]]\nname = \"R2\"\nstart = [0.0, 4.0]\ngoal = [8.0, 0.0]\n\
+        [[moving_obstacles]]\nname = \"M1\"\ncenter = [1.0, 2.0]\nsize = [1.0, 1.0]\nvelocity = [1.0, 0.0]\n";
+    let sc = load(text, Some(OPEN));
+    let (run, verdict, rep) = run(&sc);
+    assert!(verdict.violations.is_empty(), "{:?}", verdict.violations);
+    assert!(rep.success(), "{:?}", rep.summary);
+    let goal = Point::new(4.0, 2.0);
+    let r1 = &run.robots[0].positions;
+    assert!(r1.iter().any(|&p| p != goal), "R1 never left its goal");
+    assert_eq!(*r1.last().unwrap(), goal, "R1 came back");
+}
+
+#[test]
+fn a_robot_no_plan_could_save_is_named_with_the_reason() {
+    // A dead-end corridor one cell wide: R1 at its closed end, M1 driving in. Blocks never
+    // yield, and every move open to R1 (staying too) comes within the clearance.
+    let map = "type octile\nheight 3\nwidth 8\nmap\n@@@@@@@@\n@......@\n@@@@@@@@\n";
+    let text = "seed = 1\n[workspace]\nmap = \"map.map\"\n[sim]\nrobot_separation = 0.7\nmax_steps = 20\n\
+        [[robots]]\nname = \"R1\"\nstart = [1.0, 1.0]\ngoal = [6.0, 1.0]\n\
+        [[moving_obstacles]]\nname = \"M1\"\ncenter = [4.0, 1.0]\nsize = [1.0, 1.0]\nvelocity = [-1.0, 0.0]\n";
+    let sc = load(text, Some(map));
+    let (_, verdict, rep) = run(&sc);
+    assert!(!verdict.violations.is_empty());
+    for v in &verdict.violations {
+        assert_eq!(v.kind.as_str(), "robot-moving-obstacle");
+        let named = rep
+            .cornered
+            .iter()
+            .find(|c| c.step == v.step && c.robot == "R1")
+            .unwrap_or_else(|| panic!("step {}: not in the report's cornered list", v.step));
+        assert!(named.reason.starts_with("surrounded"), "{}", named.reason);
+    }
+    let json = rep.to_json();
+    assert!(json.contains("\"cornered\"") && json.contains("surrounded"));
+}
