@@ -164,6 +164,7 @@ fn online(
         Point::new(sc.world.width, sc.world.height) + Point::splat(1.0),
     );
     let mut run = Run::default();
+    let mut table: Option<crate::lacam::BlockTable> = None;
     let mut fleet: Option<plan::FleetPlan> = None;
     // A followed plan is checked against the blocks only, before anyone commits.
     let uncommitted: Vec<Option<Point>> = vec![None; n];
@@ -204,8 +205,17 @@ fn online(
         let pos: Vec<Point> = bots.iter().map(|b| b.pos).collect();
         hash.rebuild(&pos);
         let among_next = if among {
-            let table = crate::lacam::BlockTable::new(ws, &future_all, &half, clear);
-            planner.step_among(t, sc, ws, &bots, &table, deadline)
+            // The table moves on with the blocks: the step that is now past is dropped, the one
+            // newly foreseen added.
+            let table = match table.as_mut() {
+                Some(tb) => {
+                    let last = &future_all[tb.horizon()];
+                    tb.shift(ws, last);
+                    tb
+                }
+                None => table.insert(crate::lacam::BlockTable::new(ws, &future_all, &half, clear)),
+            };
+            planner.step_among(t, sc, ws, &bots, table, deadline)
         } else {
             None
         };
