@@ -4,7 +4,6 @@
 use std::collections::HashMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::time::Duration;
 
 use catswarm_core::bench::{self, Files, Group, Instance, Row, RunInfo, Status, Suite};
 use catswarm_core::Scenario;
@@ -19,23 +18,32 @@ const DEFAULT_DATA: &str = "../shared/data/mapf";
 const DEFAULT_TIME_LIMIT: f64 = 10.0;
 
 pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
-    let data = data_dir(opts.data.as_deref())?;
     let suite = suite(opts)?;
     let limit = opts
         .time_limit
         .or(suite.time_limit)
         .unwrap_or(DEFAULT_TIME_LIMIT);
-    if !(limit.is_finite() && limit > 0.0) {
-        return Err(Fatal(format!(
-            "--time-limit: must be a positive number of seconds, is {limit}"
-        )));
-    }
+    let field = if opts.time_limit.is_some() {
+        "--time-limit"
+    } else {
+        "time_limit"
+    };
+    let limit_d = bench::check_time_limit(limit).map_err(|e| Fatal(format!("{field}: {e}")))?;
     let jobs = match opts.jobs {
         Some(0) => return Err(Fatal("--jobs: must be at least 1".into())),
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let cases = scenarios(&suite.instances(), &data)?;
+    let instances = suite.instances();
+    // The MovingAI folder is needed only when some instance is read from its files.
+    let data = if instances.iter().all(|i| bench::is_generated(&i.map)) {
+        PathBuf::new()
+    } else {
+        data_dir(opts.data.as_deref())?
+    };
+    let cases = scenarios(&instances, &data)?;
+    // Every input is good: find out now, not after the last instance, if --out is not writable.
+    output::check_writable(&opts.out)?;
 
     let bar = if std::io::stderr().is_terminal() {
         let b = ProgressBar::new(cases.len() as u64);
@@ -52,23 +60,18 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
     };
     let total = cases.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let rows = bench::run_suite(
-        &cases,
-        jobs,
-        Some(Duration::from_secs_f64(limit)),
-        |row: &mut Row| {
-            row.peak_rss_mb = peak_rss_mb();
-            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            match &bar {
-                Some(b) => {
-                    b.set_message(row.instance.name());
-                    b.inc(1);
-                }
-                // Not a terminal: one line per finished instance, for logs of long runs.
-                None => eprintln!("{}", progress_line(k, total, row)),
+    let rows = bench::run_suite(&cases, jobs, Some(limit_d), |row: &mut Row| {
+        row.peak_rss_mb = peak_rss_mb();
+        let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        match &bar {
+            Some(b) => {
+                b.set_message(row.instance.name());
+                b.inc(1);
             }
-        },
-    );
+            // Not a terminal: one line per finished instance, for logs of long runs.
+            None => eprintln!("{}", progress_line(k, total, row)),
+        }
+    });
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -83,7 +86,7 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
         &[
             ("results.csv", bench::results_csv(&rows).into_bytes()),
             ("summary.md", bench::summary_md(&rows, info).into_bytes()),
-            ("scaling.svg", bench::scaling_svg(&rows).into_bytes()),
+            ("scaling.svg", catswarm_viz::scaling_svg(&rows).into_bytes()),
         ],
     )?;
     let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
@@ -141,7 +144,7 @@ fn data_dir(given: Option<&Path>) -> Result<PathBuf, Fatal> {
 fn suite(opts: &BenchOpts) -> Result<Suite, Fatal> {
     if let Some(path) = &opts.suite {
         let shown = path.display();
-        let text = std::fs::read_to_string(path).map_err(|e| {
+        let text = crate::input::read_text(path, &crate::input::SUITE).map_err(|e| {
             Fatal(format!(
                 "{shown}: cannot read the suite: {e}; check the path"
             ))
@@ -227,7 +230,8 @@ fn suite(opts: &BenchOpts) -> Result<Suite, Fatal> {
     })
 }
 
-/// Reads each map and `.scen` file once and builds every instance's scenario.
+/// Reads each map and `.scen` file once and builds every instance's scenario (a generated
+/// continuous world, `@ring` or `@disc`, reads no file).
 fn scenarios(instances: &[Instance], data: &Path) -> Result<Vec<(Instance, Scenario)>, Fatal> {
     let mut texts: HashMap<String, (String, String)> = HashMap::new();
     let mut read = |name: String| -> Result<(String, String), Fatal> {
@@ -236,7 +240,12 @@ fn scenarios(instances: &[Instance], data: &Path) -> Result<Vec<(Instance, Scena
         }
         let p = data.join(&name);
         let shown = p.display().to_string();
-        let text = std::fs::read_to_string(&p).map_err(|e| {
+        let kind = if name.ends_with(".scen") {
+            &crate::input::SCEN
+        } else {
+            &crate::input::MAP
+        };
+        let text = crate::input::read_text(&p, kind).map_err(|e| {
             Fatal(format!(
                 "{shown}: cannot read: {e}; check the map name and scen numbers, or pass --data DIR"
             ))
@@ -246,6 +255,11 @@ fn scenarios(instances: &[Instance], data: &Path) -> Result<Vec<(Instance, Scena
     };
     let mut out = Vec::with_capacity(instances.len());
     for inst in instances {
+        if bench::is_generated(&inst.map) {
+            let sc = bench::continuous_scenario(inst).map_err(|e| Fatal(e.to_string()))?;
+            out.push((inst.clone(), sc));
+            continue;
+        }
         let (map_path, map_text) = read(inst.map_file())?;
         let (scen_path, scen_text) = read(inst.scen_file())?;
         let files = Files {

@@ -3,12 +3,12 @@
 //! robot no plan could save, with the reason the report gives.
 
 use catswarm_core::lacam::{Among, BlockTable, Budget, Fleet, Outcome, Until};
-use catswarm_core::obstacles::{robot_block_distance, Blocks};
 use catswarm_core::offline::plan_all;
+use catswarm_core::online::obstacles::{robot_block_distance, Blocks};
+use catswarm_core::online::simulate;
 use catswarm_core::report::{self, RunReport, Timings};
 use catswarm_core::run::Run;
 use catswarm_core::scenario::{Format, Scenario, Source};
-use catswarm_core::sim::simulate;
 use catswarm_core::verify::{verify, Verdict};
 use catswarm_core::workspace::Node;
 use catswarm_core::{Point, Workspace};

@@ -2,9 +2,9 @@
 //! the independent verifier.
 
 use catswarm_core::offline::plan_all;
+use catswarm_core::online::simulate;
 use catswarm_core::run::{Mode, Run};
 use catswarm_core::scenario::{Format, Scenario, Source};
-use catswarm_core::sim::simulate;
 use catswarm_core::verify::{verify, Trajectories, Verdict};
 use catswarm_core::{Point, Workspace};
 
@@ -278,8 +278,8 @@ fn same_seed_gives_the_same_run_and_another_seed_may_not() {
 /// lengths (the oracle in `astar::distance_field`), whichever node is asked first.
 #[test]
 fn lazy_goal_field_equals_eager_dijkstra_on_maps() {
-    use catswarm_core::astar::distance_field;
-    use catswarm_core::navigate::GoalField;
+    use catswarm_core::offline::astar::distance_field;
+    use catswarm_core::online::navigate::GoalField;
     for (map, scen) in [
         ("maze-32-32-2.map", "maze-32-32-2-random-1.scen"),
         ("room-32-32-4.map", "room-32-32-4-random-1.scen"),
@@ -366,23 +366,35 @@ max_steps = 300
     assert_success(&sc, &run, &v);
 }
 
-/// `[sim] method = "paper"` runs the paper's online phase alone: in the one-lane corridor with a
-/// bay the two robots stay stuck face to face (safely), which is what catswarm's deadlock
-/// handling is for.
+/// The single-lane corridor with one bay under the paper's method: with SPC (staying among the
+/// seek candidates, which the paper never sets) the two robots can stay face to face for good
+/// (safely), which is what catswarm's deadlock handling is for; as the paper writes it (no SPC) a
+/// robot in seek mode must move, and the pair gets past by chance through the bay.
 #[test]
-fn paper_method_alone_deadlocks_in_the_corridor_that_catswarm_clears() {
-    let paper = scenario(&corridor_with_one_bay("paper", 300));
-    let (run_p, v_p) = run(&paper);
-    assert!(
-        v_p.violations.is_empty(),
-        "paper mode must still be safe: {:?}",
-        v_p.violations
-    );
-    assert!(
-        v_p.reached.iter().any(|r| !r),
-        "the paper's method alone was expected to stay stuck"
-    );
-    assert_eq!(run_p.deadlocks_resolved, 0);
+fn paper_method_with_spc_can_stay_stuck_in_the_corridor_that_catswarm_clears() {
+    let text = corridor_with_one_bay("paper", 300);
+    let mut stuck = 0;
+    for seed in 1..=5 {
+        let mut exact = scenario(&text);
+        exact.seed = seed;
+        let (_, v) = run(&exact);
+        assert!(v.violations.is_empty(), "seed {seed}: {:?}", v.violations);
+        assert!(
+            v.reached.iter().all(|&r| r),
+            "seed {seed}: the paper's method as written gets past"
+        );
+        let mut spc = scenario(&text.replace("[sim]", "[csa]\nspc = true\n[sim]"));
+        spc.seed = seed;
+        let (run_p, v_p) = run(&spc);
+        assert!(
+            v_p.violations.is_empty(),
+            "paper mode must still be safe: {:?}",
+            v_p.violations
+        );
+        assert_eq!(run_p.deadlocks_resolved, 0);
+        stuck += usize::from(v_p.reached.iter().any(|r| !r));
+    }
+    assert!(stuck > 0, "with SPC some seed was expected to stay stuck");
     let ours = scenario(&corridor_with_one_bay("catswarm", 300));
     let (run_c, v_c) = run(&ours);
     assert_success(&ours, &run_c, &v_c);

@@ -2,8 +2,11 @@
 //! subject.
 
 mod bench;
+mod continuous;
 mod dynamic;
+mod fuzz;
 mod lacam;
 mod online;
+mod paper;
 mod suite;
 mod verify;

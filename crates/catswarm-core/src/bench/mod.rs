@@ -3,37 +3,39 @@
 //! phase with a deadline, verification — and the tables and figure of what they did.
 //!
 //! No I/O here: the caller reads the map and `.scen` texts ([`Files`]), builds the scenarios with
-//! [`build_scenario`], runs them with [`run_suite`], and writes [`results_csv`], [`summary_md`]
-//! and [`scaling_svg`].
+//! [`build_scenario`], runs them with [`run_suite`], and writes [`results_csv`] and
+//! [`summary_md`] (and catswarm-viz's `scaling_svg` draws the figure from the same rows).
 //!
 //! | part | what |
 //! | --- | --- |
 //! | [`Suite`] | the suite file and its instances, in suite order |
 //! | [`build_scenario`], [`place_blocks`] | an instance as a validated scenario, its blocks from the seed |
+//! | [`continuous_scenario`] | the generated continuous worlds `@ring` and `@disc` (no files) |
 //! | [`lower_bound`] | the sum of each robot's own shortest path, in steps, under the same move rule |
 //! | [`run_instance`], [`run_suite`] | one instance with a deadline; many in parallel, results in suite order |
-//! | [`results_csv`], [`summary_md`], [`scaling_svg`] | `results.csv`, `summary.md`, `scaling.svg` |
+//! | [`results_csv`], [`summary_md`] | `results.csv`, `summary.md` |
+//! | [`groups`], [`median`] | the rows a summary line (or a figure's point) stands for |
 
+mod continuous;
 mod instance;
 mod suite;
-mod svg;
 mod table;
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
+pub use continuous::{continuous_scenario, is_generated, DISC, RING};
 pub use instance::{
     build_scenario, lower_bound, place_blocks, scenario_toml, Bfs, Files, BLOCK_START_DISTANCE,
 };
 pub use suite::{parse_list, Group, Suite};
-pub use svg::scaling_svg;
-pub use table::{results_csv, summary_md, RunInfo, RESULTS_HEADER};
+pub use table::{groups, median, results_csv, summary_md, Key, RunInfo, RESULTS_HEADER};
 
 use crate::offline::plan_all;
+use crate::online::simulate_until;
 use crate::report::{self, RunReport, Timings};
 use crate::scenario::Scenario;
-use crate::sim::simulate_until;
 use crate::verify::verify;
 use crate::Workspace;
 
@@ -225,6 +227,22 @@ impl Row {
     }
 }
 
+/// The longest time limit per instance, in seconds (about 11.6 days): beyond it a limit means
+/// nothing, and `Duration` cannot hold every `f64`.
+pub const MAX_TIME_LIMIT: f64 = 1e6;
+
+/// A time limit per instance in seconds: positive, finite, at most [`MAX_TIME_LIMIT`].
+pub fn check_time_limit(t: f64) -> Result<Duration, String> {
+    if t.is_finite() && t > 0.0 && t <= MAX_TIME_LIMIT {
+        Ok(Duration::from_secs_f64(t))
+    } else {
+        Err(format!(
+            "must be a positive number of seconds up to {MAX_TIME_LIMIT:e}, is {}",
+            crate::limits::short_number(t)
+        ))
+    }
+}
+
 /// Runs one instance: the offline phase (on a workspace built for the scenario's move rule), the
 /// online phase until every robot arrives, `max_steps` runs out or the deadline `time_limit`
 /// after the start passes (checked once per step, and once after the offline phase), then the
@@ -239,7 +257,8 @@ pub fn run_instance(inst: &Instance, sc: &Scenario, time_limit: Option<Duration>
 
 fn run_timed(inst: &Instance, sc: &Scenario, time_limit: Option<Duration>) -> (Row, Workspace) {
     let start = Instant::now();
-    let deadline = time_limit.map(|d| start + d);
+    // A deadline past what the clock can hold is no deadline.
+    let deadline = time_limit.and_then(|d| start.checked_add(d));
     // The offline phase as `catswarm run` times it: the prepared workspace and every path.
     let ws = Workspace::for_scenario(sc);
     let planned = plan_all(&ws, &sc.robots, &sc.apf);

@@ -301,7 +301,7 @@ fn search(
             if let Some(t) = table {
                 // A move the blocks cut can never be part of a valid configuration.
                 let s = v.depth as usize + 1;
-                next.retain(|&w| t.safe(s, at, w));
+                next.retain(|&w| t.allowed(s, at, w));
             }
             next.shuffle(&mut rng);
             for node in next {

@@ -63,7 +63,7 @@ impl<'g> Pibt<'g> {
     /// Whether the move `from`→`to` keeps clear of the blocks this step (always, without them).
     #[inline]
     fn clear_of_blocks(&self, from: u32, to: u32) -> bool {
-        self.blocks.is_none_or(|t| t.safe(self.step, from, to))
+        self.blocks.is_none_or(|t| t.allowed(self.step, from, to))
     }
 
     /// The next configuration from `cur`, robots deciding in `order`, with `fixed` robots' next
@@ -91,7 +91,7 @@ impl<'g> Pibt<'g> {
             let late: Vec<u32> = (0..cur.len() as u32)
                 .filter(|&i| {
                     let n = self.next[i as usize];
-                    n == NONE || !t.safe(self.step, cur[i as usize], n)
+                    n == NONE || !t.allowed(self.step, cur[i as usize], n)
                 })
                 .filter(|i| !again.starts_with(std::slice::from_ref(i)))
                 .collect();

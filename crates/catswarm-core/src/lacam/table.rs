@@ -11,7 +11,7 @@
 use std::collections::VecDeque;
 
 use crate::geometry::Point;
-use crate::obstacles::robot_block_distance;
+use crate::online::obstacles::robot_block_distance;
 use crate::workspace::{Node, Workspace};
 
 /// Steps a table may hold (one bit per step in `near`, one more for `doomed`).
@@ -111,7 +111,9 @@ impl BlockTable {
                     let p = ws.node_point(n as Node);
                     for (bit, d) in MOVES.iter().enumerate() {
                         let q = p + Point::new(d.0 as f64, d.1 as f64) * res;
-                        if robot_block_distance(p, q, c0, c1, h) < self.clear + crate::sim::MARGIN {
+                        if robot_block_distance(p, q, c0, c1, h)
+                            < self.clear + crate::geometry::MARGIN
+                        {
                             self.scratch[n] |= 1 << bit;
                         }
                     }
@@ -205,6 +207,14 @@ impl BlockTable {
     #[inline]
     pub fn safe(&self, s: usize, from: u32, to: u32) -> bool {
         self.clear(s, from, to) && self.alive(s, to)
+    }
+
+    /// [`Self::safe`] for a robot that can still be saved; for one already doomed where it
+    /// stands (`from`, `s - 1` steps ahead), a clear move: it is kept clear as long as it can be,
+    /// and the others are still planned around it.
+    #[inline]
+    pub fn allowed(&self, s: usize, from: u32, to: u32) -> bool {
+        self.safe(s, from, to) || (!self.alive(s - 1, from) && self.clear(s, from, to))
     }
 }
 

@@ -1,0 +1,312 @@
+//! Deadlock: detection and resolution, beyond the paper.
+//!
+//! The paper claims its method is free of deadlock; it is not in general (two robots meeting
+//! head-on in a one-lane corridor, a robot whose goal blocks another's only way). A robot that has
+//! made no progress for [`STALL_STEPS`] steps is deadlocked. The robot in its way with the lower
+//! priority backs off: it plans a way (breadth-first over the grid, never through the stalled
+//! robot) to the nearest free node off the stalled robot's path, holds there until that robot has
+//! passed, then returns to its own goal. An order carries the priority of the robot it serves, so a
+//! robot backing off can in turn move a lower robot out of its own way (priority inheritance), and
+//! no two robots can order each other out of the way in a cycle.
+
+use std::collections::VecDeque;
+
+use crate::geometry::{Point, SAME_POINT};
+use crate::online::bot::{Bot, Evade};
+use crate::online::detect::SpatialHash;
+use crate::online::navigate::attach;
+use crate::online::navigate::GoalFields;
+use crate::workspace::Workspace;
+
+/// Steps without progress after which a robot counts as deadlocked.
+pub const STALL_STEPS: u32 = 6;
+/// How far along the stalled robot's path the refuge must stay clear of.
+const PATH_HORIZON: usize = 48;
+/// At most this many other robots in the window for a joint replan of two.
+const CROWD: usize = 12;
+/// How many nodes the search for a refuge may visit.
+const SEARCH_LIMIT: usize = 4096;
+
+fn priority(b: &Bot) -> u32 {
+    b.evade.as_ref().map_or(b.rank, |e| e.priority.min(b.rank))
+}
+
+/// Releases finished orders and issues new ones; returns how many deadlocks it resolved.
+pub(crate) fn resolve(
+    bots: &mut [Bot],
+    ws: &Workspace,
+    hash: &SpatialHash,
+    sep: f64,
+    t: usize,
+    fields: &mut GoalFields,
+) -> usize {
+    release(bots, ws, sep, t, fields);
+    issue(bots, ws, hash, sep, t, fields)
+}
+
+/// Ends the orders that are done: the served robot has passed (its way ahead keeps clear of
+/// us), arrived, or time is up.
+fn release(bots: &mut [Bot], ws: &Workspace, sep: f64, t: usize, fields: &mut GoalFields) {
+    let hop = ws.resolution * std::f64::consts::SQRT_2;
+    for i in 0..bots.len() {
+        let Some(e) = bots[i].evade.clone() else {
+            continue;
+        };
+        let served = &bots[e.for_robot];
+        let at_refuge = bots[i].pos.distance(e.refuge) <= SAME_POINT;
+        let clear = served
+            .ahead(PATH_HORIZON)
+            .iter()
+            .chain(std::iter::once(&served.pos))
+            .all(|p| p.distance(bots[i].pos) > sep + hop);
+        if t > e.deadline || (at_refuge && (clear || served.arrived)) {
+            bots[i].evade = None;
+            if bots[i].replan(i, ws, fields) {
+                bots[i].arrived = false;
+            }
+        }
+    }
+}
+
+/// New orders for the robots stalled longest: a back-off to a refuge or a joint replan of the
+/// pair; returns how many it issued.
+fn issue(
+    bots: &mut [Bot],
+    ws: &Workspace,
+    hash: &SpatialHash,
+    sep: f64,
+    t: usize,
+    fields: &mut GoalFields,
+) -> usize {
+    let hop = ws.resolution * std::f64::consts::SQRT_2;
+    let mut resolved = 0;
+    let mut order: Vec<usize> = (0..bots.len())
+        .filter(|&i| !bots[i].arrived && bots[i].stall >= STALL_STEPS && bots[i].script.is_empty())
+        .collect();
+    order.sort_by_key(|&i| (priority(&bots[i]), i));
+    let mut near = Vec::new();
+    for a in order {
+        if bots[a].stall < STALL_STEPS {
+            continue;
+        }
+        let Some(b) = blocker(bots, a, hash, sep, hop, &mut near) else {
+            // Nothing to move: a fresh plan may find another way.
+            if bots[a].stall >= 2 * STALL_STEPS && bots[a].evade.is_none() {
+                bots[a].replan(a, ws, fields);
+            }
+            continue;
+        };
+        let (pa, pb) = (priority(&bots[a]), priority(&bots[b]));
+        let (mover, served) = if pa < pb || bots[b].arrived {
+            (b, a)
+        } else {
+            (a, b)
+        };
+        if bots[mover]
+            .evade
+            .as_ref()
+            .is_some_and(|e| e.for_robot == served)
+        {
+            continue;
+        }
+        if !bots[b].script.is_empty() {
+            continue;
+        }
+        // A goal near the pair (one robot may have to get past the other to it, or out of its
+        // way): the pair's joint replan first; else a back-off first, and the joint replan when
+        // there is no way out for one robot alone.
+        let mid = (bots[a].pos + bots[b].pos) * 0.5;
+        let window = crate::online::joint::WINDOW as f64 * ws.resolution;
+        let near_goal = |k: usize| (bots[k].goal - mid).abs().max_element() <= window;
+        let goal_in_way = near_goal(a) || near_goal(b);
+        if goal_in_way && self_plan(ws, hash, bots, (a, b), sep, fields, &mut resolved) {
+            continue;
+        }
+        // The served robot may itself be backing off for the mover (an older order the other
+        // way round): that order is void now, or the two would back off for each other.
+        if bots[served]
+            .evade
+            .as_ref()
+            .is_some_and(|e| e.for_robot == mover)
+        {
+            bots[served].evade = None;
+            bots[served].replan(served, ws, fields);
+        }
+        if let Some(way) = refuge(ws, hash, bots, mover, served, sep) {
+            let p = priority(&bots[served]);
+            let refuge = *way.last().expect("a way has points");
+            let deadline = t + 8 * way.len() + 4 * PATH_HORIZON;
+            bots[mover].evade = Some(Evade {
+                for_robot: served,
+                priority: p,
+                refuge,
+                deadline,
+            });
+            bots[mover].set_path(way);
+            bots[mover].arrived = false;
+            bots[a].stall = 0;
+            resolved += 1;
+            continue;
+        }
+        if !goal_in_way {
+            self_plan(ws, hash, bots, (a, b), sep, fields, &mut resolved);
+        }
+    }
+    resolved
+}
+
+/// The robot in `a`'s way: the nearest one close to the next few points of its plan that is
+/// not moving on either (stalled, home, or backing off).
+fn blocker(
+    bots: &[Bot],
+    a: usize,
+    hash: &SpatialHash,
+    sep: f64,
+    hop: f64,
+    near: &mut Vec<usize>,
+) -> Option<usize> {
+    let ahead: Vec<Point> = bots[a].ahead(3).to_vec();
+    hash.near(bots[a].pos, sep + 4.0 * hop, near);
+    near.iter()
+        .copied()
+        .filter(|&j| j != a)
+        .filter(|&j| {
+            ahead
+                .iter()
+                .any(|p| p.distance(bots[j].pos) < sep + hop * 0.5)
+        })
+        .filter(|&j| bots[j].stall > 0 || bots[j].arrived || bots[j].evade.is_some())
+        .min_by(|&x, &y| {
+            bots[x]
+                .pos
+                .distance(bots[a].pos)
+                .total_cmp(&bots[y].pos.distance(bots[a].pos))
+                .then(x.cmp(&y))
+        })
+}
+
+/// Gives robots `a` and `b` the scripts of their joint replan, if the window holds one.
+fn self_plan(
+    ws: &Workspace,
+    hash: &SpatialHash,
+    bots: &mut [Bot],
+    (a, b): (usize, usize),
+    sep: f64,
+    fields: &mut GoalFields,
+    resolved: &mut usize,
+) -> bool {
+    let Some((sa, sb)) = pair_plan(ws, hash, bots, (a, b), sep, fields) else {
+        return false;
+    };
+    bots[a].script = sa.into();
+    bots[b].script = sb.into();
+    bots[a].partner = b;
+    bots[b].partner = a;
+    for k in [a, b] {
+        bots[k].evade = None;
+        bots[k].stall = 0;
+        bots[k].arrived = false;
+    }
+    *resolved += 1;
+    true
+}
+
+/// The joint replan of robots `a` and `b` (see `joint`), with the robots around them kept clear of.
+fn pair_plan(
+    ws: &Workspace,
+    hash: &SpatialHash,
+    bots: &[Bot],
+    (a, b): (usize, usize),
+    sep: f64,
+    fields: &mut GoalFields,
+) -> Option<(Vec<Point>, Vec<Point>)> {
+    let (pa, pb) = (bots[a].pos, bots[b].pos);
+    let mut near = Vec::new();
+    let reach = (crate::online::joint::WINDOW as f64 + 2.0) * ws.resolution;
+    hash.near((pa + pb) * 0.5, reach, &mut near);
+    let others: Vec<Point> = near
+        .iter()
+        .filter(|&&j| j != a && j != b)
+        .map(|&j| bots[j].pos)
+        .collect();
+    // In a crowd a plan for two is out of date at once, and it holds up the others: leave crowds
+    // to the pushes and back-offs.
+    if others.len() > CROWD {
+        return None;
+    }
+    fields.field(ws, a, bots[a].goal, pa)?;
+    fields.field(ws, b, bots[b].goal, pb)?;
+    let fa = fields.made(a)?;
+    let fb = fields.made(b)?;
+    crate::online::joint::plan_pair(
+        ws,
+        (pa, pb),
+        &|n| fa.dist(ws, n),
+        &|n| fb.dist(ws, n),
+        &others,
+        sep,
+    )
+}
+
+/// A way for `mover` to a free node off `served`'s path: breadth-first over the grid, never
+/// within the separation of `served`, ending where no other robot stands.
+fn refuge(
+    ws: &Workspace,
+    hash: &SpatialHash,
+    bots: &[Bot],
+    mover: usize,
+    served: usize,
+    sep: f64,
+) -> Option<Vec<Point>> {
+    let s = &bots[served];
+    let hop = ws.resolution * std::f64::consts::SQRT_2;
+    let mut avoid: Vec<Point> = vec![s.pos];
+    avoid.extend_from_slice(s.ahead(PATH_HORIZON));
+    let on_path = |q: Point| avoid.iter().any(|p| p.distance(q) < sep + hop * 0.5);
+    let blocked_by_served = |q: Point| q.distance(s.pos) < sep + 1e-6;
+    let mut near = Vec::new();
+    let taken = |q: Point, near: &mut Vec<usize>| {
+        hash.near(q, sep + hop, near);
+        near.iter()
+            .any(|&j| j != mover && bots[j].pos.distance(q) < sep + 1e-6)
+    };
+    let start = bots[mover].pos;
+    let mut parent = std::collections::HashMap::new();
+    let mut queue = VecDeque::new();
+    for (n, _) in attach(ws, start) {
+        if !blocked_by_served(ws.node_point(n)) && !parent.contains_key(&n) {
+            parent.insert(n, usize::MAX);
+            queue.push_back(n);
+        }
+    }
+    let mut visited = 0;
+    while let Some(n) = queue.pop_front() {
+        visited += 1;
+        if visited > SEARCH_LIMIT {
+            return None;
+        }
+        let q = ws.node_point(n);
+        if !on_path(q) && !taken(q, &mut near) {
+            let mut way = vec![q];
+            let mut k = n;
+            while let Some(&p) = parent.get(&k) {
+                if p == usize::MAX {
+                    break;
+                }
+                way.push(ws.node_point(p));
+                k = p;
+            }
+            way.push(start);
+            way.reverse();
+            way.dedup_by(|x, y| x.distance(*y) <= 1e-12);
+            return Some(way);
+        }
+        for (m, _) in ws.neighbors(n) {
+            if !parent.contains_key(&m) && !blocked_by_served(ws.node_point(m)) {
+                parent.insert(m, n);
+                queue.push_back(m);
+            }
+        }
+    }
+    None
+}

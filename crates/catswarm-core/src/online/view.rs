@@ -1,0 +1,181 @@
+//! What a robot knows when it decides: the safety test and the blocks' threat.
+
+use crate::geometry::{closest_approach, segment_point_distance, Point, MARGIN};
+use crate::online::detect::SpatialHash;
+use crate::online::obstacles::robot_block_distance;
+use crate::workspace::Workspace;
+
+/// What the robots know this step: everyone's current position, the commitments so far, and the
+/// blocks' positions now, next step (what Algorithm 2 uses) and a few steps further.
+///
+/// Blocks do not react to robots, so their rule (straight on, turning at walls, obstacles and each
+/// other, a seeded draw when both reflections are blocked, from a random stream of their own)
+/// foresees them exactly: `future[0]` is now, `future[s]` is `s` steps ahead.
+pub(crate) struct StepView<'a> {
+    pub ws: &'a Workspace,
+    pub sep: f64,
+    pub clear: f64,
+    pub pos: &'a [Point],
+    pub committed: &'a [Option<Point>],
+    pub hash: &'a SpatialHash,
+    pub future: &'a [Vec<Point>],
+    /// Half sizes of the blocks.
+    pub half: &'a [Point],
+    /// Which blocks' sweeps pass near each cell of the workspace this step.
+    pub near_blocks: &'a BlockIndex,
+    pub reach: f64,
+}
+
+impl StepView<'_> {
+    /// Whether robot `i` may move `from`→`to` this step: free of static obstacles, never closer
+    /// than the separation to a committed move or an undecided robot, never closer than the
+    /// clearance to a block's motion.
+    pub fn safe(&self, i: usize, from: Point, to: Point, scratch: &mut Vec<usize>) -> bool {
+        self.safe_except(i, usize::MAX, from, to, scratch)
+    }
+
+    /// [`Self::safe`], leaving robot `except` out (a partner whose move is checked with ours).
+    pub fn safe_except(
+        &self,
+        i: usize,
+        except: usize,
+        from: Point,
+        to: Point,
+        scratch: &mut Vec<usize>,
+    ) -> bool {
+        if from != to && (from.distance(to) > self.reach + 1e-9 || !self.ws.segment_free(from, to))
+        {
+            return false;
+        }
+        self.hash.near(from, self.sep + 2.0 * self.reach, scratch);
+        for &j in scratch.iter() {
+            if j == i || j == except {
+                continue;
+            }
+            if self.too_close(j, from, to) {
+                return false;
+            }
+        }
+        self.clear_of_blocks(from, to, 1)
+    }
+
+    /// Whether the move `from`→`to` comes closer than the separation to robot `j`: to its
+    /// committed move, or, while it is still to decide, to where it stands.
+    pub fn too_close(&self, j: usize, from: Point, to: Point) -> bool {
+        let d = match self.committed[j] {
+            Some(nj) => closest_approach(from, to, self.pos[j], nj),
+            None => segment_point_distance(from, to, self.pos[j]),
+        };
+        d < self.sep + MARGIN
+    }
+
+    /// Whether the move `from`→`to` over the step that ends `s` steps ahead keeps the clearance
+    /// from every block.
+    pub fn clear_of_blocks(&self, from: Point, to: Point, s: usize) -> bool {
+        let (a, b) = (&self.future[s - 1], &self.future[s]);
+        let (lo, hi) = (from.min(to), from.max(to));
+        self.near_blocks
+            .at(from)
+            .iter()
+            .map(|&k| k as usize)
+            .all(|k| {
+                // The boxes around the two motions apart by the clearance on some axis: clear.
+                let reach = self.half[k] + Point::splat(self.clear + 1e-6);
+                let (blo, bhi) = (a[k].min(b[k]) - reach, a[k].max(b[k]) + reach);
+                let apart = lo.x > bhi.x || hi.x < blo.x || lo.y > bhi.y || hi.y < blo.y;
+                apart
+                    || robot_block_distance(from, to, a[k], b[k], self.half[k])
+                        >= self.clear + MARGIN
+            })
+    }
+
+    /// How much the blocks threaten position `p` if the robot stood there from the next step
+    /// on: every foreseen step whose block would come within the clearance adds weight, the
+    /// sooner the more. 0 when no block will come near within the foresight.
+    pub fn danger(&self, p: Point) -> f64 {
+        let last = self.future.len() - 1;
+        let near = self.near_blocks.at(p);
+        if near.is_empty() {
+            return 0.0;
+        }
+        let mut total = 0.0;
+        for s in 2..=last {
+            let (a, b) = (&self.future[s - 1], &self.future[s]);
+            let hit = near.iter().map(|&k| k as usize).any(|k| {
+                robot_block_distance(p, p, a[k], b[k], self.half[k]) < self.clear + MARGIN
+            });
+            if hit {
+                total += (last + 2 - s) as f64;
+            }
+        }
+        total
+    }
+
+    /// Whether a block is in the short or medium class of robot `p`'s surroundings: measured as
+    /// the gap to the block's box less the clearance, in separation units (Algorithm 4 step 5).
+    pub fn block_near(&self, p: Point, unit: f64) -> bool {
+        (0..self.half.len()).any(|k| {
+            let h = self.half[k];
+            let d = [self.future[0][k], self.future[1][k]]
+                .iter()
+                .map(|c| crate::geometry::point_rect_distance(p, *c - h, *c + h))
+                .fold(f64::INFINITY, f64::min);
+            d - self.clear <= 3.0 * unit
+        })
+    }
+}
+
+/// The blocks whose foreseen sweep (grown by their half size, the clearance and two moves)
+/// covers each cell of a coarse grid over the workspace, rebuilt every step: a robot asks only
+/// the few blocks near it.
+#[derive(Debug, Clone)]
+pub(crate) struct BlockIndex {
+    cell: f64,
+    origin: Point,
+    nx: usize,
+    ny: usize,
+    lists: Vec<Vec<u16>>,
+}
+
+impl BlockIndex {
+    pub(crate) fn new(min: Point, max: Point) -> BlockIndex {
+        let cell = 4.0f64.max((max - min).max_element() / 128.0);
+        let nx = (((max.x - min.x) / cell).ceil() as usize).max(1);
+        let ny = (((max.y - min.y) / cell).ceil() as usize).max(1);
+        BlockIndex {
+            cell,
+            origin: min,
+            nx,
+            ny,
+            lists: vec![Vec::new(); nx * ny],
+        }
+    }
+
+    fn key(&self, p: Point) -> (usize, usize) {
+        let c = (p - self.origin) / self.cell;
+        (
+            (c.x.floor().max(0.0) as usize).min(self.nx - 1),
+            (c.y.floor().max(0.0) as usize).min(self.ny - 1),
+        )
+    }
+
+    /// Fills the index from each block's sweep box `(lo, hi)` grown by `half + margin`.
+    pub(crate) fn rebuild(&mut self, sweep: &[(Point, Point)], half: &[Point], margin: f64) {
+        self.lists.iter_mut().for_each(Vec::clear);
+        for (k, &(lo, hi)) in sweep.iter().enumerate() {
+            let r = half[k] + Point::splat(margin);
+            let ((x0, y0), (x1, y1)) = (self.key(lo - r), self.key(hi + r));
+            for y in y0..=y1 {
+                for x in x0..=x1 {
+                    self.lists[y * self.nx + x].push(k as u16);
+                }
+            }
+        }
+    }
+
+    /// The blocks that may come near `p` this step or in the foresight.
+    pub(crate) fn at(&self, p: Point) -> &[u16] {
+        let (x, y) = self.key(p);
+        &self.lists[y * self.nx + x]
+    }
+}
