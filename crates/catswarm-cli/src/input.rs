@@ -153,7 +153,7 @@ pub fn load(path: &Path) -> Result<Loaded, Fatal> {
 }
 
 /// A file the scenario names: a `.scen` by its extension, a map otherwise.
-fn kind_of(name: &str) -> Kind {
+pub fn kind_of(name: &str) -> Kind {
     if name.to_ascii_lowercase().ends_with(".scen") {
         SCEN
     } else {

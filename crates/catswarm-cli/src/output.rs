@@ -29,8 +29,8 @@ pub fn write(dir: &Path, files: &[(&str, Vec<u8>)]) -> Result<Vec<PathBuf>, Fata
     Ok(written)
 }
 
-/// Removes the files `names` from `dir` where they exist: an earlier run's figures must not sit
-/// beside a new run's report as if they were its own.
+/// Removes the files `names` from `dir` where they exist: an earlier run's figures (or
+/// `solution.txt`) must not sit beside a new run's report as if they were its own.
 pub fn remove_stale(dir: &Path, names: &[&str]) -> Result<(), Fatal> {
     for name in names {
         let path = dir.join(name);
@@ -39,7 +39,7 @@ pub fn remove_stale(dir: &Path, names: &[&str]) -> Result<(), Fatal> {
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
             Err(e) => {
                 return Err(Fatal(format!(
-                    "{}: cannot remove an earlier run's figure: {e}; choose another --out folder",
+                    "{}: cannot remove an earlier run's file: {e}; choose another --out folder",
                     path.display()
                 )))
             }

@@ -6,7 +6,8 @@ use std::path::PathBuf;
 use catswarm_core::report::{PlanReport, RunReport, Timings, Xy};
 use catswarm_core::verify::Verdict;
 
-/// At most this many violations are listed on stdout; report.json has them all.
+/// At most this many violations (and robots off their goals) are listed on stdout; report.json
+/// has them all.
 const SHOWN_VIOLATIONS: usize = 10;
 
 /// Columns padded to their widest cell; the first `left` columns left-aligned, the rest right.
@@ -67,6 +68,26 @@ fn violation_line(kind: &str, step: usize, agents: &[String], distance: Option<f
     s
 }
 
+/// Why the run stopped, in words.
+fn end_line(end: &str, steps: usize) -> String {
+    match end {
+        "arrived" => format!("every robot on its goal at step {steps}"),
+        "settled" => format!(
+            "at step {steps}, nothing could change any more (no block moving, every robot's \
+             position repeating for {} steps)",
+            catswarm_core::online::SETTLE_STEPS
+        ),
+        "max-steps" => format!("max_steps ran out at step {steps}"),
+        "time-limit" => format!("the time limit stopped it at step {steps}"),
+        "interrupted" => format!("interrupted (Ctrl-C) at the end of step {steps}"),
+        "memory-limit" => format!(
+            "at step {steps}, as many steps as memory allows ({} agent-steps)",
+            catswarm_core::limits::MAX_AGENT_STEPS
+        ),
+        other => format!("{other} at step {steps}"),
+    }
+}
+
 fn verifier_line(violations: usize, reached: usize, robots: usize) -> String {
     let v = if violations == 1 {
         "violation"
@@ -122,6 +143,18 @@ pub fn run(rep: &RunReport, t: &Timings, files: &[PathBuf]) -> String {
         "steps: {}, makespan: {makespan}, sum of costs: {}",
         s.steps, s.sum_of_costs
     );
+    let _ = writeln!(out, "the run ended: {}", end_line(s.end, s.steps));
+    let held: Vec<_> = rep.robots.iter().filter(|r| r.why.is_some()).collect();
+    for r in held.iter().take(SHOWN_VIOLATIONS) {
+        let _ = writeln!(out, "{}: {}", r.name, r.why.as_deref().unwrap_or_default());
+    }
+    if held.len() > SHOWN_VIOLATIONS {
+        let _ = writeln!(
+            out,
+            "... and {} more robots off their goals (report.json says why for each)",
+            held.len() - SHOWN_VIOLATIONS
+        );
+    }
     for v in rep.violations.iter().take(SHOWN_VIOLATIONS) {
         out.push_str(&violation_line(v.kind, v.step, &v.agents, v.distance));
     }

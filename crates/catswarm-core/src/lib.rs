@@ -28,6 +28,7 @@
 //! | [`lacam`] | beyond the paper | the fleet's joint plan on a grid map: LaCAM over PIBT (grid and geometry only) |
 //! | [`run`] | — | what the online phase produced: positions and modes per step |
 //! | [`verify`] | — | the independent verifier of the contract's rules |
+//! | [`solution`] | — | mapf-visualizer's `solution.txt` (LaCAM3's step lines): written from a run, read for the verifier |
 //! | [`report`] | Table 1 | `report.json` and `trajectories.csv` as data (the CLI writes them) |
 //! | [`bench`] | — | benchmark suites on MovingAI maps: instances, deadline, results tables |
 #![forbid(unsafe_code)]
@@ -49,6 +50,7 @@ pub mod run;
 pub mod verify;
 
 pub mod report;
+pub mod solution;
 
 pub mod bench;
 

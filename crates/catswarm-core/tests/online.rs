@@ -258,8 +258,10 @@ max_steps = 500
     assert_success(&sc, &run, &v);
 }
 
+/// Every random choice comes from the scenario's seed: the same seed gives the same tracks,
+/// modes and blocks, and another seed (2) drives the paper's robots differently.
 #[test]
-fn same_seed_gives_the_same_run_and_another_seed_may_not() {
+fn same_seed_gives_the_same_run_and_seed_2_another() {
     let sc = Scenario::paper();
     let (a, _) = run(&sc);
     let (b, _) = run(&sc);
@@ -272,6 +274,10 @@ fn same_seed_gives_the_same_run_and_another_seed_may_not() {
             .collect::<Vec<Vec<Mode>>>()
     };
     assert_eq!(modes(&a), modes(&b));
+    let mut other = sc.clone();
+    other.seed = 2;
+    let (c, _) = run(&other);
+    assert_ne!(a.robots, c.robots, "seed 2 gives the same tracks as seed 1");
 }
 
 /// The lazy, heuristic-guided distance-to-goal field must give exactly the eager Dijkstra's
@@ -398,4 +404,62 @@ fn paper_method_with_spc_can_stay_stuck_in_the_corridor_that_catswarm_clears() {
     let ours = scenario(&corridor_with_one_bay("catswarm", 300));
     let (run_c, v_c) = run(&ours);
     assert_success(&ours, &run_c, &v_c);
+}
+
+/// Issue 11's corridor: a 12 x 5 rect with one free row at y = 2.5; A and B must swap ends and
+/// cannot pass each other.
+fn corridor(method: &str) -> Scenario {
+    scenario(&format!(
+        "name = \"corridor-{method}\"\n[workspace]\nwidth = 12.0\nheight = 5.0\nspherical = false\n\
+         [[obstacles]]\nrect = {{ min = [0.0, 0.0], max = [12.0, 2.0] }}\n\
+         [[obstacles]]\nrect = {{ min = [0.0, 3.0], max = [12.0, 5.0] }}\n\
+         [[robots]]\nname = \"A\"\nstart = [2.0, 2.5]\ngoal = [9.0, 2.5]\n\
+         [[robots]]\nname = \"B\"\nstart = [9.0, 2.5]\ngoal = [2.0, 2.5]\n\
+         [sim]\nmethod = \"{method}\"\n"
+    ))
+}
+
+#[test]
+fn a_robot_off_its_goal_is_never_in_mode_arrived() {
+    for method in ["catswarm", "reactive", "paper"] {
+        let sc = corridor(method);
+        let (run, _) = run(&sc);
+        for (r, track) in sc.robots.iter().zip(&run.robots) {
+            for (t, (p, m)) in track.positions.iter().zip(&track.modes).enumerate() {
+                assert!(
+                    *m != Mode::Arrived || p.distance(r.goal) <= 1e-6,
+                    "{method}: {} in mode arrived at {p:?}, step {t}",
+                    r.name
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_deadlocked_corridor_ends_when_nothing_can_change_and_says_why() {
+    use catswarm_core::run::End;
+    for method in ["catswarm", "reactive", "paper"] {
+        let sc = corridor(method);
+        let (run, v) = run(&sc);
+        assert!(v.violations.is_empty(), "{method}: {:?}", v.violations);
+        assert_eq!(run.end, End::Settled, "{method}");
+        assert!(
+            run.steps < 2 * catswarm_core::online::SETTLE_STEPS + 100,
+            "{method}: {} steps",
+            run.steps
+        );
+        // The paper's method may let one push the other past its goal and get home; whoever
+        // is not home is held by the other.
+        assert!(run.why.iter().any(Option::is_some), "{method}");
+        for (i, other) in [(0, "B"), (1, "A")] {
+            if let Some(why) = run.why[i].as_deref() {
+                assert!(
+                    why.starts_with(&format!("cannot pass {other}"))
+                        && why.contains("one-cell corridor"),
+                    "{method}: {why}"
+                );
+            }
+        }
+    }
 }

@@ -8,5 +8,7 @@ mod fuzz;
 mod lacam;
 mod online;
 mod paper;
+mod props;
+mod report;
 mod suite;
 mod verify;

@@ -3,6 +3,7 @@
 //! with the outside checker `shared/tools/check.py`.
 
 mod blocks;
+mod boundary;
 mod checkpy;
 mod csv;
 

@@ -226,6 +226,15 @@ impl<'w> Planner<'w> {
         if self.among.is_none() {
             self.among = self.plan_among(t, sc, &cur, table, deadline);
         }
+        // A plan of the start alone (every robot home already) has no step: PIBT's step below
+        // keeps them there, or takes them out of a block's way.
+        if self
+            .among
+            .as_ref()
+            .is_some_and(|(plan, _, _)| plan.len() < 2)
+        {
+            self.among = None;
+        }
         let mut cornered = Vec::new();
         let next: Vec<Node> = match self.among.as_mut() {
             Some((plan, at, whole)) => {

@@ -16,15 +16,20 @@ pub mod obstacles;
 
 mod bot;
 mod decide;
+mod end;
 mod fleet;
 mod state;
 mod step;
 mod view;
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use crate::offline::OfflinePath;
+use crate::run::End;
 use crate::run::Run;
 use crate::scenario::Scenario;
 use crate::workspace::Workspace;
+pub use end::SETTLE_STEPS;
 use state::Online;
 
 /// Steps a robot foresees a block keeping its velocity.
@@ -42,7 +47,27 @@ pub fn simulate_with(
     paths: &[OfflinePath],
     progress: &mut dyn FnMut(usize),
 ) -> Run {
-    online(sc, ws, paths, None, progress).0
+    online(sc, ws, paths, None, &mut |t| {
+        progress(t);
+        true
+    })
+    .0
+}
+
+/// [`simulate_with`] that stops at the end of the step during which `stop` became true (Ctrl-C
+/// in the CLI): the `Run` then holds every step done, and its `end` is `Interrupted`.
+pub fn simulate_stoppable(
+    sc: &Scenario,
+    ws: &Workspace,
+    paths: &[OfflinePath],
+    stop: &AtomicBool,
+    progress: &mut dyn FnMut(usize),
+) -> Run {
+    online(sc, ws, paths, None, &mut |t| {
+        progress(t);
+        !stop.load(Ordering::Relaxed)
+    })
+    .0
 }
 
 /// [`simulate`] with a cooperative deadline, checked once before each step: when the clock has
@@ -54,27 +79,49 @@ pub fn simulate_until(
     paths: &[OfflinePath],
     deadline: Option<std::time::Instant>,
 ) -> (Run, bool) {
-    online(sc, ws, paths, deadline, &mut |_| {})
+    online(sc, ws, paths, deadline, &mut |_| true)
 }
 
-/// [`simulate_with`] and [`simulate_until`] in one: the run, and whether the deadline stopped it.
-/// Each step runs the stages of [`Online`] in turn.
+/// [`simulate_until`] that also asks `keep_going(t)` after each step `t`; when it answers
+/// `false` the run stops there, as at a deadline (the flag is `true`). The caller's way to
+/// cancel (the Python module checks for Ctrl-C here); a hook that always answers `true` changes
+/// nothing.
+pub fn simulate_controlled(
+    sc: &Scenario,
+    ws: &Workspace,
+    paths: &[OfflinePath],
+    deadline: Option<std::time::Instant>,
+    keep_going: &mut dyn FnMut(usize) -> bool,
+) -> (Run, bool) {
+    online(sc, ws, paths, deadline, keep_going)
+}
+
+/// [`simulate_with`], [`simulate_until`] and [`simulate_controlled`] in one: the run, and whether
+/// the deadline or the caller stopped it. Each step runs the stages of [`Online`] in turn.
 fn online(
     sc: &Scenario,
     ws: &Workspace,
     paths: &[OfflinePath],
     deadline: Option<std::time::Instant>,
-    progress: &mut dyn FnMut(usize),
+    keep_going: &mut dyn FnMut(usize) -> bool,
 ) -> (Run, bool) {
     let past = || deadline.is_some_and(|d| std::time::Instant::now() >= d);
     let mut s = Online::start(sc, ws, paths);
-    let mut timed_out = false;
+    let mut end = End::MaxSteps;
+    // Memory stays bounded whatever max_steps says: the run keeps at most this many steps.
+    let agents = sc.robots.len() + sc.moving.len();
+    let kept = crate::limits::max_kept_steps(agents).saturating_sub(1);
     for t in 1..=sc.sim.max_steps as usize {
+        if t as u64 > kept {
+            end = End::MemoryLimit;
+            break;
+        }
         if t > 1 && s.all_home() {
+            end = End::Arrived;
             break;
         }
         if past() {
-            timed_out = true;
+            end = End::TimeLimit;
             break;
         }
         s.extend_routes();
@@ -84,7 +131,7 @@ fn online(
             None => {
                 s.plan_fleet(t, deadline);
                 if past() {
-                    timed_out = true;
+                    end = End::TimeLimit;
                     break;
                 }
                 s.check_fleet();
@@ -96,7 +143,18 @@ fn online(
         };
         s.record(&modes);
         s.advance_blocks(t);
-        progress(t);
+        let go = keep_going(t);
+        if s.settled(t) {
+            end = End::Settled;
+            break;
+        }
+        if !go {
+            end = End::Interrupted;
+            break;
+        }
     }
-    (s.finish(), timed_out)
+    let run = s.finish(end);
+    // The caller's stop counts as a deadline for `simulate_controlled`'s flag.
+    let timed_out = matches!(end, End::TimeLimit | End::Interrupted);
+    (run, timed_out)
 }

@@ -208,6 +208,19 @@ mod tests {
         // A point at rest inside, and one on the boundary.
         assert!(seg_enters_poly(p(1.0, 1.0), p(1.0, 1.0), &tri, 1e-6));
         assert!(!seg_enters_poly(p(2.0, 2.0), p(2.0, 2.0), &tri, 1e-6));
+        // At rest inside but within the margin of each edge: not deep enough.
+        for q in [p(1e-7, 1.0), p(1.0, 1e-7), p(2.0 - 1e-7, 2.0 - 1e-7)] {
+            assert!(!seg_enters_poly(q, q, &tri, 1e-6), "{q}");
+        }
+        // Parallel to an edge, inside but within the margin of it: not deep enough; just past
+        // the margin: deep.
+        assert!(!seg_enters_poly(p(0.5, 0.5e-6), p(3.0, 0.5e-6), &tri, 1e-6));
+        assert!(!seg_enters_poly(p(0.5e-6, 0.5), p(0.5e-6, 3.0), &tri, 1e-6));
+        assert!(seg_enters_poly(p(0.5, 2e-6), p(3.0, 2e-6), &tri, 1e-6));
+        assert!(seg_enters_poly(p(2e-6, 0.5), p(2e-6, 3.0), &tri, 1e-6));
+        // Straight up through the middle, and straight up beside it.
+        assert!(seg_enters_poly(p(1.0, -1.0), p(1.0, 5.0), &tri, 1e-6));
+        assert!(!seg_enters_poly(p(-1.0, -1.0), p(-1.0, 5.0), &tri, 1e-6));
     }
 
     /// Dense sampling (check.py's method with 4,001 points instead of 33) never finds a deep
@@ -249,6 +262,62 @@ mod tests {
         }
         // The random moves do enter polygons, and sampling nearly always agrees.
         assert!(hits > 300 && both * 100 >= hits * 99, "{hits} {both}");
+    }
+
+    /// Whether `q` is inside `poly` by its winding number (angles summed), not by ray casting.
+    fn winds(q: Point, poly: &[Point]) -> bool {
+        let n = poly.len();
+        let turn: f64 = (0..n)
+            .map(|i| {
+                let (u, v) = (poly[i] - q, poly[(i + 1) % n] - q);
+                u.perp_dot(v).atan2(u.dot(v))
+            })
+            .sum();
+        turn.abs() > std::f64::consts::PI
+    }
+
+    /// Two-sided, with a margin (0.05) large enough for sampling to see: every move that samples
+    /// show going deeper than the margin inside a polygon is an entry for the exact test, and
+    /// every entry it reports has samples deeper than the margin less 1e-3 (depth changes by at
+    /// most the samples' spacing, under 6e-4). Inside is judged here by winding number, so ray
+    /// casting (`point_in_poly`) is checked too.
+    #[test]
+    fn polygon_entry_is_bracketed_by_sampling_at_two_margins() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let (m, mut entries, mut misses) = (0.05, 0, 0);
+        for _ in 0..1000 {
+            let n = rng.gen_range(3..9);
+            let mut angles: Vec<f64> = (0..n)
+                .map(|_| rng.gen_range(0.0..std::f64::consts::TAU))
+                .collect();
+            angles.sort_by(f64::total_cmp);
+            let poly: Vec<Point> = angles
+                .iter()
+                .map(|a| {
+                    let r = rng.gen_range(0.2..2.0);
+                    p(r * a.cos(), r * a.sin())
+                })
+                .collect();
+            let a = p(rng.gen_range(-2.5..2.5), rng.gen_range(-2.5..2.5));
+            let b = a + p(rng.gen_range(-1.5..1.5), rng.gen_range(-1.5..1.5));
+            let deep = |margin: f64| {
+                (0..=4000).any(|k| {
+                    let q = a + (b - a) * (k as f64 / 4000.0);
+                    winds(q, &poly)
+                        && (0..n).all(|i| seg_point_dist(poly[i], poly[(i + 1) % n], q) > margin)
+                })
+            };
+            let exact = seg_enters_poly(a, b, &poly, m);
+            assert!(exact || !deep(m), "a deep point missed: {a} {b} {poly:?}");
+            assert!(
+                !exact || deep(m - 1e-3),
+                "an entry no sample sees: {a} {b} {poly:?}"
+            );
+            entries += exact as usize;
+            misses += (!exact) as usize;
+        }
+        assert!(entries > 100 && misses > 100, "{entries} {misses}");
     }
 
     #[test]
