@@ -558,7 +558,9 @@ fn arrival_step_is_the_return_of_a_robot_that_left_its_goal() {
     case.file("corridor.map", "type octile\nheight 1\nwidth 5\nmap\n.....\n")
         .file(
             "s.toml",
-            "[workspace]\nmap = \"corridor.map\"\n\
+            // The reactive layer's escape: among blocks on a grid map the catswarm method plans
+            // with them instead (crates/catswarm-core/tests/dynamic.rs tests its step aside).
+            "[workspace]\nmap = \"corridor.map\"\n[sim]\nmethod = \"reactive\"\n\
              [[moving_obstacles]]\nname = \"M\"\ncenter = [1.0, 0.0]\nsize = [1.0, 1.0]\nvelocity = [1.0, 0.0]\n\
              [[robots]]\nname = \"R\"\nstart = [4.0, 0.0]\ngoal = [4.0, 0.0]\n",
         );

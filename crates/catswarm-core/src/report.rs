@@ -50,6 +50,18 @@ pub struct RunReport {
     /// The run was stopped early (Ctrl-C) at the end of step `summary.steps`: what is written
     /// is that partial run, consistent in itself (beyond the contract).
     pub interrupted: bool,
+    /// Robots the grid planner could not keep clear of the blocks at a step, and why (beyond
+    /// the contract; left out when there are none).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub cornered: Vec<CorneredEntry>,
+}
+
+/// A robot whose move at `step` no plan found kept clear of the blocks.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CorneredEntry {
+    pub step: usize,
+    pub robot: String,
+    pub reason: &'static str,
 }
 
 /// The run's figures.
@@ -247,6 +259,15 @@ impl RunReport {
             robots,
             violations,
             interrupted: run.end == crate::run::End::Interrupted,
+            cornered: run
+                .cornered
+                .iter()
+                .map(|c| CorneredEntry {
+                    step: c.step,
+                    robot: sc.robots[c.robot].name.clone(),
+                    reason: c.reason,
+                })
+                .collect(),
         }
     }
 

@@ -121,4 +121,15 @@ pub struct Run {
     /// Per robot in scenario order: why it is not on its goal at the end (`None` when it is),
     /// e.g. `cannot pass B in a one-cell corridor at [4, 2.5] from step 23`.
     pub why: Vec<Option<String>>,
+    /// Robots the grid planner could not keep clear of the blocks, and why (beyond the paper).
+    pub cornered: Vec<CorneredAt>,
+}
+
+/// A robot whose move at `step` the grid planner could not keep clear of the blocks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CorneredAt {
+    pub step: usize,
+    pub robot: usize,
+    /// Why, as [`crate::lacam::Reason::as_str`] says it.
+    pub reason: &'static str,
 }

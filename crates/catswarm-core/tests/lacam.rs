@@ -219,10 +219,10 @@ fn catswarm_plans_a_dense_map_jointly_within_half_again_the_lower_bound() {
     assert!(run.robots.iter().all(|t| t.modes.iter().all(planned)));
 }
 
-/// A block crosses the fleet's plan: the plan is dropped before the block comes near, the
-/// robots get out of its way on their own, and still arrive; the verifier finds nothing.
+/// A block crosses the fleet's way: the fleet plans with it (the reactive layer, whose seek and
+/// track modes would show, is not needed), arrives, and the verifier finds nothing.
 #[test]
-fn plan_is_dropped_when_a_block_comes_near_and_the_run_stays_safe() {
+fn a_block_crossing_the_fleets_way_is_planned_around_without_the_reactive_layer() {
     let sc = load(
         "seed = 2\n[workspace]\nmap = \"empty-8-8.map\"\n\
          [[robots]]\nname = \"a\"\nstart = [0.0, 3.0]\ngoal = [7.0, 3.0]\n\
@@ -234,9 +234,12 @@ fn plan_is_dropped_when_a_block_comes_near_and_the_run_stays_safe() {
     let (run, v) = run(&sc);
     assert!(v.violations.is_empty(), "{:?}", v.violations);
     assert!(v.reached.iter().all(|&r| r));
-    let reactive = |m: &Mode| matches!(m, Mode::Seek | Mode::Track);
-    assert!(
-        run.robots.iter().any(|t| t.modes.iter().any(reactive)),
-        "the block should have sent some robot off the plan"
-    );
+    let planned = |m: &Mode| matches!(m, Mode::Start | Mode::Path | Mode::Wait | Mode::Arrived);
+    assert!(run.robots.iter().all(|t| t.modes.iter().all(planned)));
+    // The block does cross row 3 or 4 while the robots are on their way.
+    let crossing = run.blocks[0]
+        .iter()
+        .take(run.steps / 2 + 1)
+        .any(|c| (2.0..=5.0).contains(&c.y));
+    assert!(crossing);
 }

@@ -3,6 +3,7 @@
 
 mod bench;
 mod continuous;
+mod dynamic;
 mod fuzz;
 mod lacam;
 mod online;

@@ -126,15 +126,20 @@ fn online(
         }
         s.extend_routes();
         s.index();
-        s.plan_fleet(t, deadline);
-        if past() {
-            end = End::TimeLimit;
-            break;
-        }
-        s.check_fleet();
-        let modes = match s.follow_fleet() {
+        let modes = match s.step_among(t, deadline) {
             Some(modes) => modes,
-            None => s.settle_all(t),
+            None => {
+                s.plan_fleet(t, deadline);
+                if past() {
+                    end = End::TimeLimit;
+                    break;
+                }
+                s.check_fleet();
+                match s.follow_fleet() {
+                    Some(modes) => modes,
+                    None => s.settle_all(t),
+                }
+            }
         };
         s.record(&modes);
         s.advance_blocks(t);

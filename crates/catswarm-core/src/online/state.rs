@@ -7,13 +7,14 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::geometry::{Point, SAME_POINT};
+use crate::lacam::BlockTable;
 use crate::offline::OfflinePath;
 use crate::online::bot::Bot;
 use crate::online::csa;
 use crate::online::deadlock::{self, STALL_STEPS};
 use crate::online::detect::SpatialHash;
 use crate::online::end::{self, Watch};
-use crate::online::fleet::{FleetPlan, Planner};
+use crate::online::fleet::{FleetPlan, Planner, TABLE_STEPS};
 use crate::online::navigate::GoalFields;
 use crate::online::obstacles::Blocks;
 use crate::online::step::Step;
@@ -51,9 +52,16 @@ pub(super) struct Online<'a> {
     run: Run,
     planner: Planner<'a>,
     fleet: Option<FleetPlan>,
-    /// This step's frame, made by [`Online::index`]: positions and the blocks' foreseen centres.
+    /// This step's frame, made by [`Online::index`]: positions and the blocks' foreseen centres
+    /// (as far as the reactive layer foresees them).
     pos: Vec<Point>,
     future_now: Vec<Vec<Point>>,
+    /// Steps the reactive layer foresees the blocks.
+    lookahead: usize,
+    /// Whether the fleet plans among the blocks (a grid map with blocks, `method = "catswarm"`),
+    /// and then the blocks' table, moved on every step.
+    among: bool,
+    table: Option<BlockTable>,
     /// Whether anything still changes (see [`end`]).
     watch: Watch,
 }
@@ -83,7 +91,16 @@ impl<'a> Online<'a> {
         // The paper's robots know the blocks' next positions only (Algorithm 2).
         let extended = sc.sim.method != Method::Paper;
         let lookahead = if extended { LOOKAHEAD } else { 0 };
-        for _ in 0..=lookahead {
+        let planner = Planner::new(sc);
+        // Among blocks the grid planner foresees them further (its table); the reactive layer
+        // still sees `lookahead` steps of it.
+        let among = planner.among_blocks(sc);
+        let ahead = if among {
+            TABLE_STEPS.max(lookahead)
+        } else {
+            lookahead
+        };
+        for _ in 0..=ahead {
             blocks.advance(&sc.world, &mut block_rng);
             future.push_back(blocks.centers.clone());
         }
@@ -124,10 +141,13 @@ impl<'a> Online<'a> {
             hash: SpatialHash::new((sep + 2.0 * hop).max(ws.resolution), lo, hi),
             near_blocks: BlockIndex::new(lo, hi),
             run: Run::default(),
-            planner: Planner::new(sc),
+            planner,
             fleet: None,
             pos: Vec::new(),
             future_now: Vec::new(),
+            lookahead,
+            among,
+            table: None,
             watch,
         }
     }
@@ -165,7 +185,12 @@ impl<'a> Online<'a> {
     /// This step's frame: the blocks' foreseen centres and the parts of the workspace they may
     /// sweep, the robots' positions and their spatial hash.
     pub(super) fn index(&mut self) {
-        self.future_now = self.future.iter().cloned().collect();
+        self.future_now = self
+            .future
+            .iter()
+            .take(self.lookahead + 2)
+            .cloned()
+            .collect();
         let sweep: Vec<(Point, Point)> = (0..self.half.len())
             .map(|k| {
                 let it = self.future_now.iter().map(|f| f[k]);
@@ -179,6 +204,37 @@ impl<'a> Online<'a> {
             .rebuild(&sweep, &self.half, self.clear + 1e-6 + 2.0 * self.hop);
         self.pos = self.bots.iter().map(|b| b.pos).collect();
         self.hash.rebuild(&self.pos);
+    }
+
+    /// Among blocks, the fleet's step from the joint plan made with them (see
+    /// [`Planner::step_among`]): every robot's mode, or `None` when the fleet does not plan
+    /// among blocks (and the stages below run).
+    pub(super) fn step_among(
+        &mut self,
+        t: usize,
+        deadline: Option<std::time::Instant>,
+    ) -> Option<Vec<Mode>> {
+        if !self.among {
+            return None;
+        }
+        // The table moves on with the blocks: the step now past is dropped, the one newly
+        // foreseen added.
+        let table = match self.table.as_mut() {
+            Some(tb) => {
+                tb.shift(self.ws, &self.future[tb.horizon()]);
+                tb
+            }
+            None => {
+                let future: Vec<Vec<Point>> = self.future.iter().cloned().collect();
+                let tb = BlockTable::new(self.ws, &future, &self.half, self.clear);
+                self.table.insert(tb)
+            }
+        };
+        let (next, cornered) = self
+            .planner
+            .step_among(t, self.sc, self.ws, &self.bots, table, deadline)?;
+        self.run.cornered.extend(cornered);
+        Some(follow_plan(&mut self.bots, &next))
     }
 
     /// Plans the fleet on a grid map when no plan is being followed (see [`super::fleet`]).
@@ -223,23 +279,7 @@ impl<'a> Online<'a> {
     /// followed.
     pub(super) fn follow_fleet(&mut self) -> Option<Vec<Mode>> {
         let plan = self.fleet.as_mut()?;
-        let next = plan.advance();
-        let modes = self
-            .bots
-            .iter_mut()
-            .zip(next)
-            .map(|(b, &q)| {
-                let moved = q != b.pos;
-                b.pos = q;
-                // On the plan a robot may cross its goal and leave it again.
-                b.arrived = false;
-                if moved {
-                    Mode::Path
-                } else {
-                    Mode::Wait
-                }
-            })
-            .collect();
+        let modes = follow_plan(&mut self.bots, plan.advance());
         if plan.done() {
             self.fleet = None;
         }
@@ -389,4 +429,22 @@ impl<'a> Online<'a> {
         self.run.blocks = self.block_tracks;
         self.run
     }
+}
+
+/// Moves every robot to its next position on a joint plan: `path` when it moves, `wait` when not.
+fn follow_plan(bots: &mut [Bot], next: &[Point]) -> Vec<Mode> {
+    bots.iter_mut()
+        .zip(next)
+        .map(|(b, &q)| {
+            let moved = q != b.pos;
+            b.pos = q;
+            // On the plan a robot may cross its goal and leave it again.
+            b.arrived = false;
+            if moved {
+                Mode::Path
+            } else {
+                Mode::Wait
+            }
+        })
+        .collect()
 }
