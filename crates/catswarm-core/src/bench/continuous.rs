@@ -12,6 +12,7 @@ use rand_chacha::ChaCha8Rng;
 use super::Instance;
 use crate::geometry::Point;
 use crate::scenario::{Format, InputError, Scenario, Source};
+use crate::workspace::DIRS;
 
 /// `N` robots evenly on a circle, each bound for the antipodal point.
 pub const RING: &str = "@ring";
@@ -74,17 +75,8 @@ pub fn continuous_scenario(inst: &Instance) -> Result<Scenario, InputError> {
     );
     let _ = writeln!(s, "max_steps = {}", inst.max_steps.unwrap_or(3000));
     for (k, b) in blocks.iter().enumerate() {
-        let dirs = [
-            (1, 0),
-            (1, 1),
-            (0, 1),
-            (-1, 1),
-            (-1, 0),
-            (-1, -1),
-            (0, -1),
-            (1, -1),
-        ];
-        let (vx, vy) = dirs[rng.gen_range(0..dirs.len())];
+        // The paper's eight directions, one step a step.
+        let (vx, vy) = DIRS[rng.gen_range(0..DIRS.len())];
         let p = c + *b;
         let _ = writeln!(
             s,
