@@ -37,6 +37,22 @@ pub fn is_generated(map: &str) -> bool {
 /// The instance's scenario: the world, robots and blocks drawn from the instance's seed (the
 /// `.scen` number is drawn into it too, so `scen = "1-5"` gives five different discs).
 pub fn continuous_scenario(inst: &Instance) -> Result<Scenario, InputError> {
+    let s = continuous_toml(inst);
+    let label = format!("bench instance {}", inst.name());
+    let src = Source {
+        path: &label,
+        stem: &label,
+        text: &s,
+        format: Format::Toml,
+    };
+    Scenario::load(src, &mut |name| {
+        Err(format!("a generated world names no file `{name}`"))
+    })
+}
+
+/// The scenario file of a generated instance, as [`continuous_scenario`] reads it (write it out
+/// to run the instance with `catswarm run`).
+pub fn continuous_toml(inst: &Instance) -> String {
     let mut rng = ChaCha8Rng::seed_from_u64(inst.seed);
     rng.set_stream(u64::from(inst.scen));
     let n = inst.robots;
@@ -92,16 +108,7 @@ pub fn continuous_scenario(inst: &Instance) -> Result<Scenario, InputError> {
             a.x, a.y, b.x, b.y
         );
     }
-    let label = format!("bench instance {}", inst.name());
-    let src = Source {
-        path: &label,
-        stem: &label,
-        text: &s,
-        format: Format::Toml,
-    };
-    Scenario::load(src, &mut |name| {
-        Err(format!("a generated world names no file `{name}`"))
-    })
+    s
 }
 
 /// `count` points in the disc of radius `r` about the origin, each at least `gap` from the
