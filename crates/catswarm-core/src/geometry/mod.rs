@@ -8,7 +8,7 @@ mod segment;
 
 pub use circle::{segment_circle_distance, smallest_enclosing_circle};
 pub use polygon::{point_in_polygon, polygon_distance, segment_enters_polygon};
-pub use rect::{point_rect_distance, segment_rect_distance};
+pub use rect::{point_rect_distance, robot_block_distance, segment_rect_distance};
 pub use segment::{closest_approach, segment_point_distance, segment_segment_distance};
 
 /// Tolerance on the contract's distances. The verifier flags a distance below `limit - 1e-7`;

@@ -291,36 +291,8 @@ fn search(
             open.pop();
             continue;
         };
-        // Grow the constraint tree below `c` by the next robot in order: every node it may take.
-        let depth = constraints[c as usize].depth as usize;
-        if depth < n {
-            let who = v.order[depth];
-            let at = v.config[who as usize];
-            let mut next: Vec<u32> = g.neighbors(at).to_vec();
-            next.push(at);
-            if let Some(t) = table {
-                // A move the blocks cut can never be part of a valid configuration.
-                let s = v.depth as usize + 1;
-                next.retain(|&w| t.allowed(s, at, w));
-            }
-            next.shuffle(&mut rng);
-            for node in next {
-                v.tree.push_back(constraints.len() as u32);
-                constraints.push(Constraint {
-                    parent: c,
-                    who,
-                    node,
-                    depth: depth as u32 + 1,
-                });
-            }
-        }
-        fixed.clear();
-        let mut k = c;
-        while constraints[k as usize].parent != ROOT {
-            let x = &constraints[k as usize];
-            fixed.push((x.who, x.node));
-            k = x.parent;
-        }
+        grow(&mut constraints, v, c, g, table, &mut rng);
+        fixed_by(&constraints, c, &mut fixed);
         let config = visits[top as usize].config.clone();
         let order = std::mem::take(&mut visits[top as usize].order);
         let depth = visits[top as usize].depth;
@@ -345,23 +317,69 @@ fn search(
             open.push(id);
             continue;
         }
-        let parent = &visits[top as usize];
-        let priority: Vec<f32> = (0..n)
-            .map(|i| {
-                let p = parent.priority[i];
-                if next[i] == goal[i] {
-                    p.fract()
-                } else {
-                    p + 1.0
-                }
-            })
-            .collect();
+        let priority = child_priority(&visits[top as usize].priority, &next, &goal);
         let id = visits.len() as u32;
         visits.push(visit(next, top, depth + 1, priority, table));
         seen.insert(next_key, id);
         open.push(id);
     }
     Outcome::NoPlan
+}
+
+/// Grows the constraint tree below `c` by the next robot in the visit's order: every node it may
+/// take (among blocks, only the moves the table leaves clear), in an order drawn from `rng`.
+fn grow(
+    constraints: &mut Vec<Constraint>,
+    v: &mut Visit,
+    c: u32,
+    g: &Graph<'_>,
+    table: Option<&BlockTable>,
+    rng: &mut ChaCha8Rng,
+) {
+    let depth = constraints[c as usize].depth as usize;
+    if depth >= v.order.len() {
+        return;
+    }
+    let who = v.order[depth];
+    let at = v.config[who as usize];
+    let mut next: Vec<u32> = g.neighbors(at).to_vec();
+    next.push(at);
+    if let Some(t) = table {
+        // A move the blocks cut can never be part of a valid configuration.
+        let s = v.depth as usize + 1;
+        next.retain(|&w| t.allowed(s, at, w));
+    }
+    next.shuffle(rng);
+    for node in next {
+        v.tree.push_back(constraints.len() as u32);
+        constraints.push(Constraint {
+            parent: c,
+            who,
+            node,
+            depth: depth as u32 + 1,
+        });
+    }
+}
+
+/// The (robot, node) pairs constraint `c` and its ancestors fix, deepest first.
+fn fixed_by(constraints: &[Constraint], c: u32, fixed: &mut Vec<(u32, u32)>) {
+    fixed.clear();
+    let mut k = c;
+    while constraints[k as usize].parent != ROOT {
+        let x = &constraints[k as usize];
+        fixed.push((x.who, x.node));
+        k = x.parent;
+    }
+}
+
+/// A child's priorities: a robot on its goal keeps only the fraction (its tie-break), every other
+/// robot gains one (PIBT's rule).
+fn child_priority(parent: &[f32], next: &[u32], goal: &[u32]) -> Vec<f32> {
+    parent
+        .iter()
+        .zip(next.iter().zip(goal))
+        .map(|(&p, (a, b))| if a == b { p.fract() } else { p + 1.0 })
+        .collect()
 }
 
 /// A new visit with its root constraint (none fixed) and its order: highest priority first,

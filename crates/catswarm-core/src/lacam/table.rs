@@ -10,8 +10,7 @@
 
 use std::collections::VecDeque;
 
-use crate::geometry::Point;
-use crate::online::obstacles::robot_block_distance;
+use crate::geometry::{robot_block_distance, Point};
 use crate::workspace::{Node, Workspace};
 
 /// Steps a table may hold (one bit per step in `near`, one more for `doomed`).

@@ -99,15 +99,4 @@ impl Blocks {
     }
 }
 
-/// Least distance between a robot moving `p0`→`p1` and block `[c0 ± half]`→`[c1 ± half]` over one
-/// step: in the block's frame the robot's motion is the segment `p0 - c0` → `p1 - c1`.
-pub fn robot_block_distance(p0: Point, p1: Point, c0: Point, c1: Point, half: Point) -> f64 {
-    let (a, b) = (p0 - c0, p1 - c1);
-    // Far apart on either axis: the gap on that axis bounds the distance from below, and most
-    // pairs are far, so skip the exact test.
-    let gap = (a.abs().min(b.abs()) - half).max(Point::ZERO);
-    if a.x.signum() == b.x.signum() && a.y.signum() == b.y.signum() && gap.max_element() > 4.0 {
-        return gap.max_element();
-    }
-    crate::geometry::segment_rect_distance(a, b, -half, half)
-}
+pub use crate::geometry::robot_block_distance;
