@@ -1,11 +1,9 @@
 //! Continuous worlds at scale: the generated `@ring` and `@disc` instances, run and verified.
 
 use catswarm_core::bench::{continuous_scenario, Instance, Separation, DISC, RING};
-use catswarm_core::offline::plan_all;
-use catswarm_core::online::simulate;
 use catswarm_core::scenario::Method;
-use catswarm_core::verify::{verify, Trajectories};
-use catswarm_core::Workspace;
+
+use crate::common::run;
 
 fn instance(map: &str, robots: usize, blocks: usize) -> Instance {
     Instance {
@@ -70,16 +68,7 @@ fn disc_pairs_and_blocks_are_drawn_from_the_seed_apart_from_each_other() {
 #[test]
 fn ring_of_150_brings_every_robot_home_without_a_touch() {
     let sc = continuous_scenario(&instance(RING, 150, 0)).unwrap();
-    let ws = Workspace::new(&sc.world);
-    let paths = plan_all(&ws, &sc.robots, &sc.apf).unwrap();
-    let run = simulate(&sc, &ws, &paths);
-    let v = verify(
-        &sc,
-        &Trajectories {
-            robots: run.robots.iter().map(|r| r.positions.clone()).collect(),
-            blocks: run.blocks.clone(),
-        },
-    );
+    let (run, v) = run(&sc);
     assert!(
         v.violations.is_empty(),
         "{:?}",

@@ -3,13 +3,12 @@
 
 use catswarm_core::geometry::closest_approach;
 use catswarm_core::lacam::{cost, solve, Budget, Outcome};
-use catswarm_core::offline::plan_all;
-use catswarm_core::online::simulate;
-use catswarm_core::run::{Mode, Run};
+use catswarm_core::run::Mode;
 use catswarm_core::scenario::{Format, Scenario, Source};
-use catswarm_core::verify::{verify, Trajectories, Verdict};
 use catswarm_core::workspace::Node;
 use catswarm_core::Workspace;
+
+use crate::common::run;
 
 /// A scenario whose files come from tests/data, or from `extra` (name, text) pairs.
 fn load(text: &str, extra: &[(&str, &str)]) -> Scenario {
@@ -89,18 +88,6 @@ fn assert_plan_safe(ws: &Workspace, plan: &[Vec<Node>], starts: &[Node], goals: 
             }
         }
     }
-}
-
-fn run(sc: &Scenario) -> (Run, Verdict) {
-    let ws = Workspace::for_scenario(sc);
-    let paths = plan_all(&ws, &sc.robots, &sc.apf).unwrap_or_else(|e| panic!("{e}"));
-    let run = simulate(sc, &ws, &paths);
-    let t = Trajectories {
-        robots: run.robots.iter().map(|r| r.positions.clone()).collect(),
-        blocks: run.blocks.clone(),
-    };
-    let v = verify(sc, &t);
-    (run, v)
 }
 
 #[test]

@@ -1,35 +1,12 @@
 //! The online phase end to end: scenarios the paper's method must get through, each checked by
 //! the independent verifier.
 
-use catswarm_core::offline::plan_all;
-use catswarm_core::online::simulate;
 use catswarm_core::run::{Mode, Run};
-use catswarm_core::scenario::{Format, Scenario, Source};
-use catswarm_core::verify::{verify, Trajectories, Verdict};
+use catswarm_core::scenario::Scenario;
+use catswarm_core::verify::Verdict;
+
+use crate::common::{run, scenario};
 use catswarm_core::{Point, Workspace};
-
-fn scenario(text: &str) -> Scenario {
-    let src = Source {
-        path: "test.toml",
-        stem: "test",
-        text,
-        format: Format::Toml,
-    };
-    Scenario::load(src, &mut |_| Err("no files in this test".into()))
-        .unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn run(sc: &Scenario) -> (Run, Verdict) {
-    let ws = Workspace::new(&sc.world);
-    let paths = plan_all(&ws, &sc.robots, &sc.apf).unwrap_or_else(|e| panic!("{e}"));
-    let run = simulate(sc, &ws, &paths);
-    let t = Trajectories {
-        robots: run.robots.iter().map(|r| r.positions.clone()).collect(),
-        blocks: run.blocks.clone(),
-    };
-    let verdict = verify(sc, &t);
-    (run, verdict)
-}
 
 fn assert_success(sc: &Scenario, run: &Run, v: &Verdict) {
     assert!(

@@ -1,11 +1,9 @@
 //! `method = "paper"` runs Algorithm 4 as the paper writes it; each of catswarm's departures is a
 //! `[csa]` setting of its own, so what each buys can be measured (docs/paper.md).
 
-use catswarm_core::offline::plan_all;
-use catswarm_core::online::simulate;
 use catswarm_core::scenario::{Fitness, Format, Method, Scenario, SeekCount, Source};
-use catswarm_core::verify::{verify, Trajectories, Verdict};
-use catswarm_core::Workspace;
+
+use crate::common::run;
 
 /// The paper's 12 robots with `lines` added under `[sim]` and `[csa]`.
 fn paper_with(sim: &str, csa: &str) -> Result<Scenario, String> {
@@ -19,18 +17,6 @@ fn paper_with(sim: &str, csa: &str) -> Result<Scenario, String> {
         format: Format::Toml,
     };
     Scenario::load(src, &mut |_| Err("no files in this test".into())).map_err(|e| e.to_string())
-}
-
-fn run(sc: &Scenario) -> (catswarm_core::run::Run, Verdict) {
-    let ws = Workspace::new(&sc.world);
-    let paths = plan_all(&ws, &sc.robots, &sc.apf).unwrap_or_else(|e| panic!("{e}"));
-    let run = simulate(sc, &ws, &paths);
-    let t = Trajectories {
-        robots: run.robots.iter().map(|r| r.positions.clone()).collect(),
-        blocks: run.blocks.clone(),
-    };
-    let v = verify(sc, &t);
-    (run, v)
 }
 
 #[test]

@@ -2,6 +2,7 @@
 //! subject.
 
 mod bench;
+mod common;
 mod continuous;
 mod dynamic;
 mod fuzz;

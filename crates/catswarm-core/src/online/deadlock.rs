@@ -40,14 +40,15 @@ pub(crate) fn resolve(
     t: usize,
     fields: &mut GoalFields,
 ) -> usize {
-    release(bots, ws, sep, t, fields);
-    issue(bots, ws, hash, sep, t, fields)
+    // The longest move in one step (the contract's speed limit).
+    let hop = ws.resolution * std::f64::consts::SQRT_2;
+    release(bots, ws, sep + hop, t, fields);
+    issue(bots, ws, hash, (sep, hop), t, fields)
 }
 
 /// Ends the orders that are done: the served robot has passed (its way ahead keeps clear of
-/// us), arrived, or time is up.
-fn release(bots: &mut [Bot], ws: &Workspace, sep: f64, t: usize, fields: &mut GoalFields) {
-    let hop = ws.resolution * std::f64::consts::SQRT_2;
+/// us by more than `reach`), arrived, or time is up.
+fn release(bots: &mut [Bot], ws: &Workspace, reach: f64, t: usize, fields: &mut GoalFields) {
     for i in 0..bots.len() {
         let Some(e) = bots[i].evade.clone() else {
             continue;
@@ -58,7 +59,7 @@ fn release(bots: &mut [Bot], ws: &Workspace, sep: f64, t: usize, fields: &mut Go
             .ahead(PATH_HORIZON)
             .iter()
             .chain(std::iter::once(&served.pos))
-            .all(|p| p.distance(bots[i].pos) > sep + hop);
+            .all(|p| p.distance(bots[i].pos) > reach);
         if t > e.deadline || (at_refuge && (clear || served.arrived)) {
             bots[i].evade = None;
             if bots[i].replan(i, ws, fields) {
@@ -74,11 +75,10 @@ fn issue(
     bots: &mut [Bot],
     ws: &Workspace,
     hash: &SpatialHash,
-    sep: f64,
+    (sep, hop): (f64, f64),
     t: usize,
     fields: &mut GoalFields,
 ) -> usize {
-    let hop = ws.resolution * std::f64::consts::SQRT_2;
     let mut resolved = 0;
     let mut order: Vec<usize> = (0..bots.len())
         .filter(|&i| !bots[i].arrived && bots[i].stall >= STALL_STEPS && bots[i].script.is_empty())

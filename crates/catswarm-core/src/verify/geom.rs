@@ -223,29 +223,37 @@ mod tests {
         assert!(!seg_enters_poly(p(-1.0, -1.0), p(-1.0, 5.0), &tri, 1e-6));
     }
 
+    /// A random star-shaped polygon (simple, often not convex) about the origin, and a random
+    /// move near it.
+    fn star_and_move(rng: &mut rand_chacha::ChaCha8Rng) -> (Vec<Point>, Point, Point) {
+        use rand::Rng;
+        let n = rng.gen_range(3..9);
+        let mut angles: Vec<f64> = (0..n)
+            .map(|_| rng.gen_range(0.0..std::f64::consts::TAU))
+            .collect();
+        angles.sort_by(f64::total_cmp);
+        let poly: Vec<Point> = angles
+            .iter()
+            .map(|a| {
+                let r = rng.gen_range(0.2..2.0);
+                p(r * a.cos(), r * a.sin())
+            })
+            .collect();
+        let a = p(rng.gen_range(-2.5..2.5), rng.gen_range(-2.5..2.5));
+        let b = a + p(rng.gen_range(-1.5..1.5), rng.gen_range(-1.5..1.5));
+        (poly, a, b)
+    }
+
     /// Dense sampling (check.py's method with 4,001 points instead of 33) never finds a deep
     /// point that the exact test misses, on random star-shaped (so simple, often non-convex)
     /// polygons and random moves.
     #[test]
     fn polygon_entry_finds_whatever_sampling_finds() {
-        use rand::{Rng, SeedableRng};
+        use rand::SeedableRng;
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
         let (mut hits, mut both) = (0, 0);
         for _ in 0..2000 {
-            let n = rng.gen_range(3..9);
-            let mut angles: Vec<f64> = (0..n)
-                .map(|_| rng.gen_range(0.0..std::f64::consts::TAU))
-                .collect();
-            angles.sort_by(f64::total_cmp);
-            let poly: Vec<Point> = angles
-                .iter()
-                .map(|a| {
-                    let r = rng.gen_range(0.2..2.0);
-                    p(r * a.cos(), r * a.sin())
-                })
-                .collect();
-            let a = p(rng.gen_range(-2.5..2.5), rng.gen_range(-2.5..2.5));
-            let b = a + p(rng.gen_range(-1.5..1.5), rng.gen_range(-1.5..1.5));
+            let (poly, a, b) = star_and_move(&mut rng);
             let exact = seg_enters_poly(a, b, &poly, 1e-6);
             let n = poly.len();
             let sampled = (0..=4000).any(|k| {
@@ -283,24 +291,12 @@ mod tests {
     /// casting (`point_in_poly`) is checked too.
     #[test]
     fn polygon_entry_is_bracketed_by_sampling_at_two_margins() {
-        use rand::{Rng, SeedableRng};
+        use rand::SeedableRng;
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
         let (m, mut entries, mut misses) = (0.05, 0, 0);
         for _ in 0..1000 {
-            let n = rng.gen_range(3..9);
-            let mut angles: Vec<f64> = (0..n)
-                .map(|_| rng.gen_range(0.0..std::f64::consts::TAU))
-                .collect();
-            angles.sort_by(f64::total_cmp);
-            let poly: Vec<Point> = angles
-                .iter()
-                .map(|a| {
-                    let r = rng.gen_range(0.2..2.0);
-                    p(r * a.cos(), r * a.sin())
-                })
-                .collect();
-            let a = p(rng.gen_range(-2.5..2.5), rng.gen_range(-2.5..2.5));
-            let b = a + p(rng.gen_range(-1.5..1.5), rng.gen_range(-1.5..1.5));
+            let (poly, a, b) = star_and_move(&mut rng);
+            let n = poly.len();
             let deep = |margin: f64| {
                 (0..=4000).any(|k| {
                     let q = a + (b - a) * (k as f64 / 4000.0);
