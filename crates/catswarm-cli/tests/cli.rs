@@ -92,6 +92,16 @@ impl Case {
         self.path().join("out")
     }
 
+    /// The names of the files in the out folder, sorted.
+    fn out_names(&self) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(self.out())
+            .expect("the out folder exists")
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
     fn run(&self, scenario: &str) -> Output {
         catswarm(self.path(), &["run", scenario, "--out", "out"])
     }
@@ -284,12 +294,7 @@ fn demo_writes_the_four_figures_beside_the_report() {
 fn no_figures_writes_only_the_report_and_trajectories() {
     let case = Case::new();
     catswarm(case.path(), &["demo", "--out", "out", "--no-figures"]);
-    let mut names: Vec<String> = std::fs::read_dir(case.out())
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    assert_eq!(names, ["report.json", "trajectories.csv"]);
+    assert_eq!(case.out_names(), ["report.json", "trajectories.csv"]);
 }
 
 #[test]

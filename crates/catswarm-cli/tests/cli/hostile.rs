@@ -240,12 +240,7 @@ fn no_figures_removes_an_earlier_runs_figures() {
     catswarm(case.path(), &["demo", "--out", "out"]);
     assert!(case.out().join("replay.gif").exists());
     catswarm(case.path(), &["demo", "--out", "out", "--no-figures"]);
-    let mut names: Vec<String> = std::fs::read_dir(case.out())
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    assert_eq!(names, ["report.json", "trajectories.csv"]);
+    assert_eq!(case.out_names(), ["report.json", "trajectories.csv"]);
 }
 
 #[test]
@@ -443,12 +438,7 @@ fn ctrl_c_stops_a_run_at_the_end_of_a_step_and_writes_one_consistent_partial_run
     let out = child.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(130), "{}", stderr(&out));
     assert!(stderr(&out).contains("stopping at the end of this step"));
-    let mut names: Vec<String> = std::fs::read_dir(case.out())
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    assert_eq!(names, ["report.json", "trajectories.csv"]);
+    assert_eq!(case.out_names(), ["report.json", "trajectories.csv"]);
     let rep = read_report(&case.out());
     assert_eq!(rep["interrupted"], true);
     assert_eq!(rep["summary"]["end"], "interrupted");
