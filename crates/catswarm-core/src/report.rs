@@ -54,6 +54,22 @@ pub struct RunReport {
     /// the contract; left out when there are none).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub cornered: Vec<CorneredEntry>,
+    /// The grid planner's first static plan: its first solution and its refinement (beyond the
+    /// contract; left out when none was made).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub joint_plan: Option<JointPlanEntry>,
+}
+
+/// `joint_plan` of the run report: sums of costs of the first solution and of the refined plan
+/// the robots followed, seconds to each (0 in a reproducible report), neighbourhoods replanned.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct JointPlanEntry {
+    pub first_sum_of_costs: u64,
+    pub first_seconds: f64,
+    pub sum_of_costs: u64,
+    pub seconds: f64,
+    pub rounds: u64,
+    pub kept: u64,
 }
 
 /// A robot whose move at `step` no plan found kept clear of the blocks.
@@ -268,6 +284,18 @@ impl RunReport {
                     reason: c.reason,
                 })
                 .collect(),
+            joint_plan: run.joint_plan.map(|j| {
+                // A reproducible report (all timings zero) writes no seconds either.
+                let timed = t != Timings::default();
+                JointPlanEntry {
+                    first_sum_of_costs: j.first_sum_of_costs,
+                    first_seconds: if timed { j.first_seconds } else { 0.0 },
+                    sum_of_costs: j.sum_of_costs,
+                    seconds: if timed { j.seconds } else { 0.0 },
+                    rounds: j.rounds,
+                    kept: j.kept,
+                }
+            }),
         }
     }
 

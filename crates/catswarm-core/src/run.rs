@@ -123,6 +123,24 @@ pub struct Run {
     pub why: Vec<Option<String>>,
     /// Robots the grid planner could not keep clear of the blocks, and why (beyond the paper).
     pub cornered: Vec<CorneredAt>,
+    /// The fleet's first static plan, when one was made (beyond the paper).
+    pub joint_plan: Option<JointPlan>,
+}
+
+/// The fleet's first static plan (beyond the paper): the search's first solution and what the
+/// refinement ([`crate::lacam::Fleet::refine`]) made of it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct JointPlan {
+    /// Seconds from the search's start to its first solution (with the retries).
+    pub first_seconds: f64,
+    pub first_sum_of_costs: u64,
+    /// After the refinement.
+    pub sum_of_costs: u64,
+    /// Seconds from the search's start to the end of the refinement.
+    pub seconds: f64,
+    /// Neighbourhoods replanned, and kept.
+    pub rounds: u64,
+    pub kept: u64,
 }
 
 /// A robot whose move at `step` the grid planner could not keep clear of the blocks.

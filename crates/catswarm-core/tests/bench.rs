@@ -53,6 +53,7 @@ fn measured_out(rows: &[Row]) -> Vec<Row> {
             offline_seconds: 0.0,
             online_seconds: 0.0,
             peak_rss_mb: None,
+            first_seconds: None,
             ..r.clone()
         })
         .collect()

@@ -195,6 +195,8 @@ fn bench_row(robots: usize, blocks: usize, moves: u8, seconds: f64) -> catswarm_
         offline_seconds: 0.0,
         online_seconds: seconds,
         peak_rss_mb: None,
+        first_sum_of_costs: None,
+        first_seconds: None,
     }
 }
 

@@ -210,6 +210,10 @@ pub struct Row {
     pub online_seconds: f64,
     /// The process's peak resident memory so far, in MiB, when the caller measured it.
     pub peak_rss_mb: Option<f64>,
+    /// The grid planner's first solution before its refinement: sum of costs, and seconds from
+    /// the search's start (beyond the contract; `None` without a static joint plan).
+    pub first_sum_of_costs: Option<u64>,
+    pub first_seconds: Option<f64>,
 }
 
 impl Row {
@@ -276,6 +280,8 @@ fn run_timed(inst: &Instance, sc: &Scenario, time_limit: Option<Duration>) -> (R
         offline_seconds,
         online_seconds: 0.0,
         peak_rss_mb: None,
+        first_sum_of_costs: None,
+        first_seconds: None,
     };
     let Ok(paths) = planned else {
         return (row, ws);
@@ -299,6 +305,8 @@ fn run_timed(inst: &Instance, sc: &Scenario, time_limit: Option<Duration>) -> (R
     row.violations = s.collisions;
     row.deadlocks_resolved = s.deadlocks_resolved;
     row.sum_of_costs = s.sum_of_costs;
+    row.first_sum_of_costs = run.joint_plan.map(|j| j.first_sum_of_costs);
+    row.first_seconds = run.joint_plan.map(|j| j.first_seconds);
     row.makespan = s.makespan;
     row.steps = s.steps;
     row.status = if timed_out {

@@ -42,6 +42,11 @@ impl<'w> Graph<'w> {
         }
     }
 
+    /// The separation moves keep.
+    pub fn sep(&self) -> f64 {
+        self.sep
+    }
+
     #[inline]
     pub fn neighbors(&self, n: u32) -> &[u32] {
         &self.adj[self.start[n as usize] as usize..self.start[n as usize + 1] as usize]

@@ -10,10 +10,15 @@
 //! finds a plan whenever one exists, given the budget. Seeded: the same input, the same plan.
 
 mod graph;
+mod lns;
+mod monte_carlo;
 mod online;
 mod pibt;
+mod reserve;
 mod table;
 
+pub use lns::{Refine, Refined, NEIGHBOURHOOD};
+pub use monte_carlo::DRAWS;
 pub use online::{Cornered, Reason};
 pub use table::{BlockTable, MAX_HORIZON};
 
@@ -104,6 +109,8 @@ pub struct Fleet<'w> {
     g: Graph<'w>,
     dist: Vec<Vec<u32>>,
     goals: Vec<Node>,
+    /// PIBT draws per configuration in a search without blocks ([`monte_carlo`]).
+    draws: usize,
 }
 
 impl<'w> Fleet<'w> {
@@ -115,7 +122,14 @@ impl<'w> Fleet<'w> {
             g,
             dist,
             goals: goals.to_vec(),
+            draws: monte_carlo::DRAWS,
         }
+    }
+
+    /// The same fleet searching with `draws` PIBT draws per configuration (at least one).
+    pub fn with_draws(mut self, draws: usize) -> Fleet<'w> {
+        self.draws = draws.max(1);
+        self
     }
 
     /// PIBT's priorities at `starts` before any step: nearer the goal, lower (below 1, so one
@@ -130,6 +144,13 @@ impl<'w> Fleet<'w> {
     /// The robots' goals.
     pub fn goals(&self) -> &[Node] {
         &self.goals
+    }
+
+    /// `plan` (a plan of [`Self::solve`]) with a lower sum of costs, or the same, found by
+    /// large-neighbourhood search within `budget` ([`lns`]); with what the refinement did.
+    pub fn refine(&self, plan: Vec<Vec<Node>>, seed: u64, budget: Refine) -> (Vec<Vec<Node>>, Refined) {
+        let goals: Vec<u32> = self.goals.iter().map(|&v| v as u32).collect();
+        lns::refine(&self.g, &self.dist, &goals, plan, seed, budget)
     }
 
     /// Searches a joint plan from `starts`; with the robot moves the search spent.
@@ -297,9 +318,17 @@ fn search(
         let order = std::mem::take(&mut visits[top as usize].order);
         let depth = visits[top as usize].depth;
         pibt.step = depth as usize + 1;
-        let next = pibt.generate(&config, &order, &fixed, &mut rng);
+        // Among blocks one draw: the searches there are many and short (a step's safe plan).
+        let draws = if table.is_some() { 1 } else { fleet.draws };
+        let (next, made) = monte_carlo::best_of(
+            &mut pibt,
+            (&config, &order, &fixed),
+            (&goal, dist),
+            draws,
+            &mut rng,
+        );
         visits[top as usize].order = order;
-        *spent += n as u64;
+        *spent += made * n as u64;
         let Some(next) = next else {
             // Among blocks a configuration can be a trap that only a deep tree of constraints
             // would get out of: after a few failures the search backs up and leaves it another

@@ -187,18 +187,9 @@ impl<'g> Pibt<'g> {
         // Head-on in a corridor: neither robot can make way where it stands, so `i` backs off
         // (its preferences reversed) and pulls the other after it, until a side way opens.
         let best = cands[0];
-        let mut swap = NONE;
-        if best != here {
-            let j = self.occ_now[best as usize];
-            if j != NONE
-                && j != i
-                && self.next[j as usize] == NONE
-                && self.swap_required(i, j, here, best)
-                && self.swap_possible(best, here)
-            {
-                swap = j;
-                cands.reverse();
-            }
+        let swap = self.swap_partner(i, here, best);
+        if swap != NONE {
+            cands.reverse();
         }
         for (rank, &v) in cands.iter().enumerate() {
             if self.occ_next[v as usize] != NONE
@@ -218,8 +209,8 @@ impl<'g> Pibt<'g> {
                 && swap != NONE
                 && self.next[swap as usize] == NONE
                 && self.occ_next[here as usize] == NONE
-                && self.compatible(swap, best, here)
-                && (self.soft || self.clear_of_blocks(best, here))
+                && self.compatible(swap, self.cur[swap as usize], here)
+                && (self.soft || self.clear_of_blocks(self.cur[swap as usize], here))
             {
                 self.next[swap as usize] = here;
                 self.occ_next[here as usize] = swap;
@@ -241,6 +232,38 @@ impl<'g> Pibt<'g> {
                     && k != NONE
                     && self.dist[k as usize][u as usize] == 0)
         })
+    }
+
+    /// The robot `i` (at `here`, best going to `best`) should back off from and pull after it
+    /// into `here`, or `NONE`. Two cases (LaCAM3's swap, Okumura 2023): the robot on `best`
+    /// must trade places with `i` in a corridor; or ("clear") a neighbour behind `i` would have
+    /// to trade places with it once `i` had gone on to `best`, so `i` makes way for it now.
+    fn swap_partner(&self, i: u32, here: u32, best: u32) -> u32 {
+        if best == here {
+            return NONE;
+        }
+        let j = self.occ_now[best as usize];
+        if j != NONE
+            && j != i
+            && self.next[j as usize] == NONE
+            && self.swap_required(i, j, here, best)
+            && self.swap_possible(best, here)
+        {
+            return j;
+        }
+        for &u in self.g.neighbors(here) {
+            let k = self.occ_now[u as usize];
+            if k != NONE
+                && k != i
+                && u != best
+                && self.next[k as usize] == NONE
+                && self.swap_required(k, i, here, best)
+                && self.swap_possible(best, here)
+            {
+                return k;
+            }
+        }
+        NONE
     }
 
     /// Whether `pusher` (at `v_pusher`) and `puller` (at `v_puller`, where the pusher wants to

@@ -14,7 +14,7 @@ use crate::geometry::Point;
 use crate::lacam::{self, Among, BlockTable, Budget, Fleet, Outcome, Until};
 use crate::online::bot::Bot;
 use crate::online::view::StepView;
-use crate::run::CorneredAt;
+use crate::run::{CorneredAt, JointPlan};
 use crate::scenario::{Method, Scenario};
 use crate::workspace::{Node, Workspace};
 
@@ -27,6 +27,31 @@ pub(crate) const REPLAN_EVERY: usize = 16;
 /// together: deterministic, and at most about 6 s here (PIBT makes about 1.3 million robot moves
 /// a second on this machine; a plan for 1,000 robots on Berlin_1_256 takes 0.3–0.7 million).
 pub(crate) const SEARCH_BUDGET: u64 = 8_000_000;
+
+/// A* expansions per robot the refinement of a static plan may make without a deadline
+/// ([`lacam::Refine`]; deterministic: 200 robots about a second here), at most
+/// [`REFINE_EXPANSIONS`] in all. With a deadline (the bench's time limit) it has [`REFINE_SHARE`]
+/// of the time left instead.
+pub(crate) const REFINE_PER_ROBOT: u64 = 5_000;
+pub(crate) const REFINE_EXPANSIONS: u64 = 20_000_000;
+/// The share of the time left before the deadline the refinement may take: the rest is the
+/// run's, to follow the plan.
+pub(crate) const REFINE_SHARE: f64 = 0.7;
+
+/// The refinement's budget for `robots`: see [`REFINE_PER_ROBOT`].
+fn refine_budget(robots: usize, deadline: Option<std::time::Instant>) -> lacam::Refine {
+    let now = std::time::Instant::now();
+    match deadline {
+        Some(d) => lacam::Refine {
+            expansions: u64::MAX,
+            stop: Some(now + d.saturating_duration_since(now).mul_f64(REFINE_SHARE)),
+        },
+        None => lacam::Refine {
+            expansions: (REFINE_PER_ROBOT * robots as u64).min(REFINE_EXPANSIONS),
+            stop: None,
+        },
+    }
+}
 
 /// Steps of the blocks' motion the planner foresees among blocks (the table's horizon).
 pub(crate) const TABLE_STEPS: usize = 62;
@@ -85,6 +110,8 @@ pub(super) struct Planner<'w> {
     among: Option<(Vec<Vec<Node>>, usize, bool)>,
     /// Among blocks: PIBT's priorities, carried from step to step.
     priority: Vec<f32>,
+    /// The first static plan: its first solution and its refinement.
+    pub(super) refined: Option<JointPlan>,
 }
 
 impl<'w> Planner<'w> {
@@ -98,6 +125,7 @@ impl<'w> Planner<'w> {
             searches: 0,
             among: None,
             priority: Vec::new(),
+            refined: None,
         }
     }
 
@@ -153,17 +181,30 @@ impl<'w> Planner<'w> {
         self.searches += 1;
         let budget = Budget {
             robot_moves: self.left,
-            // Only the first plan is worth the retries: a later one is likely cut short by a block.
-            retries: if self.searches == 1 {
-                lacam::RETRIES
-            } else {
-                0
-            },
+            // No retries: the refinement below lowers the sum of costs further in less time.
+            retries: 0,
             deadline,
         };
         let seed = sc.seed ^ (t as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-        let (outcome, spent) = fleet.solve(&starts, seed, budget);
+        let began = std::time::Instant::now();
+        let (mut outcome, spent) = fleet.solve(&starts, seed, budget);
         self.left = self.left.saturating_sub(spent);
+        if let Outcome::Solved(plan) = &mut outcome {
+            let first = began.elapsed().as_secs_f64();
+            let (better, done) = fleet.refine(std::mem::take(plan), seed, refine_budget(starts.len(), deadline));
+            *plan = better;
+            if std::env::var_os("CATSWARM_DEBUG_LNS").is_some() {
+                eprintln!("lns: first {first:.3} s {done:?} at {:.3} s", began.elapsed().as_secs_f64());
+            }
+            self.refined.get_or_insert(JointPlan {
+                first_seconds: first,
+                first_sum_of_costs: done.first_cost,
+                sum_of_costs: done.cost,
+                seconds: began.elapsed().as_secs_f64(),
+                rounds: done.rounds,
+                kept: done.kept,
+            });
+        }
         match outcome {
             // A plan that cannot end within the run's steps would leave robots short for sure.
             Outcome::Solved(configs)

@@ -416,6 +416,7 @@ impl<'a> Online<'a> {
             self.run.steps,
         );
         self.run.end = end;
+        self.run.joint_plan = self.planner.refined;
         if std::env::var_os("CATSWARM_DEBUG_FIELDS").is_some() {
             let made = self.fields.settled();
             eprintln!(

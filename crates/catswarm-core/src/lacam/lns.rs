@@ -1,0 +1,370 @@
+//! Anytime refinement of a joint plan by large-neighbourhood search (beyond the paper; after
+//! MAPF-LNS, Li et al. 2021, and LaCAM3's refiner): a few robots' paths are taken out and each
+//! is planned again in turn by space-time A* against all the others ([`Reservations`]); the
+//! new paths are kept only when their sum of costs is lower. Neighbourhoods are drawn three ways
+//! (the robots in a late robot's way, the robots through a crossing of the map, robots at
+//! random), each chosen as often as it has paid lately. The plan is never worse and always keeps
+//! the contract's rule (the table's, checked once more whole at the end). Seeded; a wall-clock
+//! stop ends it early (then, and only then, the plan depends on the machine).
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::time::Instant;
+
+use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::graph::Graph;
+use super::reserve::{FxMap, Reservations};
+use crate::workspace::Node;
+
+const NONE: u32 = u32::MAX;
+/// Robots replanned together.
+pub const NEIGHBOURHOOD: usize = 8;
+/// Nodes one A* may expand before it gives up (the neighbourhood is then left as it was).
+const SEARCH_EXPANSIONS: u64 = 100_000;
+/// How fast a way of drawing neighbourhoods forgets what it paid.
+const REACTION: f64 = 0.1;
+
+/// How much a refinement may do: A* expansions in all (deterministic), and a wall-clock stop.
+#[derive(Debug, Clone, Copy)]
+pub struct Refine {
+    pub expansions: u64,
+    pub stop: Option<Instant>,
+}
+
+/// What a refinement did: the sums of costs before and after, neighbourhoods tried and kept.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Refined {
+    pub first_cost: u64,
+    pub cost: u64,
+    pub rounds: u64,
+    pub kept: u64,
+    pub expansions: u64,
+}
+
+/// The plan `plan` (configurations from the starts to `goals`) refined within `budget`.
+pub(crate) fn refine(
+    g: &Graph<'_>,
+    dist: &[Vec<u32>],
+    goals: &[u32],
+    plan: Vec<Vec<Node>>,
+    seed: u64,
+    budget: Refine,
+) -> (Vec<Vec<Node>>, Refined) {
+    let n = goals.len();
+    let mut table = Reservations::new(g, n);
+    for i in 0..n {
+        table.insert(i as u32, robot_path(&plan, i, goals[i]));
+    }
+    let lb: u64 = (0..n).map(|i| dist[i][plan[0][i]] as u64).sum();
+    let first_cost = total(&table);
+    let mut s = Search {
+        table,
+        dist,
+        goals,
+        rng: ChaCha8Rng::seed_from_u64(seed),
+        weights: [1.0; 3],
+        crossings: (0..g.ws.len() as u32)
+            .filter(|&v| g.neighbors(v).len() >= 3)
+            .collect(),
+        spent: 0,
+        cost: first_cost,
+    };
+    s.rng.set_stream(7);
+    let mut rounds = 0;
+    let mut kept = 0;
+    while s.cost > lb && s.spent < budget.expansions && n > 1 {
+        if budget.stop.is_some_and(|d| Instant::now() >= d) {
+            break;
+        }
+        rounds += 1;
+        kept += s.round(budget.expansions) as u64;
+    }
+    let info = Refined {
+        first_cost,
+        cost: s.cost,
+        rounds,
+        kept,
+        expansions: s.spent,
+    };
+    // The table's rule is the contract's: a plan it let through that breaks it would be a bug.
+    // Then the first plan stands.
+    if kept == 0 || !valid(&s.table) {
+        debug_assert!(kept == 0, "the refined plan breaks the rule");
+        return (
+            plan,
+            Refined {
+                cost: first_cost,
+                ..info
+            },
+        );
+    }
+    (configs(&s.table), info)
+}
+
+/// Robot `i`'s path in `plan`, up to the step from which it rests on its goal.
+fn robot_path(plan: &[Vec<Node>], i: usize, goal: u32) -> Vec<u32> {
+    let end = plan.iter().rposition(|c| c[i] as u32 != goal).map_or(0, |t| t + 1);
+    plan[..=end].iter().map(|c| c[i] as u32).collect()
+}
+
+fn total(table: &Reservations<'_>) -> u64 {
+    table.paths.iter().map(|p| p.len() as u64 - 1).sum()
+}
+
+/// The table's paths as configurations, one per step, to the last arrival.
+fn configs(table: &Reservations<'_>) -> Vec<Vec<Node>> {
+    let len = table.paths.iter().map(Vec::len).max().unwrap_or(1);
+    (0..len as u32)
+        .map(|t| {
+            (0..table.paths.len() as u32)
+                .map(|i| table.node(i, t) as Node)
+                .collect()
+        })
+        .collect()
+}
+
+/// Every move an edge (or a wait) and every pair of moves keeping the rule, at every step.
+fn valid(table: &Reservations<'_>) -> bool {
+    let g = table.g;
+    let len = table.paths.iter().map(Vec::len).max().unwrap_or(1) as u32;
+    (0..len.saturating_sub(1)).all(|t| {
+        (0..table.paths.len() as u32).all(|i| {
+            let (u, v) = (table.node(i, t), table.node(i, t + 1));
+            (u == v || g.neighbors(u).contains(&v))
+                && g.around(u, |w| {
+                    let j = table.who(w, t);
+                    j == NONE || j <= i || !g.conflict(u, v, w, table.node(j, t + 1))
+                })
+        })
+    })
+}
+
+/// The refinement's state between rounds.
+struct Search<'a, 'g> {
+    table: Reservations<'g>,
+    dist: &'a [Vec<u32>],
+    goals: &'a [u32],
+    rng: ChaCha8Rng,
+    /// How well each way of drawing neighbourhoods paid lately (see [`Self::draw`]).
+    weights: [f64; 3],
+    /// Nodes with three ways or more, where map-based neighbourhoods are centred.
+    crossings: Vec<u32>,
+    spent: u64,
+    cost: u64,
+}
+
+impl Search<'_, '_> {
+    /// One neighbourhood drawn, replanned and kept when cheaper; whether it was kept.
+    fn round(&mut self, budget: u64) -> bool {
+        let total: f64 = self.weights.iter().sum();
+        let mut x = self.rng.gen::<f64>() * total;
+        let mut way = 0;
+        while way < 2 && x >= self.weights[way] {
+            x -= self.weights[way];
+            way += 1;
+        }
+        let mut set = match way {
+            0 => self.late_robot(),
+            1 => self.crossing(),
+            _ => self.at_random(),
+        };
+        self.fill(&mut set);
+        let gain = self.replan(&mut set, budget);
+        self.weights[way] =
+            (1.0 - REACTION) * self.weights[way] + REACTION * (gain as f64 / set.len() as f64);
+        self.weights[way] = self.weights[way].max(0.01);
+        gain > 0
+    }
+
+    /// A late robot (the latest of a few drawn, by its delay over its distance) and the robots
+    /// in its way: on its shortest path, at the steps it would pass there.
+    fn late_robot(&mut self) -> Vec<u32> {
+        let n = self.goals.len() as u32;
+        let delay = |s: &Self, i: u32| {
+            let p = &s.table.paths[i as usize];
+            p.len() as u32 - 1 - s.dist[i as usize][p[0] as usize]
+        };
+        let mut a = self.rng.gen_range(0..n);
+        for _ in 0..3 {
+            let b = self.rng.gen_range(0..n);
+            if delay(self, b) > delay(self, a) {
+                a = b;
+            }
+        }
+        let mut set = vec![a];
+        let d = &self.dist[a as usize];
+        let mut v = self.table.paths[a as usize][0];
+        let mut t = 0;
+        while d[v as usize] > 0 && set.len() < NEIGHBOURHOOD {
+            let nb = self.table.g.neighbors(v);
+            let best = nb.iter().map(|&w| d[w as usize]).min().unwrap_or(u32::MAX);
+            let ways: Vec<u32> = nb.iter().copied().filter(|&w| d[w as usize] == best).collect();
+            v = ways[self.rng.gen_range(0..ways.len())];
+            t += 1;
+            for j in [self.table.who(v, t), self.table.who(v, t - 1)] {
+                if j != NONE && !set.contains(&j) && set.len() < NEIGHBOURHOOD {
+                    set.push(j);
+                }
+            }
+        }
+        set
+    }
+
+    /// The robots that pass nearest a crossing drawn at random (breadth first from it).
+    fn crossing(&mut self) -> Vec<u32> {
+        let mut set = Vec::new();
+        let Some(&c) = self.crossings.choose(&mut self.rng) else {
+            return set;
+        };
+        let g = self.table.g;
+        let mut seen: FxMap<u32, ()> = FxMap::default();
+        let mut queue = std::collections::VecDeque::from([c]);
+        seen.insert(c, ());
+        let mut looked = 0;
+        while let Some(v) = queue.pop_front() {
+            looked += 1;
+            if set.len() >= NEIGHBOURHOOD || looked > 64 {
+                break;
+            }
+            let mut here = self.table.robots_through(v);
+            here.shuffle(&mut self.rng);
+            for j in here {
+                if !set.contains(&j) && set.len() < NEIGHBOURHOOD {
+                    set.push(j);
+                }
+            }
+            for &w in g.neighbors(v) {
+                if seen.insert(w, ()).is_none() {
+                    queue.push_back(w);
+                }
+            }
+        }
+        set
+    }
+
+    fn at_random(&mut self) -> Vec<u32> {
+        let n = self.goals.len() as u32;
+        let k = NEIGHBOURHOOD.min(n as usize);
+        rand::seq::index::sample(&mut self.rng, n as usize, k)
+            .iter()
+            .map(|i| i as u32)
+            .collect()
+    }
+
+    /// Tops the neighbourhood up with robots drawn at random.
+    fn fill(&mut self, set: &mut Vec<u32>) {
+        let n = self.goals.len() as u32;
+        let k = NEIGHBOURHOOD.min(n as usize);
+        while set.len() < k {
+            let j = self.rng.gen_range(0..n);
+            if !set.contains(&j) {
+                set.push(j);
+            }
+        }
+    }
+
+    /// Takes `set`'s paths out, plans each robot again in a random order, and keeps the new
+    /// paths when their sum is lower; the gain.
+    fn replan(&mut self, set: &mut [u32], budget: u64) -> u64 {
+        set.shuffle(&mut self.rng);
+        let old: Vec<Vec<u32>> = set.iter().map(|&i| self.table.remove(i)).collect();
+        let old_cost: u64 = old.iter().map(|p| p.len() as u64 - 1).sum();
+        let start = |k: usize| old[k][0];
+        let mut rest: u64 = (0..set.len())
+            .map(|k| self.dist[set[k] as usize][start(k) as usize] as u64)
+            .sum();
+        let mut new_cost = 0;
+        let mut done = 0;
+        for (k, &i) in set.iter().enumerate() {
+            rest -= self.dist[i as usize][start(k) as usize] as u64;
+            // The new sum must stay below the old one: what this robot may take at most.
+            let Some(limit) = old_cost.checked_sub(1 + new_cost + rest) else {
+                break;
+            };
+            let left = budget.saturating_sub(self.spent).min(SEARCH_EXPANSIONS);
+            let (path, spent) = space_time_astar(&self.table, self.dist, i, start(k), self.goals[i as usize], limit, left);
+            self.spent += spent;
+            let Some(path) = path else {
+                break;
+            };
+            new_cost += path.len() as u64 - 1;
+            self.table.insert(i, path);
+            done += 1;
+        }
+        if done < set.len() {
+            for &i in &set[..done] {
+                self.table.remove(i);
+            }
+            for (k, p) in old.into_iter().enumerate() {
+                self.table.insert(set[k], p);
+            }
+            return 0;
+        }
+        self.cost -= old_cost - new_cost;
+        old_cost - new_cost
+    }
+}
+
+/// Robot `i`'s cheapest path from `start` to rest on `goal` for good, arriving by step `limit`,
+/// against every robot in the table (space-time A*, the distance to the goal as heuristic, ties
+/// to the later step); `None` when there is none within `expansions`; with the nodes expanded.
+fn space_time_astar(
+    table: &Reservations<'_>,
+    dist: &[Vec<u32>],
+    i: u32,
+    start: u32,
+    goal: u32,
+    limit: u64,
+    expansions: u64,
+) -> (Option<Vec<u32>>, u64) {
+    let d = &dist[i as usize];
+    let free = table.free_from(i, goal);
+    let limit = limit.min(u32::MAX as u64 - 1) as u32;
+    if free > limit || d[start as usize] > limit {
+        return (None, 0);
+    }
+    let f = |v: u32, t: u32| (t + d[v as usize]).max(free);
+    // (f, later step first, node); parent of (t, v) is the node at t - 1.
+    let mut open = BinaryHeap::new();
+    let mut parent: FxMap<u64, u32> = FxMap::default();
+    let key = |t: u32, v: u32| ((t as u64) << 32) | v as u64;
+    open.push(Reverse((f(start, 0), Reverse(0u32), start)));
+    parent.insert(key(0, start), NONE);
+    let mut spent = 0;
+    // Every way to (t, v) costs t: the first found is as good as any, and each is queued once.
+    while let Some(Reverse((_, Reverse(t), v))) = open.pop() {
+        spent += 1;
+        if v == goal && t >= free {
+            return (Some(unwind(&parent, t, v)), spent);
+        }
+        if spent >= expansions {
+            break;
+        }
+        let g = table.g;
+        for &w in g.neighbors(v).iter().chain([v].iter()) {
+            let fw = f(w, t + 1);
+            if fw > limit || !table.move_ok(i, t, v, w) {
+                continue;
+            }
+            if let std::collections::hash_map::Entry::Vacant(e) = parent.entry(key(t + 1, w)) {
+                e.insert(v);
+                open.push(Reverse((fw, Reverse(t + 1), w)));
+            }
+        }
+    }
+    (None, spent)
+}
+
+fn unwind(parent: &FxMap<u64, u32>, mut t: u32, mut v: u32) -> Vec<u32> {
+    let mut path = vec![v];
+    while t > 0 {
+        v = parent[&(((t as u64) << 32) | v as u64)];
+        t -= 1;
+        path.push(v);
+    }
+    path.reverse();
+    path
+}

@@ -1,0 +1,235 @@
+//! A time-indexed reservation table of the robots' paths, for replanning a few of them against
+//! the others ([`super::lns`]): who stands on a node at a step, and whether a move or resting on
+//! a goal keeps the contract's rule ([`Graph::conflict`]) with every other robot. At separation
+//! 0.7 with axis moves the rule is the grid's (no shared node, no swap) and the move test asks
+//! two cells; otherwise every robot within [`Graph::reach`] is asked, so the table is exact at
+//! separation 1.0 (following only straight on) and with diagonal moves too.
+
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+use super::graph::Graph;
+use crate::geometry::{closest_approach, Point, MARGIN};
+
+const NONE: u32 = u32::MAX;
+/// Grids up to this many nodes keep the table dense (32 × 32: 1,024; warehouse-10-20-10-2-1:
+/// 10,143; den312d: 5,265; Berlin_1_256's 65,536 would take 130 MB for 500 steps).
+const DENSE_NODES: usize = 16_384;
+
+/// A multiplicative hash for the table's `u64` keys (std's SipHash is several times slower, and
+/// the keys are no attacker's).
+#[derive(Default)]
+pub(crate) struct Fx(u64);
+
+impl Hasher for Fx {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}
+
+pub(crate) type FxMap<K, V> = HashMap<K, V, BuildHasherDefault<Fx>>;
+
+/// Every robot's path (node at each step; it rests on the last from then on), indexed by time.
+pub(crate) struct Reservations<'g> {
+    pub g: &'g Graph<'g>,
+    pub paths: Vec<Vec<u32>>,
+    /// Who is where at the steps before their paths end: `(step << 32) | node` → robot.
+    at: FxMap<u64, u32>,
+    /// The same as a dense array `step * nodes + node` (grown as paths grow), when the grid is
+    /// small enough: several times faster than the map.
+    dense: Option<Vec<u32>>,
+    /// Per node: the robot whose path ends there (it rests there from then on).
+    parked: Vec<u32>,
+    /// Per node: (step, robot) of every visit before a path's end.
+    visits: Vec<Vec<(u32, u32)>>,
+    /// The rule is the grid's: a move conflicts only by a shared node or a swap.
+    grid_rule: bool,
+}
+
+#[inline]
+fn key(t: u32, v: u32) -> u64 {
+    ((t as u64) << 32) | v as u64
+}
+
+impl<'g> Reservations<'g> {
+    /// The table of `paths` (none in it yet when empty).
+    pub fn new(g: &'g Graph<'g>, robots: usize) -> Reservations<'g> {
+        Reservations {
+            g,
+            paths: vec![Vec::new(); robots],
+            at: FxMap::default(),
+            dense: (g.ws.len() <= DENSE_NODES).then(Vec::new),
+            parked: vec![NONE; g.ws.len()],
+            visits: vec![Vec::new(); g.ws.len()],
+            grid_rule: grid_rule(g),
+        }
+    }
+
+    /// Books robot `i` on `path` (its old path must have been taken out).
+    pub fn insert(&mut self, i: u32, path: Vec<u32>) {
+        let last = path.len() - 1;
+        let nodes = self.g.ws.len();
+        if let Some(d) = self.dense.as_mut() {
+            if d.len() < last * nodes {
+                d.resize(last * nodes, NONE);
+            }
+        }
+        for (t, &v) in path[..last].iter().enumerate() {
+            match self.dense.as_mut() {
+                Some(d) => d[t * nodes + v as usize] = i,
+                None => {
+                    self.at.insert(key(t as u32, v), i);
+                }
+            }
+            self.visits[v as usize].push((t as u32, i));
+        }
+        self.parked[path[last] as usize] = i;
+        self.paths[i as usize] = path;
+    }
+
+    /// Takes robot `i`'s path out of the table, and returns it.
+    pub fn remove(&mut self, i: u32) -> Vec<u32> {
+        let path = std::mem::take(&mut self.paths[i as usize]);
+        let last = path.len() - 1;
+        let nodes = self.g.ws.len();
+        for (t, &v) in path[..last].iter().enumerate() {
+            match self.dense.as_mut() {
+                Some(d) => d[t * nodes + v as usize] = NONE,
+                None => {
+                    self.at.remove(&key(t as u32, v));
+                }
+            }
+            let list = &mut self.visits[v as usize];
+            if let Some(k) = list.iter().position(|&e| e == (t as u32, i)) {
+                list.swap_remove(k);
+            }
+        }
+        self.parked[path[last] as usize] = NONE;
+        path
+    }
+
+    /// The robot on node `v` at step `t`, if any.
+    #[inline]
+    pub fn who(&self, v: u32, t: u32) -> u32 {
+        let moving = match &self.dense {
+            Some(d) => d
+                .get(t as usize * self.g.ws.len() + v as usize)
+                .copied()
+                .unwrap_or(NONE),
+            None => self.at.get(&key(t, v)).copied().unwrap_or(NONE),
+        };
+        if moving != NONE {
+            return moving;
+        }
+        let j = self.parked[v as usize];
+        if j != NONE && t as usize + 1 >= self.paths[j as usize].len() {
+            j
+        } else {
+            NONE
+        }
+    }
+
+    /// The robots that pass node `v` or rest there, each once.
+    pub fn robots_through(&self, v: u32) -> Vec<u32> {
+        let mut r: Vec<u32> = self.visits[v as usize].iter().map(|e| e.1).collect();
+        if self.parked[v as usize] != NONE {
+            r.push(self.parked[v as usize]);
+        }
+        r.sort_unstable();
+        r.dedup();
+        r
+    }
+
+    /// Robot `j`'s node at step `t`.
+    #[inline]
+    pub fn node(&self, j: u32, t: u32) -> u32 {
+        let p = &self.paths[j as usize];
+        p[(t as usize).min(p.len() - 1)]
+    }
+
+    /// Whether robot `i`'s move `u`→`v` over step `t` (from `t` to `t + 1`) keeps the rule with
+    /// every robot in the table.
+    pub fn move_ok(&self, i: u32, t: u32, u: u32, v: u32) -> bool {
+        if self.grid_rule {
+            let j = self.who(v, t + 1);
+            if j != NONE && j != i {
+                return false;
+            }
+            let k = self.who(v, t);
+            return u == v || k == NONE || k == i || self.node(k, t + 1) != u;
+        }
+        self.g.around(u, |w| {
+            let j = self.who(w, t);
+            j == NONE || j == i || !self.g.conflict(u, v, w, self.node(j, t + 1))
+        })
+    }
+
+    /// The first step from which robot `i` may rest on node `goal` for good: after the last
+    /// step at which another robot's move conflicts with resting there; `u32::MAX` when a robot
+    /// rests for good where that conflicts.
+    pub fn free_from(&self, i: u32, goal: u32) -> u32 {
+        let mut from = 0u32;
+        let ok = self.g.around(goal, |w| {
+            let j = self.parked[w as usize];
+            if j != NONE && j != i && self.g.conflict(goal, goal, w, w) {
+                return false;
+            }
+            for &(t, j) in &self.visits[w as usize] {
+                if j == i {
+                    continue;
+                }
+                if self.g.conflict(goal, goal, w, self.node(j, t + 1)) {
+                    from = from.max(t + 1);
+                }
+                if t > 0 && self.g.conflict(goal, goal, self.node(j, t - 1), w) {
+                    from = from.max(t);
+                }
+            }
+            true
+        });
+        if ok {
+            from
+        } else {
+            u32::MAX
+        }
+    }
+}
+
+/// Whether two moves of the grid conflict only by a shared node or a swap under the graph's
+/// separation: every pair of moves (axis and, when the grid has them, diagonal) from nodes
+/// within reach, tried on the unit pattern.
+fn grid_rule(g: &Graph<'_>) -> bool {
+    let r = g.ws.resolution;
+    let dirs: Vec<(i64, i64)> = crate::workspace::unit_moves(g.ws.moves())
+        .map(|p| (p.x.round() as i64, p.y.round() as i64))
+        .chain([(0, 0)])
+        .collect();
+    let pt = |x: i64, y: i64| Point::new(x as f64 * r, y as f64 * r);
+    let reach = g.reach;
+    for ox in -reach..=reach {
+        for oy in -reach..=reach {
+            for &(ax, ay) in &dirs {
+                for &(bx, by) in &dirs {
+                    let (a0, a1) = ((0, 0), (ax, ay));
+                    let (b0, b1) = ((ox, oy), (ox + bx, oy + by));
+                    if a0 == b0 || a1 == b1 || (a0 == b1 && a1 == b0) {
+                        continue;
+                    }
+                    let d = closest_approach(pt(a0.0, a0.1), pt(a1.0, a1.1), pt(b0.0, b0.1), pt(b1.0, b1.1));
+                    if d < g.sep() + MARGIN {
+                        return false;
+                    }
+                }
+            }
+        }
+    }
+    true
+}
