@@ -10,6 +10,7 @@ mod lacam;
 mod online;
 mod paper;
 mod props;
+mod refine;
 mod report;
 mod suite;
 mod verify;

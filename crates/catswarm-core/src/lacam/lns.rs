@@ -23,7 +23,7 @@ const NONE: u32 = u32::MAX;
 /// Robots replanned together.
 pub const NEIGHBOURHOOD: usize = 8;
 /// Nodes one A* may expand before it gives up (the neighbourhood is then left as it was).
-const SEARCH_EXPANSIONS: u64 = 100_000;
+const SEARCH_EXPANSIONS: u64 = 20_000;
 /// How fast a way of drawing neighbourhoods forgets what it paid.
 const REACTION: f64 = 0.1;
 
@@ -106,7 +106,10 @@ pub(crate) fn refine(
 
 /// Robot `i`'s path in `plan`, up to the step from which it rests on its goal.
 fn robot_path(plan: &[Vec<Node>], i: usize, goal: u32) -> Vec<u32> {
-    let end = plan.iter().rposition(|c| c[i] as u32 != goal).map_or(0, |t| t + 1);
+    let end = plan
+        .iter()
+        .rposition(|c| c[i] as u32 != goal)
+        .map_or(0, |t| t + 1);
     plan[..=end].iter().map(|c| c[i] as u32).collect()
 }
 
@@ -201,7 +204,11 @@ impl Search<'_, '_> {
         while d[v as usize] > 0 && set.len() < NEIGHBOURHOOD {
             let nb = self.table.g.neighbors(v);
             let best = nb.iter().map(|&w| d[w as usize]).min().unwrap_or(u32::MAX);
-            let ways: Vec<u32> = nb.iter().copied().filter(|&w| d[w as usize] == best).collect();
+            let ways: Vec<u32> = nb
+                .iter()
+                .copied()
+                .filter(|&w| d[w as usize] == best)
+                .collect();
             v = ways[self.rng.gen_range(0..ways.len())];
             t += 1;
             for j in [self.table.who(v, t), self.table.who(v, t - 1)] {
@@ -285,7 +292,15 @@ impl Search<'_, '_> {
                 break;
             };
             let left = budget.saturating_sub(self.spent).min(SEARCH_EXPANSIONS);
-            let (path, spent) = space_time_astar(&self.table, self.dist, i, start(k), self.goals[i as usize], limit, left);
+            let (path, spent) = space_time_astar(
+                &self.table,
+                self.dist,
+                i,
+                start(k),
+                self.goals[i as usize],
+                limit,
+                left,
+            );
             self.spent += spent;
             let Some(path) = path else {
                 break;

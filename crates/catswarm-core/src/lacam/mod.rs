@@ -148,9 +148,22 @@ impl<'w> Fleet<'w> {
 
     /// `plan` (a plan of [`Self::solve`]) with a lower sum of costs, or the same, found by
     /// large-neighbourhood search within `budget` ([`lns`]); with what the refinement did.
-    pub fn refine(&self, plan: Vec<Vec<Node>>, seed: u64, budget: Refine) -> (Vec<Vec<Node>>, Refined) {
+    pub fn refine(
+        &self,
+        plan: Vec<Vec<Node>>,
+        seed: u64,
+        budget: Refine,
+    ) -> (Vec<Vec<Node>>, Refined) {
         let goals: Vec<u32> = self.goals.iter().map(|&v| v as u32).collect();
         lns::refine(&self.g, &self.dist, &goals, plan, seed, budget)
+    }
+
+    /// What the step from configuration `cur` to `next` costs plus what is left (the
+    /// Monte-Carlo draws' measure, [`monte_carlo`]).
+    pub fn step_cost(&self, cur: &[Node], next: &[Node]) -> u64 {
+        let c = |v: &[Node]| v.iter().map(|&x| x as u32).collect::<Vec<u32>>();
+        let goals: Vec<u32> = self.goals.iter().map(|&v| v as u32).collect();
+        monte_carlo::step_cost(&c(cur), &c(next), &goals, &self.dist)
     }
 
     /// Searches a joint plan from `starts`; with the robot moves the search spent.

@@ -223,7 +223,12 @@ fn grid_rule(g: &Graph<'_>) -> bool {
                     if a0 == b0 || a1 == b1 || (a0 == b1 && a1 == b0) {
                         continue;
                     }
-                    let d = closest_approach(pt(a0.0, a0.1), pt(a1.0, a1.1), pt(b0.0, b0.1), pt(b1.0, b1.1));
+                    let d = closest_approach(
+                        pt(a0.0, a0.1),
+                        pt(a1.0, a1.1),
+                        pt(b0.0, b0.1),
+                        pt(b1.0, b1.1),
+                    );
                     if d < g.sep() + MARGIN {
                         return false;
                     }

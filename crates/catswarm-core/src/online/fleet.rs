@@ -38,14 +38,29 @@ pub(crate) const REFINE_EXPANSIONS: u64 = 20_000_000;
 /// run's, to follow the plan.
 pub(crate) const REFINE_SHARE: f64 = 0.7;
 
-/// The refinement's budget for `robots`: see [`REFINE_PER_ROBOT`].
-fn refine_budget(robots: usize, deadline: Option<std::time::Instant>) -> lacam::Refine {
+/// Seconds the run may take to follow one robot's step of a plan, at most (under load here:
+/// den312d × 500 took about 25 µs): the refinement leaves twice that per robot-step of the plan
+/// before the deadline, so that the plan refined can still be followed to its end.
+pub(crate) const FOLLOW_SECONDS: f64 = 30e-6;
+
+/// The refinement's budget for a plan of `robots` over `steps`: see [`REFINE_PER_ROBOT`] and
+/// [`FOLLOW_SECONDS`].
+fn refine_budget(
+    robots: usize,
+    steps: usize,
+    deadline: Option<std::time::Instant>,
+) -> lacam::Refine {
     let now = std::time::Instant::now();
     match deadline {
-        Some(d) => lacam::Refine {
-            expansions: u64::MAX,
-            stop: Some(now + d.saturating_duration_since(now).mul_f64(REFINE_SHARE)),
-        },
+        Some(d) => {
+            let follow =
+                std::time::Duration::from_secs_f64(2.0 * FOLLOW_SECONDS * (robots * steps) as f64);
+            let share = now + d.saturating_duration_since(now).mul_f64(REFINE_SHARE);
+            lacam::Refine {
+                expansions: u64::MAX,
+                stop: Some(share.min(d.checked_sub(follow).unwrap_or(now)).max(now)),
+            }
+        }
         None => lacam::Refine {
             expansions: (REFINE_PER_ROBOT * robots as u64).min(REFINE_EXPANSIONS),
             stop: None,
@@ -181,8 +196,12 @@ impl<'w> Planner<'w> {
         self.searches += 1;
         let budget = Budget {
             robot_moves: self.left,
-            // No retries: the refinement below lowers the sum of costs further in less time.
-            retries: 0,
+            // Only the first plan is worth the retries: a later one is likely cut short by a block.
+            retries: if self.searches == 1 {
+                lacam::RETRIES
+            } else {
+                0
+            },
             deadline,
         };
         let seed = sc.seed ^ (t as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
@@ -191,10 +210,17 @@ impl<'w> Planner<'w> {
         self.left = self.left.saturating_sub(spent);
         if let Outcome::Solved(plan) = &mut outcome {
             let first = began.elapsed().as_secs_f64();
-            let (better, done) = fleet.refine(std::mem::take(plan), seed, refine_budget(starts.len(), deadline));
+            let (better, done) = fleet.refine(
+                std::mem::take(plan),
+                seed,
+                refine_budget(starts.len(), plan.len(), deadline),
+            );
             *plan = better;
             if std::env::var_os("CATSWARM_DEBUG_LNS").is_some() {
-                eprintln!("lns: first {first:.3} s {done:?} at {:.3} s", began.elapsed().as_secs_f64());
+                eprintln!(
+                    "lns: first {first:.3} s {done:?} at {:.3} s",
+                    began.elapsed().as_secs_f64()
+                );
             }
             self.refined.get_or_insert(JointPlan {
                 first_seconds: first,

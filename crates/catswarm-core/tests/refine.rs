@@ -1,0 +1,152 @@
+//! The grid planner's refinement (`Fleet::refine`, large-neighbourhood search) and its
+//! Monte-Carlo draws: never a dearer plan, always a safe one, the same for the same seed.
+
+use catswarm_core::geometry::closest_approach;
+use catswarm_core::lacam::{cost, Budget, Fleet, Outcome, Refine};
+use catswarm_core::scenario::{Format, Scenario, Source};
+use catswarm_core::workspace::Node;
+use catswarm_core::Workspace;
+
+use crate::common::run;
+
+/// The first `robots` agents of `{map}-random-1.scen` on `{map}.map` from tests/data.
+fn on_map(map: &str, robots: usize, moves: u8, sep: f64) -> Scenario {
+    let text = format!(
+        "seed = 1\n[workspace]\nmap = \"{map}.map\"\n[robots_from_scen]\n\
+         file = \"{map}-random-1.scen\"\ncount = {robots}\n\
+         [sim]\nmoves = {moves}\nrobot_separation = {sep}\nmethod = \"catswarm\"\n"
+    );
+    let src = Source {
+        path: "test.toml",
+        stem: "test",
+        text: &text,
+        format: Format::Toml,
+    };
+    let mut resolve = |name: &str| -> Result<(String, String), String> {
+        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data")
+            .join(name);
+        std::fs::read_to_string(&p)
+            .map(|t| (p.display().to_string(), t))
+            .map_err(|e| e.to_string())
+    };
+    Scenario::load(src, &mut resolve).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn nodes(ws: &Workspace, sc: &Scenario) -> (Vec<Node>, Vec<Node>) {
+    let at = |p| ws.node_at(p).expect("on a node");
+    (
+        sc.robots.iter().map(|r| at(r.start)).collect(),
+        sc.robots.iter().map(|r| at(r.goal)).collect(),
+    )
+}
+
+const BUDGET: Budget = Budget {
+    robot_moves: 50_000_000,
+    retries: 0,
+    deadline: None,
+};
+
+fn first_plan(fleet: &Fleet<'_>, starts: &[Node], seed: u64) -> Vec<Vec<Node>> {
+    match fleet.solve(starts, seed, BUDGET).0 {
+        Outcome::Solved(plan) => plan,
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Every move a grid edge or a wait, and no two robots closer than `sep` at any instant.
+fn assert_safe(ws: &Workspace, plan: &[Vec<Node>], sep: f64) {
+    for (t, w) in plan.windows(2).enumerate() {
+        let (a, b) = (&w[0], &w[1]);
+        for i in 0..a.len() {
+            assert!(a[i] == b[i] || ws.neighbors(a[i]).any(|(m, _)| m == b[i]));
+            for j in i + 1..a.len() {
+                let p = |v: Node| ws.node_point(v);
+                let d = closest_approach(p(a[i]), p(b[i]), p(a[j]), p(b[j]));
+                assert!(d >= sep - 1e-9, "step {}: {i} and {j} at {d}", t + 1);
+            }
+        }
+    }
+}
+
+#[test]
+fn refinement_lowers_the_sum_of_costs_and_keeps_the_rule_at_both_widths() {
+    for (moves, sep) in [(4, 0.7), (4, 1.0), (8, 0.7)] {
+        let sc = on_map("random-32-32-10", 120, moves, sep);
+        let ws = Workspace::for_scenario(&sc);
+        let (starts, goals) = nodes(&ws, &sc);
+        let fleet = Fleet::new(&ws, &goals, sep);
+        let plan = first_plan(&fleet, &starts, 1);
+        let before = cost(&plan, &goals);
+        let budget = Refine {
+            expansions: 300_000,
+            stop: None,
+        };
+        let (better, info) = fleet.refine(plan, 1, budget);
+        let after = cost(&better, &goals);
+        assert_eq!((info.first_cost, info.cost), (before, after));
+        // At separation 1.0 the first plan's paths are long and a small budget may find no
+        // cheaper neighbourhood; never a dearer plan.
+        assert!(after <= before);
+        if sep < 1.0 {
+            assert!(
+                after < before,
+                "moves {moves}, sep {sep}: {before} -> {after}"
+            );
+        }
+        assert_eq!(better.first().map(Vec::as_slice), Some(&starts[..]));
+        assert_eq!(better.last().map(Vec::as_slice), Some(&goals[..]));
+        assert_safe(&ws, &better, sep);
+    }
+}
+
+#[test]
+fn refinement_is_the_same_for_the_same_seed() {
+    let sc = on_map("room-32-32-4", 60, 4, 0.7);
+    let ws = Workspace::for_scenario(&sc);
+    let (starts, goals) = nodes(&ws, &sc);
+    let fleet = Fleet::new(&ws, &goals, 0.7).with_draws(3);
+    let budget = Refine {
+        expansions: 100_000,
+        stop: None,
+    };
+    let refined = |seed| fleet.refine(first_plan(&fleet, &starts, seed), seed, budget);
+    assert_eq!(refined(2), refined(2));
+}
+
+/// Each of k draws comes from the search's own generator, so the first equals the one draw of a
+/// search with k = 1: the cheapest of k is never dearer at the first step.
+#[test]
+fn more_draws_never_make_the_first_step_dearer() {
+    let sc = on_map("random-32-32-10", 150, 4, 0.7);
+    let ws = Workspace::for_scenario(&sc);
+    let (starts, goals) = nodes(&ws, &sc);
+    let step = |k| {
+        let fleet = Fleet::new(&ws, &goals, 0.7).with_draws(k);
+        let plan = first_plan(&fleet, &starts, 5);
+        fleet.step_cost(&plan[0], &plan[1])
+    };
+    let one = step(1);
+    for k in [2, 4, 8] {
+        assert!(step(k) <= one, "{k} draws: {} > {one}", step(k));
+    }
+}
+
+/// The refined plan as the run follows it: every robot home, the verifier finds nothing, and
+/// the report's figures agree with the plan's.
+#[test]
+fn a_run_follows_the_refined_plan_and_verifies() {
+    let sc = on_map("random-32-32-10", 100, 4, 0.7);
+    let (run, v) = run(&sc);
+    assert!(v.violations.is_empty(), "{:?}", v.violations);
+    assert!(v.reached.iter().all(|&r| r));
+    let j = run.joint_plan.expect("a joint plan was made");
+    assert!(j.sum_of_costs <= j.first_sum_of_costs);
+    let soc: u64 = run
+        .robots
+        .iter()
+        .zip(&sc.robots)
+        .map(|(t, r)| t.arrival_step(r.goal).unwrap() as u64)
+        .sum();
+    assert_eq!(soc, j.sum_of_costs);
+}
