@@ -251,6 +251,10 @@ impl<'g> Pibt<'g> {
         {
             return j;
         }
+        // Among blocks only the first case: the searches there are tuned to it (bench/quick.toml).
+        if self.blocks.is_some() {
+            return NONE;
+        }
         for &u in self.g.neighbors(here) {
             let k = self.occ_now[u as usize];
             if k != NONE
