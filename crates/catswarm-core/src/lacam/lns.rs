@@ -55,8 +55,8 @@ pub(crate) fn refine(
 ) -> (Vec<Vec<Node>>, Refined) {
     let n = goals.len();
     let mut table = Reservations::new(g, n);
-    for i in 0..n {
-        table.insert(i as u32, robot_path(&plan, i, goals[i]));
+    for (i, &goal) in goals.iter().enumerate() {
+        table.insert(i as u32, robot_path(&plan, i, goal));
     }
     let lb: u64 = (0..n).map(|i| dist[i][plan[0][i]] as u64).sum();
     let first_cost = total(&table);
