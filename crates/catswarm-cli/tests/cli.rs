@@ -1050,6 +1050,7 @@ fn bench_twice_writes_the_same_results_apart_from_seconds_and_memory() {
         column("offline_seconds"),
         column("online_seconds"),
         column("peak_rss_mb"),
+        column("first_seconds"),
     ];
     let strip = |rows: Vec<Vec<String>>| -> Vec<Vec<String>> {
         rows.into_iter()
