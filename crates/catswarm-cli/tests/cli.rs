@@ -914,7 +914,7 @@ fn core_data() -> PathBuf {
 const TINY_SUITE: &str = "name = \"tiny\"\nmoves = [8, 4]\nblocks = [0, 2]\n\
     [[maps]]\nname = \"empty-8-8\"\nrobots = [2, 5]\n";
 
-const RESULTS_HEADER: &str = "map,scen,robots,blocks,seed,moves,method,separation,status,reached,violations,deadlocks_resolved,sum_of_costs,makespan,lower_bound,soc_ratio,offline_seconds,online_seconds,peak_rss_mb";
+const RESULTS_HEADER: &str = "map,scen,robots,blocks,seed,moves,method,separation,status,reached,violations,deadlocks_resolved,sum_of_costs,makespan,lower_bound,soc_ratio,offline_seconds,online_seconds,peak_rss_mb,first_sum_of_costs,first_seconds";
 
 fn bench(case: &Case, extra: &[&str]) -> Output {
     let data = core_data();
@@ -1055,6 +1055,7 @@ fn bench_twice_writes_the_same_results_apart_from_seconds_and_memory() {
         column("offline_seconds"),
         column("online_seconds"),
         column("peak_rss_mb"),
+        column("first_seconds"),
     ];
     let strip = |rows: Vec<Vec<String>>| -> Vec<Vec<String>> {
         rows.into_iter()
