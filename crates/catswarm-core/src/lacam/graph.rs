@@ -1,7 +1,7 @@
 //! The planning grid as the configuration search sees it: neighbour lists, each robot's
 //! distance in steps to its goal, and which pairs of moves keep the separation.
 
-use crate::geometry::closest_approach;
+use crate::geometry::{closest_approach, Point};
 use crate::workspace::{Node, Workspace};
 
 /// A distance for nodes from which the goal cannot be reached.
@@ -17,6 +17,11 @@ pub(crate) struct Graph<'w> {
     /// Robots whose nodes are further apart than this (in cells, on either axis) cannot come
     /// closer than the separation within one step.
     pub reach: i64,
+    /// Whether a robot may enter a node only behind one that leaves it straight on: true when
+    /// following one that turns at right angles comes closer than the separation (on a unit
+    /// grid, from `sep > 1/sqrt(2)`: robots as wide as a cell). PIBT then plans its pushes by
+    /// this rule instead of finding it out by failing (see [`super::pibt`]).
+    pub straight_only: bool,
 }
 
 impl<'w> Graph<'w> {
@@ -33,12 +38,22 @@ impl<'w> Graph<'w> {
         // Two robots `k` cells apart on an axis, each moving at most one cell per axis, stay at
         // least `k - 2` cells apart on it: safe once `(k - 2) * resolution >= sep`.
         let reach = ((sep / ws.resolution + 2.0 - 1e-9).ceil() as i64 - 1).max(1);
+        // The closest two robots come when one follows the other into its node while that one
+        // turns at right angles: half a diagonal.
+        let h = ws.resolution;
+        let turn = closest_approach(
+            Point::new(0.0, 0.0),
+            Point::new(h, 0.0),
+            Point::new(h, 0.0),
+            Point::new(h, h),
+        );
         Graph {
             ws,
             start,
             adj,
             sep,
             reach,
+            straight_only: turn < sep + crate::geometry::MARGIN,
         }
     }
 

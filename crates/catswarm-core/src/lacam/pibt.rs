@@ -16,6 +16,8 @@ use super::graph::Graph;
 use super::table::BlockTable;
 
 const NONE: u32 = u32::MAX;
+/// Nodes a look-ahead along a train of robots to be pushed may visit.
+const FOLLOW_LOOKAHEAD: u32 = 64;
 /// PIBT passes again, late robots first, when one among blocks fails.
 const RETRIES_AMONG_BLOCKS: usize = 3;
 
@@ -143,14 +145,15 @@ impl<'g> Pibt<'g> {
         for &i in order {
             if self.next[i as usize] == NONE {
                 // A robot that cannot move stays; whether that is allowed is checked at the end.
-                self.push(i, NONE, rng);
+                self.push(i, NONE, false, rng);
             }
         }
         true
     }
 
-    /// Robot `i` picks its next node; `pusher` is the robot that wants `i`'s node.
-    fn push(&mut self, i: u32, pusher: u32, rng: &mut ChaCha8Rng) -> bool {
+    /// Robot `i` picks its next node; `pusher` is the robot that wants `i`'s node, `leave`: `i`
+    /// must leave its node (staying is its last resort, and a failure).
+    fn push(&mut self, i: u32, pusher: u32, leave: bool, rng: &mut ChaCha8Rng) -> bool {
         let here = self.cur[i as usize];
         let mut cands = [0u32; 9];
         let nb = self.g.neighbors(here);
@@ -200,18 +203,56 @@ impl<'g> Pibt<'g> {
                 cands.reverse();
             }
         }
+        // Robots as wide as a cell: the robot on a node `i` wants, when it cannot go on straight
+        // ahead, may still be asked to leave it some other way while `i` waits a step (see
+        // [`Self::make_way`]), before `i` gives up moving closer to its goal.
+        let wait_for = self.g.straight_only && pusher == NONE;
+        let mut blocker = NONE;
         for (rank, &v) in cands.iter().enumerate() {
+            if blocker != NONE && d[v as usize] >= d[here as usize] {
+                if self.make_way(i, blocker, rng) {
+                    return true;
+                }
+                blocker = NONE;
+            }
             if self.occ_next[v as usize] != NONE
                 || (pusher != NONE && v == self.cur[pusher as usize])
+                || (leave && v == here)
                 || !self.compatible(i, here, v)
                 || (!self.soft && !self.clear_of_blocks(here, v))
             {
                 continue;
             }
+            let k = self.occ_now[v as usize];
+            let asks = k != NONE && k != i && self.next[k as usize] == NONE;
+            // A push that cannot be followed is not made: it would only fix `k` where it stands
+            // (a pushed robot that fails stays), closing its own better moves.
+            let closer = d[v as usize] < d[here as usize];
+            if asks && self.g.straight_only && !self.may_follow(here, v, &mut { FOLLOW_LOOKAHEAD })
+            {
+                if wait_for && closer && blocker == NONE {
+                    blocker = k;
+                }
+                continue;
+            }
+            // Pushed straight on away from its goal, `k` would rather step aside: `i` waits.
+            if asks
+                && wait_for
+                && closer
+                && !self.follow_helps(k, here, v)
+                && self.make_way(i, k, rng)
+            {
+                return true;
+            }
+            if asks && self.next[k as usize] != NONE {
+                continue;
+            }
             self.next[i as usize] = v;
             self.occ_next[v as usize] = i;
-            let k = self.occ_now[v as usize];
-            if k != NONE && k != i && self.next[k as usize] == NONE && !self.push(k, i, rng) {
+            if asks && !self.push(k, i, false, rng) {
+                if wait_for && closer && blocker == NONE {
+                    blocker = k;
+                }
                 continue;
             }
             if rank == 0
@@ -226,8 +267,74 @@ impl<'g> Pibt<'g> {
             }
             return true;
         }
+        if blocker != NONE && self.make_way(i, blocker, rng) {
+            return true;
+        }
         self.next[i as usize] = here;
         self.occ_next[here as usize] = i;
+        false
+    }
+
+    /// Whether a robot on `at` could leave it so that one entering from `from` may follow: to a
+    /// node still free next step, past a train of robots still to decide that could each do the
+    /// same (on a unit grid, straight on), within `budget` nodes looked at. Optimistic: the
+    /// push itself checks the rest.
+    fn may_follow(&self, from: u32, at: u32, budget: &mut u32) -> bool {
+        self.g.neighbors(at).iter().any(|&w| {
+            if self.occ_next[w as usize] != NONE
+                || self.g.conflict(from, at, at, w)
+                || (!self.soft && !self.clear_of_blocks(at, w))
+            {
+                return false;
+            }
+            let m = self.occ_now[w as usize];
+            if m == NONE {
+                return true;
+            }
+            let nm = self.next[m as usize];
+            if nm != NONE {
+                return !self.g.conflict(at, w, w, nm);
+            }
+            *budget > 0 && {
+                *budget -= 1;
+                self.may_follow(at, w, budget)
+            }
+        })
+    }
+
+    /// Whether robot `k` on `at`, pushed on by one entering from `from`, would come closer to its
+    /// goal by a move that one may follow.
+    fn follow_helps(&self, k: u32, from: u32, at: u32) -> bool {
+        let d = &self.dist[k as usize];
+        self.g
+            .neighbors(at)
+            .iter()
+            .any(|&w| d[w as usize] < d[at as usize] && !self.g.conflict(from, at, at, w))
+    }
+
+    /// Robots as wide as a cell: `i` waits where it stands this step while `k` leaves the node
+    /// `i` wants by any move (not only straight on, as a push into its node would need), so that
+    /// `i` can enter it the step after. `k` was left undecided or, after a failed push, staying;
+    /// when it cannot leave, both stay and `false` is returned.
+    fn make_way(&mut self, i: u32, k: u32, rng: &mut ChaCha8Rng) -> bool {
+        let (here, v) = (self.cur[i as usize], self.cur[k as usize]);
+        if self.next[k as usize] != NONE {
+            if self.next[k as usize] != v || self.occ_next[v as usize] != k {
+                return false;
+            }
+            self.next[k as usize] = NONE;
+            self.occ_next[v as usize] = NONE;
+        }
+        if self.occ_next[here as usize] != NONE {
+            return false;
+        }
+        self.next[i as usize] = here;
+        self.occ_next[here as usize] = i;
+        if self.push(k, i, true, rng) {
+            return true;
+        }
+        self.next[i as usize] = NONE;
+        self.occ_next[here as usize] = NONE;
         false
     }
 
