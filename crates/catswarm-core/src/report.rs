@@ -94,6 +94,18 @@ pub struct RunSummary {
     /// Why the run stopped: `arrived`, `settled` (nothing could change any more), `max-steps`,
     /// `time-limit` or `interrupted` (beyond the contract).
     pub end: &'static str,
+    /// Which planner produced the robots' moves (beyond the contract; see
+    /// [`crate::run::PlannedBy::as_str`]), and its steps of each kind.
+    pub planner: &'static str,
+    pub planner_steps: PlannerSteps,
+}
+
+/// `summary.planner_steps`: steps by the planner that made them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PlannerSteps {
+    pub joint_plan: usize,
+    pub partial_plan: usize,
+    pub reactive: usize,
 }
 
 /// One robot's line of the run report.
@@ -255,6 +267,12 @@ impl RunReport {
                 method: sc.sim.method.as_str(),
                 verifier: VERIFIER,
                 end: run.end.as_str(),
+                planner: run.planned_by.as_str(),
+                planner_steps: PlannerSteps {
+                    joint_plan: run.planned_by.joint,
+                    partial_plan: run.planned_by.partial,
+                    reactive: run.planned_by.reactive,
+                },
             },
             robots,
             violations,

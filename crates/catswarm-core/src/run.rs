@@ -123,6 +123,41 @@ pub struct Run {
     pub why: Vec<Option<String>>,
     /// Robots the grid planner could not keep clear of the blocks, and why (beyond the paper).
     pub cornered: Vec<CorneredAt>,
+    /// Which planner produced the robots' moves, step by step (beyond the paper).
+    pub planned_by: PlannedBy,
+}
+
+/// Steps of a run by the planner that produced the robots' moves: the fleet's joint plan
+/// ([`crate::lacam`]) whole, the best partial plan of a search that stopped short, or the
+/// reactive layer (the cat swarm's modes, escapes and pushes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct PlannedBy {
+    /// Steps of a whole joint plan (among blocks: any step the joint planner made).
+    pub joint: usize,
+    /// Steps of a partial joint plan (to the configuration a search reached nearest the goals).
+    pub partial: usize,
+    /// Steps of the reactive layer.
+    pub reactive: usize,
+}
+
+impl PlannedBy {
+    /// `report.json`'s `summary.planner`: `joint-plan` when every step came from whole joint
+    /// plans, `joint-plan+partial` when some came from partial ones, `+reactive` added when the
+    /// reactive layer made some, `reactive` when it made all (and `none` for a run of no step).
+    pub fn as_str(&self) -> &'static str {
+        match (
+            self.joint + self.partial > 0,
+            self.partial > 0,
+            self.reactive > 0,
+        ) {
+            (false, _, false) => "none",
+            (false, _, true) => "reactive",
+            (true, false, false) => "joint-plan",
+            (true, true, false) => "joint-plan+partial",
+            (true, false, true) => "joint-plan+reactive",
+            (true, true, true) => "joint-plan+partial+reactive",
+        }
+    }
 }
 
 /// A robot whose move at `step` the grid planner could not keep clear of the blocks.

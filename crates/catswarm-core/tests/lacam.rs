@@ -2,7 +2,7 @@
 //! pair by brute force, every run by the independent verifier.
 
 use catswarm_core::geometry::closest_approach;
-use catswarm_core::lacam::{cost, solve, Budget, Outcome};
+use catswarm_core::lacam::{cost, solve, Budget, Fleet, Outcome};
 use catswarm_core::run::Mode;
 use catswarm_core::scenario::{Format, Scenario, Source};
 use catswarm_core::workspace::Node;
@@ -63,8 +63,13 @@ fn budget(robot_moves: u64) -> Budget {
 /// From the starts to the goals, one grid move (or none) per robot per step, and no two robots
 /// closer than `sep` at any instant: every pair, every step, by brute force.
 fn assert_plan_safe(ws: &Workspace, plan: &[Vec<Node>], starts: &[Node], goals: &[Node], sep: f64) {
-    assert_eq!(plan.first().map(Vec::as_slice), Some(starts));
     assert_eq!(plan.last().map(Vec::as_slice), Some(goals));
+    assert_steps_safe(ws, plan, starts, sep);
+}
+
+/// [`assert_plan_safe`] for a plan that need not end on the goals (a partial one).
+fn assert_steps_safe(ws: &Workspace, plan: &[Vec<Node>], starts: &[Node], sep: f64) {
+    assert_eq!(plan.first().map(Vec::as_slice), Some(starts));
     for (t, w) in plan.windows(2).enumerate() {
         let (a, b) = (&w[0], &w[1]);
         for i in 0..a.len() {
@@ -168,6 +173,61 @@ fn search_stops_at_its_budget() {
     let (outcome, spent) = solve(&ws, &starts, &goals, 0.7, 1, budget(1_000));
     assert_eq!(outcome, Outcome::Budget);
     assert!(spent <= 1_000 + 100, "spent {spent}");
+}
+
+/// Robots as wide as a cell (issue 10): before PIBT planned its pushes by the straight-on rule,
+/// room-32-32-4 with 100 robots ran out of a 10 s limit at separation 1 (bench/reference.toml);
+/// now a search of 20,000 configurations finds a plan, safe at every instant.
+#[test]
+fn at_separation_one_a_room_map_of_100_robots_is_solved_within_a_small_budget() {
+    let sc = on_map("room-32-32-4", 100, 4, 1.0, "catswarm");
+    let ws = Workspace::for_scenario(&sc);
+    let (starts, goals) = nodes(&ws, &sc);
+    match solve(&ws, &starts, &goals, 1.0, 1, budget(20_000 * 100)).0 {
+        Outcome::Solved(plan) => assert_plan_safe(&ws, &plan, &starts, &goals, 1.0),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Steps from every node to `goal` on the workspace's grid (breadth-first, for the tests).
+fn steps_to(ws: &Workspace, goal: Node) -> Vec<u64> {
+    let mut d = vec![u64::MAX; ws.len()];
+    let mut queue = std::collections::VecDeque::from([goal]);
+    d[goal] = 0;
+    while let Some(v) = queue.pop_front() {
+        for (m, _) in ws.neighbors(v) {
+            if d[m] == u64::MAX {
+                d[m] = d[v] + 1;
+                queue.push_back(m);
+            }
+        }
+    }
+    d
+}
+
+/// A search cut short by its budget does not leave the run with nothing: its best partial plan
+/// starts where the robots stand, keeps the separation at every instant, and ends nearer the
+/// goals (by the sum of distances) than it started.
+#[test]
+fn a_search_cut_short_gives_a_safe_partial_plan_that_ends_nearer_the_goals() {
+    for sep in [0.7, 1.0] {
+        let sc = on_map("random-32-32-10", 200, 4, sep, "catswarm");
+        let ws = Workspace::for_scenario(&sc);
+        let (starts, goals) = nodes(&ws, &sc);
+        let fleet = Fleet::new(&ws, &goals, sep);
+        let (outcome, _, nearest) = fleet.solve_or_nearest(&starts, 1, budget(20 * 200));
+        assert_eq!(outcome, Outcome::Budget);
+        let plan = nearest.expect("a partial plan");
+        assert_steps_safe(&ws, &plan, &starts, sep);
+        let dist: Vec<Vec<u64>> = goals.iter().map(|&g| steps_to(&ws, g)).collect();
+        let h = |c: &[Node]| -> u64 { (0..c.len()).map(|i| dist[i][c[i]]).sum() };
+        assert!(
+            h(plan.last().unwrap()) < h(&starts),
+            "separation {sep}: {} -> {}",
+            h(&starts),
+            h(plan.last().unwrap())
+        );
+    }
 }
 
 #[test]

@@ -137,6 +137,21 @@ impl<'w> Fleet<'w> {
         self.solve_among(starts, seed, budget, None)
     }
 
+    /// [`Self::solve`], and when the search stops short (its budget or the deadline), the best
+    /// partial plan: the steps from `starts` to the configuration it visited nearest the goals
+    /// (the least sum of distances; `None` when none was nearer than the start). A caller may
+    /// follow it and search again from there.
+    pub fn solve_or_nearest(
+        &self,
+        starts: &[Node],
+        seed: u64,
+        budget: Budget,
+    ) -> (Outcome, u64, Option<Vec<Vec<Node>>>) {
+        let mut nearest = None;
+        let (outcome, spent) = self.solve_with(starts, seed, budget, None, Some(&mut nearest));
+        (outcome, spent, nearest)
+    }
+
     /// [`Self::solve`], among the moving blocks when `among` is given.
     pub fn solve_among(
         &self,
@@ -145,9 +160,20 @@ impl<'w> Fleet<'w> {
         budget: Budget,
         among: Option<Among<'_>>,
     ) -> (Outcome, u64) {
+        self.solve_with(starts, seed, budget, among, None)
+    }
+
+    fn solve_with(
+        &self,
+        starts: &[Node],
+        seed: u64,
+        budget: Budget,
+        among: Option<Among<'_>>,
+        nearest: Option<&mut Option<Vec<Vec<Node>>>>,
+    ) -> (Outcome, u64) {
         let goals = &self.goals[..];
         let mut spent: u64 = 0;
-        let first = search(self, starts, (seed, 2), budget, among, &mut spent);
+        let first = search(self, starts, (seed, 2), budget, among, &mut spent, nearest);
         let Outcome::Solved(mut best) = first else {
             return (first, spent);
         };
@@ -166,7 +192,7 @@ impl<'w> Fleet<'w> {
                 robot_moves: spent + once,
                 ..budget
             };
-            match search(self, starts, (seed, 3 + k), retry, among, &mut spent) {
+            match search(self, starts, (seed, 3 + k), retry, among, &mut spent, None) {
                 Outcome::Solved(plan) => {
                     let c = cost(&plan, goals);
                     if c < best_cost {
@@ -224,6 +250,7 @@ fn search(
     budget: Budget,
     among: Option<Among<'_>>,
     spent: &mut u64,
+    mut nearest: Option<&mut Option<Vec<Vec<Node>>>>,
 ) -> Outcome {
     let n = starts.len();
     let (g, dist, ws) = (&fleet.g, &fleet.dist[..], fleet.g.ws);
@@ -269,18 +296,25 @@ fn search(
     let mut open: Vec<u32> = vec![0];
     let mut fixed: Vec<(u32, u32)> = Vec::new();
     let mut rounds: u64 = 0;
+    // The visit nearest the goals so far, by the sum of distances (only when asked for).
+    let h = |c: &[u32]| -> u64 { (0..n).map(|i| dist[i][c[i] as usize] as u64).sum() };
+    let mut near = nearest.as_ref().map(|_| (h(&visits[0].config), 0u32));
 
     while let Some(&top) = open.last() {
         rounds += 1;
-        if rounds % 64 == 0
+        let late = rounds % 64 == 0
             && budget
                 .deadline
-                .is_some_and(|d| std::time::Instant::now() >= d)
-        {
-            return Outcome::Deadline;
-        }
-        if *spent >= budget.robot_moves {
-            return Outcome::Budget;
+                .is_some_and(|d| std::time::Instant::now() >= d);
+        if late || *spent >= budget.robot_moves {
+            if let (Some(out), Some((_, id))) = (nearest.as_mut(), near.filter(|n| n.1 != 0)) {
+                **out = Some(backtrack(&visits, id));
+            }
+            return if late {
+                Outcome::Deadline
+            } else {
+                Outcome::Budget
+            };
         }
         let v = &mut visits[top as usize];
         let far_enough = matches!(until, Until::Steps(d) if v.depth as usize >= d);
@@ -319,6 +353,12 @@ fn search(
         }
         let priority = child_priority(&visits[top as usize].priority, &next, &goal);
         let id = visits.len() as u32;
+        if let Some((best, at)) = near.as_mut() {
+            let hn = h(&next);
+            if hn < *best {
+                (*best, *at) = (hn, id);
+            }
+        }
         visits.push(visit(next, top, depth + 1, priority, table));
         seen.insert(next_key, id);
         open.push(id);

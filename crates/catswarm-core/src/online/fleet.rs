@@ -24,9 +24,16 @@ pub(crate) const HORIZON: usize = 3;
 /// Steps between two searches after a plan was dropped.
 pub(crate) const REPLAN_EVERY: usize = 16;
 /// Robot moves (configurations generated times robots) all of a run's searches may spend
-/// together: deterministic, and at most about 6 s here (PIBT makes about 1.3 million robot moves
-/// a second on this machine; a plan for 1,000 robots on Berlin_1_256 takes 0.3–0.7 million).
+/// together, at the least: deterministic, and about 6 s here (PIBT makes about 1.3 million robot
+/// moves a second on this machine; a plan for 1,000 robots on Berlin_1_256 takes 0.3–0.7 million).
 pub(crate) const SEARCH_BUDGET: u64 = 8_000_000;
+/// Configurations all of a run's searches may generate together (times the robots: the run's
+/// budget grows with the fleet, never below [`SEARCH_BUDGET`]).
+pub(crate) const RUN_CONFIGS: u64 = 40_000;
+/// Configurations one search may generate (times the robots, never below a quarter of
+/// [`SEARCH_BUDGET`]): a search that fails leaves the rest of the run's budget to the next,
+/// which starts where its best partial plan ends.
+pub(crate) const SEARCH_CONFIGS_EACH: u64 = 20_000;
 
 /// Steps of the blocks' motion the planner foresees among blocks (the table's horizon).
 pub(crate) const TABLE_STEPS: usize = 62;
@@ -43,6 +50,9 @@ pub(crate) const SAFE_CONFIGS: u64 = 64;
 pub(super) struct FleetPlan {
     configs: Vec<Vec<Point>>,
     at: usize,
+    /// A partial plan: the best a search found before its budget ran out, to the configuration
+    /// nearest the goals; the fleet is planned again where it ends.
+    pub(super) partial: bool,
 }
 
 impl FleetPlan {
@@ -93,7 +103,7 @@ impl<'w> Planner<'w> {
         Planner {
             fleet: None,
             enabled: sc.sim.method == Method::Catswarm && sc.world.map.is_some(),
-            left: SEARCH_BUDGET,
+            left: SEARCH_BUDGET.max(RUN_CONFIGS * sc.robots.len() as u64),
             next_try: 0,
             searches: 0,
             among: None,
@@ -151,45 +161,54 @@ impl<'w> Planner<'w> {
         let fleet = self.fleet.as_ref()?;
         self.next_try = t + REPLAN_EVERY;
         self.searches += 1;
+        let n = bots.len() as u64;
         let budget = Budget {
-            robot_moves: self.left,
+            robot_moves: self
+                .left
+                .min((SEARCH_BUDGET / 4).max(SEARCH_CONFIGS_EACH * n)),
             // Only the first plan is worth the retries: a later one is likely cut short by a block.
             retries: if self.searches == 1 {
                 lacam::RETRIES
             } else {
                 0
             },
-            deadline,
+            // One search never takes all the time left: half of it, then its best partial plan.
+            deadline: deadline.map(|d| {
+                let now = std::time::Instant::now();
+                now + d.saturating_duration_since(now) / 2
+            }),
         };
         let seed = sc.seed ^ (t as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-        let (outcome, spent) = fleet.solve(&starts, seed, budget);
+        let (outcome, spent, nearest) = fleet.solve_or_nearest(&starts, seed, budget);
         self.left = self.left.saturating_sub(spent);
+        let steps_left = (sc.sim.max_steps as usize + 2).saturating_sub(t);
+        let plan = |configs: Vec<Vec<Node>>, partial| FleetPlan {
+            configs: configs
+                .iter()
+                .map(|c| c.iter().map(|&v| ws.node_point(v)).collect())
+                .collect(),
+            at: 0,
+            partial,
+        };
         match outcome {
             // A plan that cannot end within the run's steps would leave robots short for sure.
-            Outcome::Solved(configs)
-                if configs.len() > (sc.sim.max_steps as usize + 2).saturating_sub(t) =>
-            {
-                None
-            }
-            Outcome::Solved(configs) => Some(FleetPlan {
-                configs: configs
-                    .iter()
-                    .map(|c| c.iter().map(|&v| ws.node_point(v)).collect())
-                    .collect(),
-                at: 0,
-            }),
+            Outcome::Solved(configs) if configs.len() > steps_left => None,
+            Outcome::Solved(configs) => Some(plan(configs, false)),
             // No plan from here means none from anywhere the robots could reach: stop asking.
             Outcome::NoPlan => {
                 self.enabled = false;
                 None
             }
-            Outcome::Budget => {
-                self.left = 0;
-                None
-            }
-            Outcome::Deadline => {
-                self.next_try = usize::MAX;
-                None
+            // The search stopped short: follow it to where it came nearest the goals, then
+            // search again from there (the sum of distances falls with each, so this ends).
+            Outcome::Budget | Outcome::Deadline => {
+                self.next_try = t + REPLAN_EVERY;
+                let partial = nearest.filter(|c| c.len() >= 2)?;
+                self.next_try = t;
+                Some(plan(
+                    partial[..partial.len().min(steps_left)].to_vec(),
+                    true,
+                ))
             }
         }
     }

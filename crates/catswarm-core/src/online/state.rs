@@ -234,6 +234,7 @@ impl<'a> Online<'a> {
             .planner
             .step_among(t, self.sc, self.ws, &self.bots, table, deadline)?;
         self.run.cornered.extend(cornered);
+        self.run.planned_by.joint += 1;
         Some(follow_plan(&mut self.bots, &next))
     }
 
@@ -279,6 +280,12 @@ impl<'a> Online<'a> {
     /// followed.
     pub(super) fn follow_fleet(&mut self) -> Option<Vec<Mode>> {
         let plan = self.fleet.as_mut()?;
+        let by = &mut self.run.planned_by;
+        *if plan.partial {
+            &mut by.partial
+        } else {
+            &mut by.joint
+        } += 1;
         let modes = follow_plan(&mut self.bots, plan.advance());
         if plan.done() {
             self.fleet = None;
@@ -290,6 +297,7 @@ impl<'a> Online<'a> {
     /// beyond the paper, then every robot settles its move in turn (Algorithm 4).
     pub(super) fn settle_all(&mut self, t: usize) -> Vec<Mode> {
         let n = self.bots.len();
+        self.run.planned_by.reactive += 1;
         // Eq. 10–11's `n`: the paper counts every robot; catswarm counts those not yet home, so
         // that the last robots moving still get a seek-mode share (docs/method.md).
         let all = self.sc.csa.count == SeekCount::All;

@@ -7,7 +7,7 @@ use std::collections::{HashSet, VecDeque};
 
 use proptest::prelude::*;
 
-use catswarm_core::lacam::{solve, Budget, Outcome};
+use catswarm_core::lacam::{solve, Budget, Fleet, Outcome};
 use catswarm_core::scenario::{Format, Scenario, Source};
 use catswarm_core::workspace::Node;
 use catswarm_core::{Point, Workspace};
@@ -162,6 +162,49 @@ proptest! {
             Outcome::NoPlan => prop_assert!(!plan_exists(&ws, &starts, &goals, sep),
                 "the planner found no plan, but one exists: {:?} -> {:?}", starts, goals),
             other => prop_assert!(false, "a tiny grid ran out of budget: {:?}", other),
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(super::config(200, "tests/props/regressions/joint.txt"))]
+
+    /// Robots as wide as a cell, packed tight (up to half the cells of a 6 x 6 grid): every
+    /// configuration PIBT generates, with its pushes, trains and robots making way planned by
+    /// the straight-on rule, keeps the separation at every instant, whether the search ends
+    /// with a plan or is cut short and gives its best partial plan.
+    #[test]
+    fn at_separation_one_every_generated_step_keeps_robots_a_cell_apart(
+        (w, h) in (4usize..=6, 4usize..=6),
+        blocked in prop::collection::vec(prop::bool::weighted(0.15), 36),
+        robots in 4usize..=14,
+        picks in prop::collection::vec(any::<prop::sample::Index>(), 28),
+        moves in prop_oneof![Just(4u8), Just(8u8)],
+        seed in any::<u64>(),
+    ) {
+        let mut blocked = blocked;
+        blocked[0] = false;
+        let (ws, free) = grid(w, h, &blocked, moves);
+        let robots = robots.min(free.len() / 2);
+        prop_assume!(robots >= 2);
+        let draw = |from: usize| {
+            let mut pool = free.clone();
+            (0..robots).map(|k| pool.remove(picks[from + k].index(pool.len()))).collect::<Vec<Node>>()
+        };
+        let (starts, goals) = (draw(0), draw(14));
+        let budget = Budget { robot_moves: 3_000 * robots as u64, retries: 0, deadline: None };
+        let (outcome, _, nearest) = Fleet::new(&ws, &goals, 1.0).solve_or_nearest(&starts, seed, budget);
+        let plan = match outcome {
+            Outcome::Solved(plan) => plan,
+            _ => nearest.unwrap_or_default(),
+        };
+        for (t, step) in plan.windows(2).enumerate() {
+            for (i, (&a, &b)) in step[0].iter().zip(&step[1]).enumerate() {
+                prop_assert!(a == b || ws.neighbors(a).any(|m| m.0 == b),
+                    "step {}: robot {} jumps from {} to {}", t + 1, i, a, b);
+            }
+            prop_assert!(pairs_keep(&ws, &step[0], &step[1], 1.0),
+                "step {}: two robots come closer than a cell: {:?}", t + 1, step);
         }
     }
 }
