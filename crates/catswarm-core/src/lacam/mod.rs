@@ -250,7 +250,7 @@ fn search(
     budget: Budget,
     among: Option<Among<'_>>,
     spent: &mut u64,
-    mut nearest: Option<&mut Option<Vec<Vec<Node>>>>,
+    nearest: Option<&mut Option<Vec<Vec<Node>>>>,
 ) -> Outcome {
     let n = starts.len();
     let (g, dist, ws) = (&fleet.g, &fleet.dist[..], fleet.g.ws);
@@ -296,9 +296,7 @@ fn search(
     let mut open: Vec<u32> = vec![0];
     let mut fixed: Vec<(u32, u32)> = Vec::new();
     let mut rounds: u64 = 0;
-    // The visit nearest the goals so far, by the sum of distances (only when asked for).
-    let h = |c: &[u32]| -> u64 { (0..n).map(|i| dist[i][c[i] as usize] as u64).sum() };
-    let mut near = nearest.as_ref().map(|_| (h(&visits[0].config), 0u32));
+    let mut near = nearest.map(|out| Nearest::new(out, dist, &visits[0].config));
 
     while let Some(&top) = open.last() {
         rounds += 1;
@@ -307,8 +305,8 @@ fn search(
                 .deadline
                 .is_some_and(|d| std::time::Instant::now() >= d);
         if late || *spent >= budget.robot_moves {
-            if let (Some(out), Some((_, id))) = (nearest.as_mut(), near.filter(|n| n.1 != 0)) {
-                **out = Some(backtrack(&visits, id));
+            if let Some(near) = near {
+                near.write(&visits);
             }
             return if late {
                 Outcome::Deadline
@@ -353,17 +351,55 @@ fn search(
         }
         let priority = child_priority(&visits[top as usize].priority, &next, &goal);
         let id = visits.len() as u32;
-        if let Some((best, at)) = near.as_mut() {
-            let hn = h(&next);
-            if hn < *best {
-                (*best, *at) = (hn, id);
-            }
+        if let Some(near) = near.as_mut() {
+            near.offer(&next, id, dist);
         }
         visits.push(visit(next, top, depth + 1, priority, table));
         seen.insert(next_key, id);
         open.push(id);
     }
     Outcome::NoPlan
+}
+
+/// The visit nearest the goals so far, by the sum of the robots' distances, for a caller that
+/// asked for the best partial plan of a search that stops short.
+struct Nearest<'a> {
+    out: &'a mut Option<Vec<Vec<Node>>>,
+    h: u64,
+    id: u32,
+}
+
+impl<'a> Nearest<'a> {
+    fn new(out: &'a mut Option<Vec<Vec<Node>>>, dist: &[Vec<u32>], start: &[u32]) -> Nearest<'a> {
+        Nearest {
+            out,
+            h: sum_of_distances(dist, start),
+            id: 0,
+        }
+    }
+
+    /// Keeps visit `id` (its configuration `c`) when it is nearer than any before (the first
+    /// of equals: the shallowest).
+    fn offer(&mut self, c: &[u32], id: u32, dist: &[Vec<u32>]) {
+        let h = sum_of_distances(dist, c);
+        if h < self.h {
+            (self.h, self.id) = (h, id);
+        }
+    }
+
+    /// The steps to the nearest visit, unless that is the start.
+    fn write(self, visits: &[Visit]) {
+        if self.id != 0 {
+            *self.out = Some(backtrack(visits, self.id));
+        }
+    }
+}
+
+fn sum_of_distances(dist: &[Vec<u32>], c: &[u32]) -> u64 {
+    c.iter()
+        .enumerate()
+        .map(|(i, &v)| dist[i][v as usize] as u64)
+        .sum()
 }
 
 /// Grows the constraint tree below `c` by the next robot in the visit's order: every node it may
