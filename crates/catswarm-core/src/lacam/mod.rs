@@ -171,6 +171,21 @@ impl<'w> Fleet<'w> {
         self.solve_among(starts, seed, budget, None)
     }
 
+    /// [`Self::solve`], and when the search stops short (its budget or the deadline), the best
+    /// partial plan: the steps from `starts` to the configuration it visited nearest the goals
+    /// (the least sum of distances; `None` when none was nearer than the start). A caller may
+    /// follow it and search again from there.
+    pub fn solve_or_nearest(
+        &self,
+        starts: &[Node],
+        seed: u64,
+        budget: Budget,
+    ) -> (Outcome, u64, Option<Vec<Vec<Node>>>) {
+        let mut nearest = None;
+        let (outcome, spent) = self.solve_with(starts, seed, budget, None, Some(&mut nearest));
+        (outcome, spent, nearest)
+    }
+
     /// [`Self::solve`], among the moving blocks when `among` is given.
     pub fn solve_among(
         &self,
@@ -179,9 +194,20 @@ impl<'w> Fleet<'w> {
         budget: Budget,
         among: Option<Among<'_>>,
     ) -> (Outcome, u64) {
+        self.solve_with(starts, seed, budget, among, None)
+    }
+
+    fn solve_with(
+        &self,
+        starts: &[Node],
+        seed: u64,
+        budget: Budget,
+        among: Option<Among<'_>>,
+        nearest: Option<&mut Option<Vec<Vec<Node>>>>,
+    ) -> (Outcome, u64) {
         let goals = &self.goals[..];
         let mut spent: u64 = 0;
-        let first = search(self, starts, (seed, 2), budget, among, &mut spent);
+        let first = search(self, starts, (seed, 2), budget, among, &mut spent, nearest);
         let Outcome::Solved(mut best) = first else {
             return (first, spent);
         };
@@ -200,7 +226,7 @@ impl<'w> Fleet<'w> {
                 robot_moves: spent + once,
                 ..budget
             };
-            match search(self, starts, (seed, 3 + k), retry, among, &mut spent) {
+            match search(self, starts, (seed, 3 + k), retry, among, &mut spent, None) {
                 Outcome::Solved(plan) => {
                     let c = cost(&plan, goals);
                     if c < best_cost {
@@ -258,6 +284,7 @@ fn search(
     budget: Budget,
     among: Option<Among<'_>>,
     spent: &mut u64,
+    nearest: Option<&mut Option<Vec<Vec<Node>>>>,
 ) -> Outcome {
     let n = starts.len();
     let (g, dist, ws) = (&fleet.g, &fleet.dist[..], fleet.g.ws);
@@ -303,18 +330,23 @@ fn search(
     let mut open: Vec<u32> = vec![0];
     let mut fixed: Vec<(u32, u32)> = Vec::new();
     let mut rounds: u64 = 0;
+    let mut near = nearest.map(|out| Nearest::new(out, dist, &visits[0].config));
 
     while let Some(&top) = open.last() {
         rounds += 1;
-        if rounds % 64 == 0
+        let late = rounds % 64 == 0
             && budget
                 .deadline
-                .is_some_and(|d| std::time::Instant::now() >= d)
-        {
-            return Outcome::Deadline;
-        }
-        if *spent >= budget.robot_moves {
-            return Outcome::Budget;
+                .is_some_and(|d| std::time::Instant::now() >= d);
+        if late || *spent >= budget.robot_moves {
+            if let Some(near) = near {
+                near.write(&visits);
+            }
+            return if late {
+                Outcome::Deadline
+            } else {
+                Outcome::Budget
+            };
         }
         let v = &mut visits[top as usize];
         let far_enough = matches!(until, Until::Steps(d) if v.depth as usize >= d);
@@ -361,11 +393,55 @@ fn search(
         }
         let priority = child_priority(&visits[top as usize].priority, &next, &goal);
         let id = visits.len() as u32;
+        if let Some(near) = near.as_mut() {
+            near.offer(&next, id, dist);
+        }
         visits.push(visit(next, top, depth + 1, priority, table));
         seen.insert(next_key, id);
         open.push(id);
     }
     Outcome::NoPlan
+}
+
+/// The visit nearest the goals so far, by the sum of the robots' distances, for a caller that
+/// asked for the best partial plan of a search that stops short.
+struct Nearest<'a> {
+    out: &'a mut Option<Vec<Vec<Node>>>,
+    h: u64,
+    id: u32,
+}
+
+impl<'a> Nearest<'a> {
+    fn new(out: &'a mut Option<Vec<Vec<Node>>>, dist: &[Vec<u32>], start: &[u32]) -> Nearest<'a> {
+        Nearest {
+            out,
+            h: sum_of_distances(dist, start),
+            id: 0,
+        }
+    }
+
+    /// Keeps visit `id` (its configuration `c`) when it is nearer than any before (the first
+    /// of equals: the shallowest).
+    fn offer(&mut self, c: &[u32], id: u32, dist: &[Vec<u32>]) {
+        let h = sum_of_distances(dist, c);
+        if h < self.h {
+            (self.h, self.id) = (h, id);
+        }
+    }
+
+    /// The steps to the nearest visit, unless that is the start.
+    fn write(self, visits: &[Visit]) {
+        if self.id != 0 {
+            *self.out = Some(backtrack(visits, self.id));
+        }
+    }
+}
+
+fn sum_of_distances(dist: &[Vec<u32>], c: &[u32]) -> u64 {
+    c.iter()
+        .enumerate()
+        .map(|(i, &v)| dist[i][v as usize] as u64)
+        .sum()
 }
 
 /// Grows the constraint tree below `c` by the next robot in the visit's order: every node it may
