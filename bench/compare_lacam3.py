@@ -27,11 +27,11 @@ def main(argv):
         for r in csv.DictReader(f):
             if r["blocks"] != "0" or r["moves"] != "4":
                 continue
-            if only and r["separation"] != only:
+            if only and float(r["separation"]) != float(only):
                 continue
             key = (r["map"], r["scen"], r["robots"])
             if key in ref:
-                rows.setdefault(r["separation"], []).append((key, r))
+                rows.setdefault(f'{float(r["separation"]):.1f}', []).append((key, r))
     for sep in sorted(rows):
         ratios, solved, total = [], 0, 0
         print(f"\n## separation {sep}\n")

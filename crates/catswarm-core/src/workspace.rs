@@ -312,6 +312,10 @@ impl Workspace {
     /// Whether the straight move `a`–`b` is free: both ends inside the (convex) boundary, no
     /// planning obstacle entered, no blocked cell touched.
     pub fn segment_free(&self, a: Point, b: Point) -> bool {
+        // Nothing inside a convex boundary: both ends inside is the whole answer.
+        if self.planning.is_empty() && self.world.obstacles.is_empty() && self.world.map.is_none() {
+            return self.world.inside(a) && self.world.inside(b);
+        }
         // Between two neighbouring grid nodes (every move of a robot on a map, most moves
         // elsewhere) the answer was computed once, exactly, when the workspace was prepared.
         if let (Some(n), Some(m)) = (self.node_at(a), self.node_at(b)) {

@@ -166,7 +166,7 @@ fn blocker(
     near: &mut Vec<usize>,
 ) -> Option<usize> {
     let ahead: Vec<Point> = bots[a].ahead(3).to_vec();
-    hash.near(bots[a].pos, sep + 4.0 * hop, near);
+    hash.within(bots[a].pos, sep + 4.0 * hop, near);
     near.iter()
         .copied()
         .filter(|&j| j != a)
@@ -266,7 +266,7 @@ fn refuge(
     let blocked_by_served = |q: Point| q.distance(s.pos) < sep + 1e-6;
     let mut near = Vec::new();
     let taken = |q: Point, near: &mut Vec<usize>| {
-        hash.near(q, sep + hop, near);
+        hash.within(q, sep + hop, near);
         near.iter()
             .any(|&j| j != mover && bots[j].pos.distance(q) < sep + 1e-6)
     };

@@ -33,12 +33,11 @@ pub(super) fn decide(
 ) -> (Point, Mode, bool) {
     let b = &bots[i];
     let here = b.pos;
-    let stay_ok = view.safe(i, here, here, scratch) && view.danger(here) == 0.0;
+    let stay_ok = view.safe(i, here, here) && view.danger(here) == 0.0;
     if !stay_ok && view.danger(here) > 0.0 {
         // A block will come where the robot stands: escape through its foreseen positions.
         let target = b.evade.as_ref().map_or(b.goal, |e| e.refuge);
-        if let Some(q) = crate::online::escape::escape(i, here, target, sc.sim.moves, view, scratch)
-        {
+        if let Some(q) = crate::online::escape::escape(i, here, target, sc.sim.moves, view) {
             if q == here {
                 return (here, Mode::Wait, false);
             }
@@ -54,7 +53,8 @@ pub(super) fn decide(
     }
     let intent = b.next_point();
     // Algorithm 2: the robots around the current and next positions.
-    view.hash.near(here, 4.0 * unit + 2.0 * view.reach, scratch);
+    view.hash
+        .within(here, 4.0 * unit + 2.0 * view.reach, scratch);
     objects.clear();
     for &j in scratch.iter() {
         if j != i {
@@ -66,7 +66,7 @@ pub(super) fn decide(
     let block_near = view.block_near(here, unit) || view.block_near(intent, unit);
     let may_cross = may_cross_lanes(b, view, i, unit, scratch);
     let intent_ok = intent != here
-        && view.safe(i, here, intent, scratch)
+        && view.safe(i, here, intent)
         && (view.danger(intent) == 0.0
             || may_cross && crate::online::escape::can_clear(i, intent, sc.sim.moves, view));
     if !det.collision() && !block_near && intent_ok {
@@ -103,7 +103,7 @@ fn may_cross_lanes(
     if b.stall < crate::online::deadlock::STALL_STEPS {
         return false;
     }
-    view.hash.near(b.pos, 2.0 * unit, scratch);
+    view.hash.within(b.pos, 2.0 * unit, scratch);
     scratch
         .iter()
         .all(|&j| j == i || view.pos[j].distance(b.pos) > 2.0 * unit)
@@ -148,7 +148,7 @@ fn seek(
     );
     let mut cands: Vec<(Point, f64)> = Vec::new();
     for c in copies {
-        if view.safe(i, here, c, scratch) {
+        if view.safe(i, here, c) {
             // A place a block will reach costs heavily, unless the robot may cross and can still
             // get clear.
             let danger = view.danger(c);
@@ -165,12 +165,12 @@ fn seek(
     if cands.is_empty() {
         // Step 6.4: no copy left, the robot waits. If waiting is not safe either (a block comes),
         // any safe move beats standing in its way.
-        let stay = view.safe(i, here, here, scratch);
+        let stay = view.safe(i, here, here);
         if !stay || view.danger(here) > 0.0 {
             let mut best: Option<(Point, f64)> = None;
             for d in crate::workspace::unit_moves(sc.sim.moves) {
                 let c = here + d * ws.resolution;
-                if view.safe(i, here, c, scratch) {
+                if view.safe(i, here, c) {
                     let s = view.danger(c) * 1e3 + c.distance(target);
                     if best.is_none_or(|(_, bs)| s < bs) {
                         best = Some((c, s));

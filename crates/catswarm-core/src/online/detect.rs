@@ -66,9 +66,10 @@ pub struct SpatialHash {
     origin: Point,
     nx: usize,
     ny: usize,
-    /// `items[start[c]..start[c + 1]]` are the ids in cell `c`.
+    /// `items[start[c]..start[c + 1]]` are the ids in cell `c`, `pts[..]` their points.
     start: Vec<u32>,
     items: Vec<u32>,
+    pts: Vec<Point>,
 }
 
 impl SpatialHash {
@@ -83,6 +84,7 @@ impl SpatialHash {
             ny,
             start: vec![0; nx * ny + 1],
             items: Vec::new(),
+            pts: Vec::new(),
         }
     }
 
@@ -114,23 +116,63 @@ impl SpatialHash {
         let mut fill = self.start.clone();
         self.items.clear();
         self.items.resize(points.len(), 0);
+        self.pts.clear();
+        self.pts.resize(points.len(), Point::ZERO);
         for (id, &k) in keys.iter().enumerate() {
             self.items[fill[k] as usize] = id as u32;
+            self.pts[fill[k] as usize] = points[id];
             fill[k] += 1;
         }
+    }
+
+    /// The rows of cells within `radius` of `p`'s cell: each row's range in `items`.
+    #[inline]
+    fn rows(&self, p: Point, radius: f64) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
+        let r = (radius / self.cell).ceil() as usize;
+        let (kx, ky) = self.key(p);
+        (ky.saturating_sub(r)..=(ky + r).min(self.ny - 1)).map(move |y| {
+            let row = y * self.nx;
+            let (a, b) = (row + kx.saturating_sub(r), row + (kx + r).min(self.nx - 1));
+            self.start[a] as usize..self.start[b + 1] as usize
+        })
+    }
+
+    /// The ids whose points lie within `radius` of `p` (a hair more, never less), in increasing
+    /// order: [`Self::near`] without the ones the caller would only find too far.
+    pub fn within(&self, p: Point, radius: f64, out: &mut Vec<usize>) {
+        out.clear();
+        let r2 = (radius + 1e-9) * (radius + 1e-9);
+        for range in self.rows(p, radius) {
+            for k in range {
+                if self.pts[k].distance_squared(p) <= r2 {
+                    out.push(self.items[k] as usize);
+                }
+            }
+        }
+        out.sort_unstable();
+    }
+
+    /// Whether `hit` holds for some id whose point lies within `radius` of `p` (in no set
+    /// order: for tests whose answer does not depend on it).
+    #[inline]
+    pub fn any_within(&self, p: Point, radius: f64, mut hit: impl FnMut(usize) -> bool) -> bool {
+        let r2 = (radius + 1e-9) * (radius + 1e-9);
+        for range in self.rows(p, radius) {
+            for k in range {
+                if self.pts[k].distance_squared(p) <= r2 && hit(self.items[k] as usize) {
+                    return true;
+                }
+            }
+        }
+        false
     }
 
     /// The ids in the cells within `radius` of `p`'s cell (a superset of the ids within
     /// `radius`), in increasing order.
     pub fn near(&self, p: Point, radius: f64, out: &mut Vec<usize>) {
         out.clear();
-        let r = (radius / self.cell).ceil() as usize;
-        let (kx, ky) = self.key(p);
-        for y in ky.saturating_sub(r)..=(ky + r).min(self.ny - 1) {
-            let row = y * self.nx;
-            let (a, b) = (row + kx.saturating_sub(r), row + (kx + r).min(self.nx - 1));
-            let (lo, hi) = (self.start[a] as usize, self.start[b + 1] as usize);
-            out.extend(self.items[lo..hi].iter().map(|&i| i as usize));
+        for range in self.rows(p, radius) {
+            out.extend(self.items[range].iter().map(|&i| i as usize));
         }
         out.sort_unstable();
     }

@@ -35,7 +35,7 @@ fn search(
     let mut near = Vec::new();
     let mut free_of_robots = |q: Point| {
         let Some(i) = robot else { return true };
-        view.hash.near(q, view.sep, &mut near);
+        view.hash.within(q, view.sep, &mut near);
         near.iter()
             .all(|&j| j == i || view.pos[j].distance(q) >= view.sep + MARGIN)
     };
@@ -93,13 +93,12 @@ pub(crate) fn escape(
     target: Point,
     moves: u8,
     view: &StepView<'_>,
-    scratch: &mut Vec<usize>,
 ) -> Option<Point> {
     let res = view.ws.resolution;
     let first: Vec<(Point, Point)> = std::iter::once(Point::ZERO)
         .chain(unit_moves(moves).map(|d| d * res))
         .map(|d| here + d)
-        .filter(|&q| view.safe(i, here, q, scratch))
+        .filter(|&q| view.safe(i, here, q))
         .map(|q| (q, q))
         .collect();
     if first.is_empty() {

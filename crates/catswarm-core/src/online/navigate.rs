@@ -196,9 +196,30 @@ impl Tile {
 #[derive(Debug, Clone)]
 pub struct GoalField {
     pub goal: Point,
-    search: RefCell<Search>,
-    /// Cached next steps of the shortest paths found so far.
-    next: RefCell<std::collections::HashMap<u32, Option<Step>, NodeHash>>,
+    lengths: Lengths,
+}
+
+/// How a field knows its lengths.
+#[derive(Debug, Clone)]
+enum Lengths {
+    /// The resumable search, and the cached next steps of the shortest paths found so far.
+    Search {
+        search: RefCell<Search>,
+        next: RefCell<std::collections::HashMap<u32, Option<Step>, NodeHash>>,
+    },
+    /// An open world (see [`open_world`]): the grid's shortest path from a node to a node that
+    /// attaches to the goal is the octile (or, with `moves = 4`, Manhattan) distance between
+    /// them, so a length is a closed form over the goal's few attached nodes, no search and no
+    /// memory per node. Beyond the paper, which plans a path per copy; the lengths are those of
+    /// the search where the grid's shortest paths stay inside the boundary (everywhere but a
+    /// node's width along it, see the test `open_world_lengths_match_the_search_inside`).
+    Open(Vec<(Node, f64)>),
+}
+
+/// Whether the workspace is open: no obstacle and no map, a convex boundary (a circle or a
+/// rectangle) around nothing. Every continuous world of the ring and disc benchmarks is.
+pub(crate) fn open_world(ws: &Workspace) -> bool {
+    ws.world.map.is_none() && ws.world.obstacles.is_empty() && ws.planning.is_empty()
 }
 
 /// Node ids are small distinct integers: one multiply hashes them well enough, far cheaper than
@@ -247,15 +268,21 @@ impl GoalField {
     }
 
     fn build(ws: &Workspace, goal: Point, toward: Option<(f64, f64)>) -> Option<GoalField> {
+        let seeds = attach(ws, goal);
+        if seeds.is_empty() {
+            return None;
+        }
+        if open_world(ws) {
+            return Some(GoalField {
+                goal,
+                lengths: Lengths::Open(seeds),
+            });
+        }
         let mut s = Search {
             nodes: Tiles::new(ws.nx, ws.ny),
             open: BinaryHeap::new(),
             toward,
         };
-        let seeds = attach(ws, goal);
-        if seeds.is_empty() {
-            return None;
-        }
         for (n, d) in seeds {
             if s.nodes.improve(n, d as f32) {
                 s.push(ws, n, d as f32);
@@ -263,19 +290,27 @@ impl GoalField {
         }
         Some(GoalField {
             goal,
-            search: RefCell::new(s),
-            next: RefCell::new(std::collections::HashMap::default()),
+            lengths: Lengths::Search {
+                search: RefCell::new(s),
+                next: RefCell::new(std::collections::HashMap::default()),
+            },
         })
     }
 
-    /// How many nodes the search has settled so far (its cost).
+    /// How many nodes the search has settled so far (its cost; 0 in an open world).
     pub fn settled(&self) -> usize {
-        self.search.borrow().nodes.count_settled()
+        match &self.lengths {
+            Lengths::Search { search, .. } => search.borrow().nodes.count_settled(),
+            Lengths::Open(_) => 0,
+        }
     }
 
     /// Shortest free-path length from node `n` to the goal; `INFINITY` if unreachable.
     pub fn dist(&self, ws: &Workspace, n: Node) -> f64 {
-        self.search.borrow_mut().settle(ws, n) as f64
+        match &self.lengths {
+            Lengths::Search { search, .. } => search.borrow_mut().settle(ws, n) as f64,
+            Lengths::Open(seeds) => open_length(ws, seeds, n),
+        }
     }
 
     /// Shortest free-path length from `p` to the goal (eq. 12's path length), through the nodes
@@ -324,6 +359,12 @@ impl GoalField {
             .map(|(n, d)| (n, d + self.dist(ws, n)))
             .filter(|x| x.1.is_finite())
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))?;
+        // In an open world the route runs to the goal's nearest attached node along the grid's
+        // moves closest to the straight line there (the lengths are the same).
+        let line = match &self.lengths {
+            Lengths::Open(seeds) => nearest_seed(ws, seeds, n).map(|s| (s, ws.node_point(n))),
+            Lengths::Search { .. } => None,
+        };
         loop {
             if out.len() >= max_points.max(2) {
                 let rest = self.dist(ws, n) + ws.node_point(n).distance(out[out.len() - 1]);
@@ -333,7 +374,8 @@ impl GoalField {
             if out[out.len() - 1] != ws.node_point(n) {
                 out.push(ws.node_point(n));
             }
-            match self.successor(ws, n)? {
+            let step = line.and_then(|(s, from)| open_step(ws, n, s, from));
+            match step.or_else(|| self.successor(ws, n))? {
                 Step::Goal => {
                     if ws.node_point(n).distance(self.goal) > 1e-12 {
                         out.push(self.goal);
@@ -348,12 +390,23 @@ impl GoalField {
     /// Where the shortest path from node `n` goes next: the goal itself, or a neighbour. Cached,
     /// so replanning along a known way costs one lookup a node.
     fn successor(&self, ws: &Workspace, n: Node) -> Option<Step> {
-        if let Some(&c) = self.next.borrow().get(&(n as u32)) {
+        let Lengths::Search { next, .. } = &self.lengths else {
+            // Closed-form lengths: cheaper to work out than to cache.
+            return self.next_step(ws, n);
+        };
+        if let Some(&c) = next.borrow().get(&(n as u32)) {
             return c;
         }
+        let step = self.next_step(ws, n);
+        next.borrow_mut().insert(n as u32, step);
+        step
+    }
+
+    /// [`Self::successor`], uncached.
+    fn next_step(&self, ws: &Workspace, n: Node) -> Option<Step> {
         let here = self.dist(ws, n);
         let q = ws.node_point(n);
-        let step = if !here.is_finite() {
+        if !here.is_finite() {
             None
         } else if q.distance(self.goal) <= hop(ws)
             && (q.distance(self.goal) - here).abs() < 1e-4
@@ -366,10 +419,78 @@ impl GoalField {
                 .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
                 .filter(|&(m, _)| self.dist(ws, m) < here)
                 .map(|(m, _)| Step::Node(m))
-        };
-        self.next.borrow_mut().insert(n as u32, step);
-        step
+        }
     }
+}
+
+/// The goal's attached node nearest `n` by grid distance plus attachment.
+fn nearest_seed(ws: &Workspace, seeds: &[(Node, f64)], n: Node) -> Option<Node> {
+    seeds
+        .iter()
+        .map(|&(s, d)| (s, d + open_length(ws, &[(s, 0.0)], n)))
+        .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+        .map(|x| x.0)
+}
+
+/// An open world's next move from node `n` towards the attached node `s` (the goal once there):
+/// of the moves that shorten the grid distance by their own length, the free one whose end lies
+/// nearest the straight line from `from` to `s`. `None` when none is free.
+fn open_step(ws: &Workspace, n: Node, s: Node, from: Point) -> Option<Step> {
+    if n == s {
+        return Some(Step::Goal);
+    }
+    let ((i, j), (si, sj)) = (ws.node_coords(n), ws.node_coords(s));
+    let (dx, dy) = (si as i64 - i as i64, sj as i64 - j as i64);
+    let (sx, sy) = (dx.signum(), dy.signum());
+    let mut cands = Vec::with_capacity(3);
+    if ws.moves() == 8 && sx != 0 && sy != 0 {
+        cands.push((sx, sy));
+    }
+    if sx != 0 && (dx.abs() > dy.abs() || ws.moves() == 4) {
+        cands.push((sx, 0));
+    }
+    if sy != 0 && (dy.abs() > dx.abs() || ws.moves() == 4) {
+        cands.push((0, sy));
+    }
+    let (a, b) = (from, ws.node_point(s));
+    let off_line = |q: Point| {
+        let (u, v) = (b - a, q - a);
+        (u.x * v.y - u.y * v.x).abs()
+    };
+    cands
+        .into_iter()
+        .filter_map(|v| {
+            let d = crate::workspace::DIRS.iter().position(|&w| w == v)?;
+            ws.edge_free(n, d).then(|| {
+                let m = (n as i64 + v.0 + v.1 * ws.nx as i64) as usize;
+                (m, off_line(ws.node_point(m)), d)
+            })
+        })
+        .min_by(|x, y| x.1.total_cmp(&y.1).then(x.2.cmp(&y.2)))
+        .map(|(m, _, _)| Step::Node(m))
+}
+
+/// An open world's length from node `n` to the goal: the least, over the goal's attached nodes,
+/// of the grid distance to that node plus the attachment.
+fn open_length(ws: &Workspace, seeds: &[(Node, f64)], n: Node) -> f64 {
+    if !ws.free.data[n] {
+        return f64::INFINITY;
+    }
+    let (i, j) = ws.node_coords(n);
+    seeds
+        .iter()
+        .map(|&(s, d)| {
+            let (si, sj) = ws.node_coords(s);
+            let (dx, dy) = (i.abs_diff(si) as f64, j.abs_diff(sj) as f64);
+            let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
+            let cells = if ws.moves() == 4 {
+                lo + hi
+            } else {
+                (hi - lo) + lo * std::f64::consts::SQRT_2
+            };
+            d + cells * ws.resolution
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Every robot's distance-to-goal field, each made on first use (`Some(None)`: made, and the goal

@@ -165,18 +165,16 @@ impl Step<'_> {
         let sep = self.sc.sim.robot_separation;
         let (go, stay) = {
             let v = view!(self);
-            let mut sc = std::mem::take(&mut self.scratch);
             let go = closest_approach(a0, a1, p0, p1) >= sep + MARGIN
                 && v.danger(a1) == 0.0
                 && v.danger(p1) == 0.0
-                && v.safe_except(i, p, a0, a1, &mut sc)
-                && v.safe_except(p, i, p0, p1, &mut sc);
+                && v.safe_except(i, p, a0, a1)
+                && v.safe_except(p, i, p0, p1);
             // Waiting for the partner is fine unless a block is coming: then the script ends.
-            let stay = v.safe(i, a0, a0, &mut sc)
-                && v.safe(p, p0, p0, &mut sc)
+            let stay = v.safe(i, a0, a0)
+                && v.safe(p, p0, p0)
                 && v.danger(a0) == 0.0
                 && v.danger(p0) == 0.0;
-            self.scratch = sc;
             (go, stay)
         };
         let waited = self.bots[i].stall.max(self.bots[p].stall);
@@ -253,7 +251,7 @@ impl Step<'_> {
     fn vacate(&mut self, i: usize) -> (Point, Mode, bool) {
         let here = self.bots[i].pos;
         for (q, _) in self.moves_by_preference(i) {
-            if view!(self).safe(i, here, q, &mut self.scratch) {
+            if view!(self).safe(i, here, q) {
                 return (q, Mode::Seek, self.bots[i].evade.is_none());
             }
         }
@@ -285,7 +283,7 @@ impl Step<'_> {
                 continue;
             }
             let mut near = std::mem::take(&mut self.scratch);
-            self.hash.near(here, sep + 2.0 * self.hop, &mut near);
+            self.hash.within(here, sep + 2.0 * self.hop, &mut near);
             let mut blockers = Vec::new();
             let mut fixed = false;
             for &j in &near {
@@ -312,7 +310,7 @@ impl Step<'_> {
             for j in blockers {
                 self.settle(j, Some(i), depth + 1, priority);
             }
-            if view!(self).safe(i, here, q, &mut self.scratch) {
+            if view!(self).safe(i, here, q) {
                 return Some(q);
             }
         }

@@ -30,33 +30,24 @@ impl StepView<'_> {
     /// Whether robot `i` may move `from`→`to` this step: free of static obstacles, never closer
     /// than the separation to a committed move or an undecided robot, never closer than the
     /// clearance to a block's motion.
-    pub fn safe(&self, i: usize, from: Point, to: Point, scratch: &mut Vec<usize>) -> bool {
-        self.safe_except(i, usize::MAX, from, to, scratch)
+    pub fn safe(&self, i: usize, from: Point, to: Point) -> bool {
+        self.safe_except(i, usize::MAX, from, to)
     }
 
     /// [`Self::safe`], leaving robot `except` out (a partner whose move is checked with ours).
-    pub fn safe_except(
-        &self,
-        i: usize,
-        except: usize,
-        from: Point,
-        to: Point,
-        scratch: &mut Vec<usize>,
-    ) -> bool {
+    pub fn safe_except(&self, i: usize, except: usize, from: Point, to: Point) -> bool {
         if from != to && (from.distance(to) > self.reach + 1e-9 || !self.ws.segment_free(from, to))
         {
             return false;
         }
-        self.hash.near(from, self.sep + 2.0 * self.reach, scratch);
-        for &j in scratch.iter() {
-            if j == i || j == except {
-                continue;
-            }
-            if self.too_close(j, from, to) {
-                return false;
-            }
-        }
-        self.clear_of_blocks(from, to, 1)
+        // Robot j's move stays within `reach` of where it stands, ours within `reach` of
+        // `from`: a robot farther than the separation and both reaches cannot come too close.
+        let hit = self
+            .hash
+            .any_within(from, self.sep + 2.0 * self.reach, |j| {
+                j != i && j != except && self.too_close(j, from, to)
+            });
+        !hit && self.clear_of_blocks(from, to, 1)
     }
 
     /// Whether the move `from`→`to` comes closer than the separation to robot `j`: to its
