@@ -52,9 +52,10 @@ pub(super) fn decide(
         return seek(i, b, view, sc, rng, fields, scratch, true);
     }
     let intent = b.next_point();
-    // Algorithm 2: the robots around the current and next positions.
+    // Algorithm 2: the robots around the current and next positions. Only the short and medium
+    // classes (within 3 units) raise the flag: a robot farther than that and both moves cannot.
     view.hash
-        .within(here, 4.0 * unit + 2.0 * view.reach, scratch);
+        .within(here, 3.0 * unit + 2.0 * view.reach, scratch);
     objects.clear();
     for &j in scratch.iter() {
         if j != i {

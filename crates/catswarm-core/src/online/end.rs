@@ -27,7 +27,7 @@ const MAX_SEARCH: usize = 1 << 20;
 /// What the loop watches to see that nothing changes any more.
 pub(super) struct Watch {
     /// Per robot, every position it has stood on (quantised to 1e-6).
-    seen: Vec<HashSet<(i64, i64)>>,
+    seen: Vec<HashSet<(i64, i64), PlaceHash>>,
     /// Per robot, the last step it stood somewhere new.
     pub(super) new_at: Vec<usize>,
     /// The last step anything new happened (a new position, an arrival or departure, a block
@@ -37,6 +37,30 @@ pub(super) struct Watch {
     blocks: Vec<Point>,
 }
 
+/// Quantised places are our own numbers (no untrusted keys): a multiply-and-rotate hash is
+/// enough, and far cheaper than SipHash for every robot every step.
+#[derive(Default)]
+struct PlaceHasher(u64);
+
+impl std::hash::Hasher for PlaceHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_u64(&mut self, n: u64) {
+        self.0 = (self.0.rotate_left(23) ^ n).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
+    fn write_i64(&mut self, n: i64) {
+        self.write_u64(n as u64);
+    }
+}
+
+type PlaceHash = std::hash::BuildHasherDefault<PlaceHasher>;
+
 fn key(p: Point) -> (i64, i64) {
     ((p.x * 1e6).round() as i64, (p.y * 1e6).round() as i64)
 }
@@ -44,7 +68,10 @@ fn key(p: Point) -> (i64, i64) {
 impl Watch {
     pub(super) fn new(pos: &[Point], goals: &[Point], blocks: &[Point]) -> Watch {
         Watch {
-            seen: pos.iter().map(|&p| HashSet::from([key(p)])).collect(),
+            seen: pos
+                .iter()
+                .map(|&p| [key(p)].into_iter().collect())
+                .collect(),
             new_at: vec![0; pos.len()],
             changed_at: 0,
             home: pos

@@ -442,24 +442,23 @@ fn open_step(ws: &Workspace, n: Node, s: Node, from: Point) -> Option<Step> {
     let ((i, j), (si, sj)) = (ws.node_coords(n), ws.node_coords(s));
     let (dx, dy) = (si as i64 - i as i64, sj as i64 - j as i64);
     let (sx, sy) = (dx.signum(), dy.signum());
-    let mut cands = Vec::with_capacity(3);
-    if ws.moves() == 8 && sx != 0 && sy != 0 {
-        cands.push((sx, sy));
-    }
-    if sx != 0 && (dx.abs() > dy.abs() || ws.moves() == 4) {
-        cands.push((sx, 0));
-    }
-    if sy != 0 && (dy.abs() > dx.abs() || ws.moves() == 4) {
-        cands.push((0, sy));
-    }
-    let (a, b) = (from, ws.node_point(s));
+    // At most three moves: the diagonal, and the straight one along the longer axis (both, on
+    // the axes only, with `moves = 4`).
+    let four = ws.moves() == 4;
+    let cands = [
+        (!four && sx != 0 && sy != 0, (sx, sy)),
+        (sx != 0 && (dx.abs() > dy.abs() || four), (sx, 0)),
+        (sy != 0 && (dy.abs() > dx.abs() || four), (0, sy)),
+    ];
+    let (a, u) = (from, ws.node_point(s) - from);
     let off_line = |q: Point| {
-        let (u, v) = (b - a, q - a);
+        let v = q - a;
         (u.x * v.y - u.y * v.x).abs()
     };
     cands
         .into_iter()
-        .filter_map(|v| {
+        .filter(|c| c.0)
+        .filter_map(|(_, v)| {
             let d = crate::workspace::DIRS.iter().position(|&w| w == v)?;
             ws.edge_free(n, d).then(|| {
                 let m = (n as i64 + v.0 + v.1 * ws.nx as i64) as usize;
