@@ -1,9 +1,9 @@
 //! Continuous worlds at scale: the generated `@ring` and `@disc` instances, run and verified.
 
-use catswarm_core::bench::{continuous_scenario, Instance, Separation, DISC, RING};
+use catswarm_core::bench::{continuous_scenario, Instance, Separation, DISC, RING, SQUARE};
 use catswarm_core::scenario::Method;
 
-use crate::common::run;
+use crate::common::{run, scenario};
 
 fn instance(map: &str, robots: usize, blocks: usize) -> Instance {
     Instance {
@@ -90,4 +90,72 @@ fn ring_of_150_brings_every_robot_home_without_a_touch() {
         run.steps < sc.sim.max_steps as usize,
         "the run ends once all are home"
     );
+}
+
+/// Robots not home, by name.
+fn missing<'a>(sc: &'a catswarm_core::Scenario, reached: &[bool]) -> Vec<&'a str> {
+    sc.robots
+        .iter()
+        .zip(reached)
+        .filter(|(_, &r)| !r)
+        .map(|(r, _)| r.name.as_str())
+        .collect()
+}
+
+/// In an open world (no obstacle, no map) the goal fields are straight lines, not grid searches:
+/// the ring of 200 must still bring everyone home without a touch, and end once they are.
+#[test]
+fn ring_of_200_with_straight_goal_fields_brings_every_robot_home_without_a_touch() {
+    let sc = continuous_scenario(&instance(RING, 200, 0)).unwrap();
+    let (run, v) = run(&sc);
+    assert!(
+        v.violations.is_empty(),
+        "{:?}",
+        &v.violations[..v.violations.len().min(5)]
+    );
+    assert!(
+        missing(&sc, &v.reached).is_empty(),
+        "{:?}",
+        missing(&sc, &v.reached)
+    );
+    assert!(run.steps < sc.sim.max_steps as usize);
+}
+
+/// The knot that left the last robots of the ring of 4,000 outside: a goal between two robots
+/// parked on theirs 1.2 apart, off the grid's rows, so that no grid node leads in between them.
+/// The robot must get in without a touch.
+#[test]
+fn goal_between_two_parked_neighbours_off_the_grid_is_reached() {
+    let mut text = String::from(
+        "[workspace]\nwidth = 20.0\nheight = 20.0\nboundary = \"rect\"\n\
+         [sim]\nrobot_separation = 1.0\nmax_steps = 400\n",
+    );
+    for (k, y) in [7.9, 9.1, 11.5, 12.7].iter().enumerate() {
+        text += &format!("[[robots]]\nname = \"p{k}\"\nstart = [17.3, {y}]\ngoal = [17.3, {y}]\n");
+    }
+    text += "[[robots]]\nname = \"r\"\nstart = [4.0, 4.0]\ngoal = [17.3, 10.3]\n";
+    let sc = scenario(&text);
+    let (_, v) = run(&sc);
+    assert!(v.violations.is_empty(), "{:?}", v.violations);
+    assert!(
+        missing(&sc, &v.reached).is_empty(),
+        "{:?}",
+        missing(&sc, &v.reached)
+    );
+}
+
+#[test]
+fn square_holds_100_pairs_in_60_by_60_and_blocks_away_from_the_starts() {
+    let sc = continuous_scenario(&instance(SQUARE, 100, 10)).unwrap();
+    assert_eq!((sc.robots.len(), sc.moving.len()), (100, 10));
+    assert_eq!((sc.world.width, sc.world.height), (60.0, 60.0));
+    for (i, r) in sc.robots.iter().enumerate() {
+        for p in [r.start, r.goal] {
+            assert!(p.x >= 1.0 && p.x <= 59.0 && p.y >= 1.0 && p.y <= 59.0);
+        }
+        for s in &sc.robots[i + 1..] {
+            assert!(r.start.distance(s.start) >= 1.5 && r.goal.distance(s.goal) >= 1.5);
+        }
+        assert!(sc.moving.iter().all(|m| m.center.distance(r.start) >= 3.0));
+    }
 }

@@ -18,6 +18,11 @@ use crate::workspace::DIRS;
 pub const RING: &str = "@ring";
 /// `N` robots with random starts and goals in a circular workspace as dense as the paper's.
 pub const DISC: &str = "@disc";
+/// `N` robots with random starts and goals in a square workspace, 60 × 60 for 100 robots (the
+/// issue's world among blocks), its side growing with `√N`.
+pub const SQUARE: &str = "@square";
+/// The square's side for 100 robots.
+const SQUARE_SIDE: f64 = 60.0;
 /// Arc length between neighbours on the ring (RVO2's Circle example resized: radius 0.5).
 const RING_SPACING: f64 = 1.2;
 /// Free margin between the ring and the workspace's boundary.
@@ -31,7 +36,7 @@ const BLOCK_GAP: f64 = 3.0;
 
 /// Whether a suite's map name is a generated continuous world.
 pub fn is_generated(map: &str) -> bool {
-    map == RING || map == DISC
+    map == RING || map == DISC || map == SQUARE
 }
 
 /// The instance's scenario: the world, robots and blocks drawn from the instance's seed (the
@@ -56,6 +61,9 @@ pub fn continuous_toml(inst: &Instance) -> String {
     let mut rng = ChaCha8Rng::seed_from_u64(inst.seed);
     rng.set_stream(u64::from(inst.scen));
     let n = inst.robots;
+    if inst.map == SQUARE {
+        return square_toml(inst, &mut rng);
+    }
     let (radius, pairs) = if inst.map == RING {
         let r = (n as f64 * RING_SPACING / TAU).max(2.0);
         let pairs: Vec<(Point, Point)> = (0..n)
@@ -74,13 +82,39 @@ pub fn continuous_toml(inst: &Instance) -> String {
     };
     let starts: Vec<Point> = pairs.iter().map(|p| p.0).collect();
     let blocks = scatter(&mut rng, inst.blocks, radius * 0.6, BLOCK_GAP, &starts);
-    let c = Point::splat(radius);
+    write_toml(inst, &mut rng, 2.0 * radius, "circle", &pairs, &blocks)
+}
+
+/// The square world's scenario file: pairs drawn in the square less a margin of one, blocks in
+/// its middle 60%.
+fn square_toml(inst: &Instance, rng: &mut ChaCha8Rng) -> String {
+    let half = SQUARE_SIDE / 2.0 * (inst.robots as f64 / 100.0).max(1.0).sqrt();
+    let in_square = |r: f64| {
+        move |rng: &mut ChaCha8Rng| Some(Point::new(rng.gen_range(-r..=r), rng.gen_range(-r..=r)))
+    };
+    let starts = scatter_by(rng, inst.robots, MIN_GAP, &[], in_square(half - 1.0));
+    let goals = scatter_by(rng, inst.robots, MIN_GAP, &[], in_square(half - 1.0));
+    let blocks = scatter_by(rng, inst.blocks, BLOCK_GAP, &starts, in_square(half * 0.6));
+    let pairs: Vec<(Point, Point)> = starts.into_iter().zip(goals).collect();
+    write_toml(inst, rng, 2.0 * half, "rect", &pairs, &blocks)
+}
+
+/// The scenario file of a world of side `w` about its centre: robots' pairs and blocks given
+/// about the centre, each block's direction drawn from `rng`.
+fn write_toml(
+    inst: &Instance,
+    rng: &mut ChaCha8Rng,
+    w: f64,
+    boundary: &str,
+    pairs: &[(Point, Point)],
+    blocks: &[Point],
+) -> String {
+    let c = Point::splat(w / 2.0);
     let mut s = String::new();
     let _ = writeln!(s, "name = \"{}\"\nseed = {}", inst.name(), inst.seed);
-    let w = 2.0 * radius;
     let _ = writeln!(
         s,
-        "[workspace]\nwidth = {w:?}\nheight = {w:?}\nboundary = \"circle\""
+        "[workspace]\nwidth = {w:?}\nheight = {w:?}\nboundary = \"{boundary}\""
     );
     let _ = writeln!(
         s,
@@ -114,15 +148,26 @@ pub fn continuous_toml(inst: &Instance) -> String {
 /// `count` points in the disc of radius `r` about the origin, each at least `gap` from the
 /// others and from `avoid`, by rejection from the seed (fewer when the disc is full).
 fn scatter(rng: &mut ChaCha8Rng, count: usize, r: f64, gap: f64, avoid: &[Point]) -> Vec<Point> {
+    scatter_by(rng, count, gap, avoid, |rng| {
+        let p = Point::new(rng.gen_range(-r..=r), rng.gen_range(-r..=r));
+        (p.length() <= r).then_some(p)
+    })
+}
+
+/// [`scatter`] with the points drawn by `draw` (`None`: a draw outside, one try spent).
+fn scatter_by(
+    rng: &mut ChaCha8Rng,
+    count: usize,
+    gap: f64,
+    avoid: &[Point],
+    draw: impl Fn(&mut ChaCha8Rng) -> Option<Point>,
+) -> Vec<Point> {
     let mut out: Vec<Point> = Vec::with_capacity(count);
     let mut tries = 0usize;
     while out.len() < count && tries < 200 * count.max(1) {
         tries += 1;
-        let p = Point::new(rng.gen_range(-r..=r), rng.gen_range(-r..=r));
-        if p.length() <= r
-            && out.iter().all(|q| q.distance(p) >= gap)
-            && avoid.iter().all(|q| q.distance(p) >= gap)
-        {
+        let Some(p) = draw(rng) else { continue };
+        if out.iter().all(|q| q.distance(p) >= gap) && avoid.iter().all(|q| q.distance(p) >= gap) {
             out.push(p);
         }
     }

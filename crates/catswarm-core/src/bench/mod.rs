@@ -25,7 +25,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-pub use continuous::{continuous_scenario, continuous_toml, is_generated, DISC, RING};
+pub use continuous::{continuous_scenario, continuous_toml, is_generated, DISC, RING, SQUARE};
 pub use instance::{
     build_scenario, lower_bound, place_blocks, scenario_toml, Bfs, Files, BLOCK_START_DISTANCE,
 };

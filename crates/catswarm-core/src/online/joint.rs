@@ -5,6 +5,7 @@
 //! dead-end corridor leaves it entirely, lets the other in, and comes back.
 
 use crate::geometry::{closest_approach, Point, MARGIN};
+use crate::online::navigate::attach;
 use crate::workspace::{Node, Workspace};
 
 /// How far (in cells, each way) the window reaches from the pair's midpoint.
@@ -21,7 +22,23 @@ pub(crate) fn plan_pair(
     others: &[Point],
     sep: f64,
 ) -> Option<(Vec<Point>, Vec<Point>)> {
-    let (na, nb) = (ws.node_at(pa)?, ws.node_at(pb)?);
+    // A robot off the grid (in an open world robots move along straight lines) first steps onto
+    // its nearest node within one move; the two snaps must keep apart.
+    let snap = |p: Point| {
+        ws.node_at(p).or_else(|| {
+            attach(ws, p)
+                .into_iter()
+                .min_by(|x, y| x.1.total_cmp(&y.1).then(x.0.cmp(&y.0)))
+                .map(|x| x.0)
+        })
+    };
+    let (na, nb) = (snap(pa)?, snap(pb)?);
+    let snapped = ws.node_point(na) != pa || ws.node_point(nb) != pb;
+    if na == nb
+        || snapped && closest_approach(pa, ws.node_point(na), pb, ws.node_point(nb)) < sep + MARGIN
+    {
+        return None;
+    }
     let (ia, ja) = ws.node_coords(na);
     let (ib, jb) = ws.node_coords(nb);
     let (ci, cj) = ((ia + ib) as i64 / 2, (ja + jb) as i64 / 2);
@@ -85,7 +102,9 @@ pub(crate) fn plan_pair(
                     k = parent[k] as usize;
                     way.push((k / w, k % w));
                 }
-                way.pop();
+                if !snapped {
+                    way.pop();
+                }
                 way.reverse();
                 let pt = |i: usize| ws.node_point(nodes[i]);
                 return Some((

@@ -207,13 +207,13 @@ enum Lengths {
         search: RefCell<Search>,
         next: RefCell<std::collections::HashMap<u32, Option<Step>, NodeHash>>,
     },
-    /// An open world (see [`open_world`]): the grid's shortest path from a node to a node that
-    /// attaches to the goal is the octile (or, with `moves = 4`, Manhattan) distance between
-    /// them, so a length is a closed form over the goal's few attached nodes, no search and no
-    /// memory per node. Beyond the paper, which plans a path per copy; the lengths are those of
-    /// the search where the grid's shortest paths stay inside the boundary (everywhere but a
-    /// node's width along it, see the test `open_world_lengths_match_the_search_inside`).
-    Open(Vec<(Node, f64)>),
+    /// An open world (see [`open_world`]): every point sees the goal along a free straight
+    /// line, so the shortest free path is that line and its length the Euclidean distance. No
+    /// search, no memory per node, and routes that leave the grid. Beyond the paper, which plans
+    /// a path per copy; a robot on the grid's nodes (the search's routes) cannot approach a goal
+    /// between two parked neighbours 1.2 apart (the ring) when no node lies in the narrow strip
+    /// that leads in, which left the last robots of the ring of 4,000 outside for good.
+    Straight,
 }
 
 /// Whether the workspace is open: no obstacle and no map, a convex boundary (a circle or a
@@ -275,7 +275,7 @@ impl GoalField {
         if open_world(ws) {
             return Some(GoalField {
                 goal,
-                lengths: Lengths::Open(seeds),
+                lengths: Lengths::Straight,
             });
         }
         let mut s = Search {
@@ -301,7 +301,7 @@ impl GoalField {
     pub fn settled(&self) -> usize {
         match &self.lengths {
             Lengths::Search { search, .. } => search.borrow().nodes.count_settled(),
-            Lengths::Open(_) => 0,
+            Lengths::Straight => 0,
         }
     }
 
@@ -309,13 +309,21 @@ impl GoalField {
     pub fn dist(&self, ws: &Workspace, n: Node) -> f64 {
         match &self.lengths {
             Lengths::Search { search, .. } => search.borrow_mut().settle(ws, n) as f64,
-            Lengths::Open(seeds) => open_length(ws, seeds, n),
+            Lengths::Straight if ws.free.data[n] => ws.node_point(n).distance(self.goal),
+            Lengths::Straight => f64::INFINITY,
         }
     }
 
     /// Shortest free-path length from `p` to the goal (eq. 12's path length), through the nodes
     /// one move from `p`; `INFINITY` when none reaches it.
     pub fn value_at(&self, ws: &Workspace, p: Point) -> f64 {
+        if let Lengths::Straight = self.lengths {
+            return if ws.world.inside(p) {
+                p.distance(self.goal)
+            } else {
+                f64::INFINITY
+            };
+        }
         if let Some(n) = ws.node_at(p) {
             // On a node (every position of a robot on a map) its own length is the answer.
             if ws.free.data[n] {
@@ -346,6 +354,12 @@ impl GoalField {
         p: Point,
         max_points: usize,
     ) -> Option<(Vec<Point>, f64)> {
+        if let Lengths::Straight = self.lengths {
+            return ws
+                .world
+                .inside(p)
+                .then(|| straight(p, self.goal, hop(ws), max_points));
+        }
         let mut out = vec![p];
         if ws.node_at(p).is_none()
             && p.distance(self.goal) <= hop(ws)
@@ -359,12 +373,6 @@ impl GoalField {
             .map(|(n, d)| (n, d + self.dist(ws, n)))
             .filter(|x| x.1.is_finite())
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))?;
-        // In an open world the route runs to the goal's nearest attached node along the grid's
-        // moves closest to the straight line there (the lengths are the same).
-        let line = match &self.lengths {
-            Lengths::Open(seeds) => nearest_seed(ws, seeds, n).map(|s| (s, ws.node_point(n))),
-            Lengths::Search { .. } => None,
-        };
         loop {
             if out.len() >= max_points.max(2) {
                 let rest = self.dist(ws, n) + ws.node_point(n).distance(out[out.len() - 1]);
@@ -374,8 +382,7 @@ impl GoalField {
             if out[out.len() - 1] != ws.node_point(n) {
                 out.push(ws.node_point(n));
             }
-            let step = line.and_then(|(s, from)| open_step(ws, n, s, from));
-            match step.or_else(|| self.successor(ws, n))? {
+            match self.successor(ws, n)? {
                 Step::Goal => {
                     if ws.node_point(n).distance(self.goal) > 1e-12 {
                         out.push(self.goal);
@@ -391,7 +398,6 @@ impl GoalField {
     /// so replanning along a known way costs one lookup a node.
     fn successor(&self, ws: &Workspace, n: Node) -> Option<Step> {
         let Lengths::Search { next, .. } = &self.lengths else {
-            // Closed-form lengths: cheaper to work out than to cache.
             return self.next_step(ws, n);
         };
         if let Some(&c) = next.borrow().get(&(n as u32)) {
@@ -423,75 +429,29 @@ impl GoalField {
     }
 }
 
-/// The goal's attached node nearest `n` by grid distance plus attachment.
-fn nearest_seed(ws: &Workspace, seeds: &[(Node, f64)], n: Node) -> Option<Node> {
-    seeds
-        .iter()
-        .map(|&(s, d)| (s, d + open_length(ws, &[(s, 0.0)], n)))
-        .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
-        .map(|x| x.0)
-}
-
-/// An open world's next move from node `n` towards the attached node `s` (the goal once there):
-/// of the moves that shorten the grid distance by their own length, the free one whose end lies
-/// nearest the straight line from `from` to `s`. `None` when none is free.
-fn open_step(ws: &Workspace, n: Node, s: Node, from: Point) -> Option<Step> {
-    if n == s {
-        return Some(Step::Goal);
+/// The straight way from `p` to `goal` in equal moves of at most `hop`: its first `max_points`
+/// points (from `p`) and the length of the rest.
+fn straight(p: Point, goal: Point, hop: f64, max_points: usize) -> (Vec<Point>, f64) {
+    let d = p.distance(goal);
+    // `hop` carries a hair of slack over the speed limit: stay under it.
+    let moves = (d / (hop - 2e-9)).ceil().max(0.0) as usize;
+    let take = moves.min(max_points.max(2) - 1);
+    let mut out = Vec::with_capacity(take + 1);
+    out.push(p);
+    for k in 1..=take {
+        out.push(if k == moves {
+            goal
+        } else {
+            p + (goal - p) * (k as f64 / moves as f64)
+        });
     }
-    let ((i, j), (si, sj)) = (ws.node_coords(n), ws.node_coords(s));
-    let (dx, dy) = (si as i64 - i as i64, sj as i64 - j as i64);
-    let (sx, sy) = (dx.signum(), dy.signum());
-    // At most three moves: the diagonal, and the straight one along the longer axis (both, on
-    // the axes only, with `moves = 4`).
-    let four = ws.moves() == 4;
-    let cands = [
-        (!four && sx != 0 && sy != 0, (sx, sy)),
-        (sx != 0 && (dx.abs() > dy.abs() || four), (sx, 0)),
-        (sy != 0 && (dy.abs() > dx.abs() || four), (0, sy)),
-    ];
-    let (a, u) = (from, ws.node_point(s) - from);
-    let off_line = |q: Point| {
-        let v = q - a;
-        (u.x * v.y - u.y * v.x).abs()
+    let rest = if take == moves {
+        0.0
+    } else {
+        out[take].distance(goal)
     };
-    cands
-        .into_iter()
-        .filter(|c| c.0)
-        .filter_map(|(_, v)| {
-            let d = crate::workspace::DIRS.iter().position(|&w| w == v)?;
-            ws.edge_free(n, d).then(|| {
-                let m = (n as i64 + v.0 + v.1 * ws.nx as i64) as usize;
-                (m, off_line(ws.node_point(m)), d)
-            })
-        })
-        .min_by(|x, y| x.1.total_cmp(&y.1).then(x.2.cmp(&y.2)))
-        .map(|(m, _, _)| Step::Node(m))
+    (out, rest)
 }
-
-/// An open world's length from node `n` to the goal: the least, over the goal's attached nodes,
-/// of the grid distance to that node plus the attachment.
-fn open_length(ws: &Workspace, seeds: &[(Node, f64)], n: Node) -> f64 {
-    if !ws.free.data[n] {
-        return f64::INFINITY;
-    }
-    let (i, j) = ws.node_coords(n);
-    seeds
-        .iter()
-        .map(|&(s, d)| {
-            let (si, sj) = ws.node_coords(s);
-            let (dx, dy) = (i.abs_diff(si) as f64, j.abs_diff(sj) as f64);
-            let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
-            let cells = if ws.moves() == 4 {
-                lo + hi
-            } else {
-                (hi - lo) + lo * std::f64::consts::SQRT_2
-            };
-            d + cells * ws.resolution
-        })
-        .fold(f64::INFINITY, f64::min)
-}
-
 /// Every robot's distance-to-goal field, each made on first use (`Some(None)`: made, and the goal
 /// cannot be reached from where the robot stood).
 #[derive(Debug, Clone, Default)]
@@ -529,5 +489,23 @@ impl GoalFields {
             .flatten()
             .map(|f| f.settled())
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_straight_way_moves_under_the_speed_limit_and_ends_on_the_goal() {
+        let hop = std::f64::consts::SQRT_2 + 1e-9;
+        let (p, g) = (Point::new(0.3, 0.1), Point::new(7.7, -4.2));
+        let (all, rest) = straight(p, g, hop, usize::MAX);
+        assert_eq!((all[0], *all.last().unwrap(), rest), (p, g, 0.0));
+        assert!(all.windows(2).all(|w| w[0].distance(w[1]) <= hop - 1e-9));
+        let (first, rest) = straight(p, g, hop, 3);
+        assert_eq!(first.len(), 3);
+        assert!((rest + first[0].distance(first[2]) - p.distance(g)).abs() < 1e-9);
+        assert_eq!(straight(g, g, hop, 48), (vec![g], 0.0));
     }
 }
