@@ -166,7 +166,7 @@ fn blocker(
     near: &mut Vec<usize>,
 ) -> Option<usize> {
     let ahead: Vec<Point> = bots[a].ahead(3).to_vec();
-    hash.within(bots[a].pos, sep + 4.0 * hop, near);
+    hash.near(bots[a].pos, sep + 4.0 * hop, near);
     near.iter()
         .copied()
         .filter(|&j| j != a)

@@ -52,10 +52,9 @@ pub(super) fn decide(
         return seek(i, b, view, sc, rng, fields, scratch, true);
     }
     let intent = b.next_point();
-    // Algorithm 2: the robots around the current and next positions. Only the short and medium
-    // classes (within 3 units) raise the flag: a robot farther than that and both moves cannot.
-    view.hash
-        .within(here, 3.0 * unit + 2.0 * view.reach, scratch);
+    // Algorithm 2: the robots around the current and next positions (a robot's next point may
+    // lie beyond one move from where it stands, after a dodge: the cells' superset, unfiltered).
+    view.hash.near(here, 4.0 * unit + 2.0 * view.reach, scratch);
     objects.clear();
     for &j in scratch.iter() {
         if j != i {

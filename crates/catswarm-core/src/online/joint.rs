@@ -22,10 +22,15 @@ pub(crate) fn plan_pair(
     others: &[Point],
     sep: f64,
 ) -> Option<(Vec<Point>, Vec<Point>)> {
-    // A robot off the grid (in an open world robots move along straight lines) first steps onto
-    // its nearest node within one move; the two snaps must keep apart.
+    // In an open world robots move along straight lines, off the grid: a robot there first
+    // steps onto its nearest node within one move, and the two snaps must keep apart. Elsewhere
+    // both must stand on nodes.
+    let open = crate::online::navigate::open_world(ws);
     let snap = |p: Point| {
         ws.node_at(p).or_else(|| {
+            if !open {
+                return None;
+            }
             attach(ws, p)
                 .into_iter()
                 .min_by(|x, y| x.1.total_cmp(&y.1).then(x.0.cmp(&y.0)))
