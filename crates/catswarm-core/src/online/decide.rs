@@ -6,7 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::geometry::Point;
 use crate::online::bot::Bot;
 use crate::online::csa;
-use crate::online::detect::detect;
+use crate::online::detect::{classify, DistanceClass};
 use crate::online::navigate::GoalFields;
 use crate::online::view::StepView;
 use crate::run::Mode;
@@ -29,7 +29,6 @@ pub(super) fn decide(
     rng: &mut ChaCha8Rng,
     fields: &mut GoalFields,
     scratch: &mut Vec<usize>,
-    objects: &mut Vec<(usize, Point, Point)>,
 ) -> (Point, Mode, bool) {
     let b = &bots[i];
     let here = b.pos;
@@ -52,24 +51,14 @@ pub(super) fn decide(
         return seek(i, b, view, sc, rng, fields, scratch, true);
     }
     let intent = b.next_point();
-    // Algorithm 2: the robots around the current and next positions (a robot's next point may
-    // lie beyond one move from where it stands, after a dodge: the cells' superset, unfiltered).
-    view.hash.near(here, 4.0 * unit + 2.0 * view.reach, scratch);
-    objects.clear();
-    for &j in scratch.iter() {
-        if j != i {
-            let nj = view.committed[j].unwrap_or_else(|| bots[j].next_point());
-            objects.push((j, view.pos[j], nj));
-        }
-    }
-    let det = detect(here, intent, objects, unit);
     let block_near = view.block_near(here, unit) || view.block_near(intent, unit);
     let may_cross = may_cross_lanes(b, view, i, unit, scratch);
     let intent_ok = intent != here
         && view.safe(i, here, intent)
         && (view.danger(intent) == 0.0
             || may_cross && crate::online::escape::can_clear(i, intent, sc.sim.moves, view));
-    if !det.collision() && !block_near && intent_ok {
+    // Algorithm 2, asked only when its answer matters.
+    if !block_near && intent_ok && !collision(i, here, intent, bots, view, unit) {
         return (intent, Mode::Path, false);
     }
     // Algorithm 4. Evading robots keep to their way out (track mode) unless a block forces a dodge.
@@ -87,6 +76,37 @@ pub(super) fn decide(
         }
     }
     seek(i, b, view, sc, rng, fields, scratch, b.evade.is_none())
+}
+
+/// Algorithm 2 step 6 (with OR, see [`crate::online::detect`]): whether some robot is in the
+/// short or medium class of robot `i`'s current or next position, by eq. 9 over the objects'
+/// current and next positions (for a robot that has decided, its committed move; else the next
+/// point of its plan). The verdict of `detect(..).collision()`, stopping at the first such robot.
+/// The hash's cells are asked whole: a next point may lie beyond one move after a dodge.
+fn collision(
+    i: usize,
+    here: Point,
+    intent: Point,
+    bots: &[Bot],
+    view: &StepView<'_>,
+    unit: f64,
+) -> bool {
+    view.hash
+        .any_near(here, 4.0 * unit + 2.0 * view.reach, |j| {
+            if j == i {
+                return false;
+            }
+            let (oc, on) = (
+                view.pos[j],
+                view.committed[j].unwrap_or_else(|| bots[j].next_point()),
+            );
+            let d = here
+                .distance(oc)
+                .min(here.distance(on))
+                .min(intent.distance(oc))
+                .min(intent.distance(on));
+            classify(d, unit) <= DistanceClass::Medium
+        })
 }
 
 /// Whether robot `i` may step into a block's lane while the block is still some steps off: only

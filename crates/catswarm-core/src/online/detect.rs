@@ -152,6 +152,14 @@ impl SpatialHash {
         out.sort_unstable();
     }
 
+    /// Whether `hit` holds for some id of [`Self::near`]'s cells (in no set order: for tests
+    /// whose answer does not depend on it).
+    #[inline]
+    pub fn any_near(&self, p: Point, radius: f64, mut hit: impl FnMut(usize) -> bool) -> bool {
+        self.rows(p, radius)
+            .any(|range| self.items[range].iter().any(|&k| hit(k as usize)))
+    }
+
     /// Whether `hit` holds for some id whose point lies within `radius` of `p` (in no set
     /// order: for tests whose answer does not depend on it).
     #[inline]

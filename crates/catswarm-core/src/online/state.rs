@@ -327,7 +327,6 @@ impl<'a> Online<'a> {
             fields: &mut self.fields,
             rng: &mut self.rng,
             scratch: Vec::new(),
-            objects: Vec::new(),
             run: &mut self.run,
         };
         for i in step.order() {

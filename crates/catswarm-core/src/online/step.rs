@@ -40,7 +40,6 @@ pub(super) struct Step<'a> {
     pub(super) fields: &'a mut GoalFields,
     pub(super) rng: &'a mut ChaCha8Rng,
     pub(super) scratch: Vec<usize>,
-    pub(super) objects: Vec<(usize, Point, Point)>,
     pub(super) run: &'a mut Run,
 }
 
@@ -123,7 +122,6 @@ impl Step<'_> {
                     self.rng,
                     self.fields,
                     &mut self.scratch,
-                    &mut self.objects,
                 )
             }
         };
