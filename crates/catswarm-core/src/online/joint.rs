@@ -22,28 +22,7 @@ pub(crate) fn plan_pair(
     others: &[Point],
     sep: f64,
 ) -> Option<(Vec<Point>, Vec<Point>)> {
-    // In an open world robots move along straight lines, off the grid: a robot there first
-    // steps onto its nearest node within one move, and the two snaps must keep apart. Elsewhere
-    // both must stand on nodes.
-    let open = crate::online::navigate::open_world(ws);
-    let snap = |p: Point| {
-        ws.node_at(p).or_else(|| {
-            if !open {
-                return None;
-            }
-            attach(ws, p)
-                .into_iter()
-                .min_by(|x, y| x.1.total_cmp(&y.1).then(x.0.cmp(&y.0)))
-                .map(|x| x.0)
-        })
-    };
-    let (na, nb) = (snap(pa)?, snap(pb)?);
-    let snapped = ws.node_point(na) != pa || ws.node_point(nb) != pb;
-    if na == nb
-        || snapped && closest_approach(pa, ws.node_point(na), pb, ws.node_point(nb)) < sep + MARGIN
-    {
-        return None;
-    }
+    let (na, nb, snapped) = snap_pair(ws, (pa, pb), sep)?;
     let (ia, ja) = ws.node_coords(na);
     let (ib, jb) = ws.node_coords(nb);
     let (ci, cj) = ((ia + ib) as i64 / 2, (ja + jb) as i64 / 2);
@@ -136,4 +115,27 @@ pub(crate) fn plan_pair(
         frontier = next;
     }
     None
+}
+
+/// The pair's starting nodes, and whether a robot must first step onto its own. In an open world
+/// robots move along straight lines, off the grid: a robot there first steps onto its nearest
+/// node within one move, and the two snaps must keep apart. Elsewhere both must stand on nodes.
+fn snap_pair(ws: &Workspace, (pa, pb): (Point, Point), sep: f64) -> Option<(Node, Node, bool)> {
+    let open = crate::online::navigate::open_world(ws);
+    let snap = |p: Point| {
+        ws.node_at(p).or_else(|| {
+            if !open {
+                return None;
+            }
+            attach(ws, p)
+                .into_iter()
+                .min_by(|x, y| x.1.total_cmp(&y.1).then(x.0.cmp(&y.0)))
+                .map(|x| x.0)
+        })
+    };
+    let (na, nb) = (snap(pa)?, snap(pb)?);
+    let snapped = ws.node_point(na) != pa || ws.node_point(nb) != pb;
+    let apart =
+        !snapped || closest_approach(pa, ws.node_point(na), pb, ws.node_point(nb)) >= sep + MARGIN;
+    (na != nb && apart).then_some((na, nb, snapped))
 }
