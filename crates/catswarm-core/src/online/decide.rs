@@ -6,7 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::geometry::Point;
 use crate::online::bot::Bot;
 use crate::online::csa;
-use crate::online::detect::detect;
+use crate::online::detect::{classify, DistanceClass};
 use crate::online::navigate::GoalFields;
 use crate::online::view::StepView;
 use crate::run::Mode;
@@ -29,16 +29,14 @@ pub(super) fn decide(
     rng: &mut ChaCha8Rng,
     fields: &mut GoalFields,
     scratch: &mut Vec<usize>,
-    objects: &mut Vec<(usize, Point, Point)>,
 ) -> (Point, Mode, bool) {
     let b = &bots[i];
     let here = b.pos;
-    let stay_ok = view.safe(i, here, here, scratch) && view.danger(here) == 0.0;
+    let stay_ok = view.safe(i, here, here) && view.danger(here) == 0.0;
     if !stay_ok && view.danger(here) > 0.0 {
         // A block will come where the robot stands: escape through its foreseen positions.
         let target = b.evade.as_ref().map_or(b.goal, |e| e.refuge);
-        if let Some(q) = crate::online::escape::escape(i, here, target, sc.sim.moves, view, scratch)
-        {
+        if let Some(q) = crate::online::escape::escape(i, here, target, sc.sim.moves, view) {
             if q == here {
                 return (here, Mode::Wait, false);
             }
@@ -53,23 +51,14 @@ pub(super) fn decide(
         return seek(i, b, view, sc, rng, fields, scratch, true);
     }
     let intent = b.next_point();
-    // Algorithm 2: the robots around the current and next positions.
-    view.hash.near(here, 4.0 * unit + 2.0 * view.reach, scratch);
-    objects.clear();
-    for &j in scratch.iter() {
-        if j != i {
-            let nj = view.committed[j].unwrap_or_else(|| bots[j].next_point());
-            objects.push((j, view.pos[j], nj));
-        }
-    }
-    let det = detect(here, intent, objects, unit);
     let block_near = view.block_near(here, unit) || view.block_near(intent, unit);
     let may_cross = may_cross_lanes(b, view, i, unit, scratch);
     let intent_ok = intent != here
-        && view.safe(i, here, intent, scratch)
+        && view.safe(i, here, intent)
         && (view.danger(intent) == 0.0
             || may_cross && crate::online::escape::can_clear(i, intent, sc.sim.moves, view));
-    if !det.collision() && !block_near && intent_ok {
+    // Algorithm 2, asked only when its answer matters.
+    if !block_near && intent_ok && !collision(i, here, intent, bots, view, unit) {
         return (intent, Mode::Path, false);
     }
     // Algorithm 4. Evading robots keep to their way out (track mode) unless a block forces a dodge.
@@ -89,6 +78,37 @@ pub(super) fn decide(
     seek(i, b, view, sc, rng, fields, scratch, b.evade.is_none())
 }
 
+/// Algorithm 2 step 6 (with OR, see [`crate::online::detect`]): whether some robot is in the
+/// short or medium class of robot `i`'s current or next position, by eq. 9 over the objects'
+/// current and next positions (for a robot that has decided, its committed move; else the next
+/// point of its plan). The verdict of `detect(..).collision()`, stopping at the first such robot.
+/// The hash's cells are asked whole: a next point may lie beyond one move after a dodge.
+fn collision(
+    i: usize,
+    here: Point,
+    intent: Point,
+    bots: &[Bot],
+    view: &StepView<'_>,
+    unit: f64,
+) -> bool {
+    view.hash
+        .any_near(here, 4.0 * unit + 2.0 * view.reach, |j| {
+            if j == i {
+                return false;
+            }
+            let (oc, on) = (
+                view.pos[j],
+                view.committed[j].unwrap_or_else(|| bots[j].next_point()),
+            );
+            let d = here
+                .distance(oc)
+                .min(here.distance(on))
+                .min(intent.distance(oc))
+                .min(intent.distance(on));
+            classify(d, unit) <= DistanceClass::Medium
+        })
+}
+
 /// Whether robot `i` may step into a block's lane while the block is still some steps off: only
 /// when it has waited at the lane for a while ([`crate::online::deadlock::STALL_STEPS`]; a lane swept
 /// every few steps would otherwise stop it for good) and no robot stands within two separations
@@ -103,7 +123,7 @@ fn may_cross_lanes(
     if b.stall < crate::online::deadlock::STALL_STEPS {
         return false;
     }
-    view.hash.near(b.pos, 2.0 * unit, scratch);
+    view.hash.within(b.pos, 2.0 * unit, scratch);
     scratch
         .iter()
         .all(|&j| j == i || view.pos[j].distance(b.pos) > 2.0 * unit)
@@ -148,7 +168,7 @@ fn seek(
     );
     let mut cands: Vec<(Point, f64)> = Vec::new();
     for c in copies {
-        if view.safe(i, here, c, scratch) {
+        if view.safe(i, here, c) {
             // A place a block will reach costs heavily, unless the robot may cross and can still
             // get clear.
             let danger = view.danger(c);
@@ -165,12 +185,12 @@ fn seek(
     if cands.is_empty() {
         // Step 6.4: no copy left, the robot waits. If waiting is not safe either (a block comes),
         // any safe move beats standing in its way.
-        let stay = view.safe(i, here, here, scratch);
+        let stay = view.safe(i, here, here);
         if !stay || view.danger(here) > 0.0 {
             let mut best: Option<(Point, f64)> = None;
             for d in crate::workspace::unit_moves(sc.sim.moves) {
                 let c = here + d * ws.resolution;
-                if view.safe(i, here, c, scratch) {
+                if view.safe(i, here, c) {
                     let s = view.danger(c) * 1e3 + c.distance(target);
                     if best.is_none_or(|(_, bs)| s < bs) {
                         best = Some((c, s));

@@ -196,9 +196,30 @@ impl Tile {
 #[derive(Debug, Clone)]
 pub struct GoalField {
     pub goal: Point,
-    search: RefCell<Search>,
-    /// Cached next steps of the shortest paths found so far.
-    next: RefCell<std::collections::HashMap<u32, Option<Step>, NodeHash>>,
+    lengths: Lengths,
+}
+
+/// How a field knows its lengths.
+#[derive(Debug, Clone)]
+enum Lengths {
+    /// The resumable search, and the cached next steps of the shortest paths found so far.
+    Search {
+        search: RefCell<Search>,
+        next: RefCell<std::collections::HashMap<u32, Option<Step>, NodeHash>>,
+    },
+    /// An open world (see [`open_world`]): every point sees the goal along a free straight
+    /// line, so the shortest free path is that line and its length the Euclidean distance. No
+    /// search, no memory per node, and routes that leave the grid. Beyond the paper, which plans
+    /// a path per copy; a robot on the grid's nodes (the search's routes) cannot approach a goal
+    /// between two parked neighbours 1.2 apart (the ring) when no node lies in the narrow strip
+    /// that leads in, which left the last robots of the ring of 4,000 outside for good.
+    Straight,
+}
+
+/// Whether the workspace is open: no obstacle and no map, a convex boundary (a circle or a
+/// rectangle) around nothing. Every continuous world of the ring and disc benchmarks is.
+pub(crate) fn open_world(ws: &Workspace) -> bool {
+    ws.world.map.is_none() && ws.world.obstacles.is_empty() && ws.planning.is_empty()
 }
 
 /// Node ids are small distinct integers: one multiply hashes them well enough, far cheaper than
@@ -247,15 +268,21 @@ impl GoalField {
     }
 
     fn build(ws: &Workspace, goal: Point, toward: Option<(f64, f64)>) -> Option<GoalField> {
+        let seeds = attach(ws, goal);
+        if seeds.is_empty() {
+            return None;
+        }
+        if open_world(ws) {
+            return Some(GoalField {
+                goal,
+                lengths: Lengths::Straight,
+            });
+        }
         let mut s = Search {
             nodes: Tiles::new(ws.nx, ws.ny),
             open: BinaryHeap::new(),
             toward,
         };
-        let seeds = attach(ws, goal);
-        if seeds.is_empty() {
-            return None;
-        }
         for (n, d) in seeds {
             if s.nodes.improve(n, d as f32) {
                 s.push(ws, n, d as f32);
@@ -263,24 +290,40 @@ impl GoalField {
         }
         Some(GoalField {
             goal,
-            search: RefCell::new(s),
-            next: RefCell::new(std::collections::HashMap::default()),
+            lengths: Lengths::Search {
+                search: RefCell::new(s),
+                next: RefCell::new(std::collections::HashMap::default()),
+            },
         })
     }
 
-    /// How many nodes the search has settled so far (its cost).
+    /// How many nodes the search has settled so far (its cost; 0 in an open world).
     pub fn settled(&self) -> usize {
-        self.search.borrow().nodes.count_settled()
+        match &self.lengths {
+            Lengths::Search { search, .. } => search.borrow().nodes.count_settled(),
+            Lengths::Straight => 0,
+        }
     }
 
     /// Shortest free-path length from node `n` to the goal; `INFINITY` if unreachable.
     pub fn dist(&self, ws: &Workspace, n: Node) -> f64 {
-        self.search.borrow_mut().settle(ws, n) as f64
+        match &self.lengths {
+            Lengths::Search { search, .. } => search.borrow_mut().settle(ws, n) as f64,
+            Lengths::Straight if ws.free.data[n] => ws.node_point(n).distance(self.goal),
+            Lengths::Straight => f64::INFINITY,
+        }
     }
 
     /// Shortest free-path length from `p` to the goal (eq. 12's path length), through the nodes
     /// one move from `p`; `INFINITY` when none reaches it.
     pub fn value_at(&self, ws: &Workspace, p: Point) -> f64 {
+        if let Lengths::Straight = self.lengths {
+            return if ws.world.inside(p) {
+                p.distance(self.goal)
+            } else {
+                f64::INFINITY
+            };
+        }
         if let Some(n) = ws.node_at(p) {
             // On a node (every position of a robot on a map) its own length is the answer.
             if ws.free.data[n] {
@@ -311,6 +354,12 @@ impl GoalField {
         p: Point,
         max_points: usize,
     ) -> Option<(Vec<Point>, f64)> {
+        if let Lengths::Straight = self.lengths {
+            return ws
+                .world
+                .inside(p)
+                .then(|| straight(p, self.goal, hop(ws), max_points));
+        }
         let mut out = vec![p];
         if ws.node_at(p).is_none()
             && p.distance(self.goal) <= hop(ws)
@@ -348,12 +397,22 @@ impl GoalField {
     /// Where the shortest path from node `n` goes next: the goal itself, or a neighbour. Cached,
     /// so replanning along a known way costs one lookup a node.
     fn successor(&self, ws: &Workspace, n: Node) -> Option<Step> {
-        if let Some(&c) = self.next.borrow().get(&(n as u32)) {
+        let Lengths::Search { next, .. } = &self.lengths else {
+            return self.next_step(ws, n);
+        };
+        if let Some(&c) = next.borrow().get(&(n as u32)) {
             return c;
         }
+        let step = self.next_step(ws, n);
+        next.borrow_mut().insert(n as u32, step);
+        step
+    }
+
+    /// [`Self::successor`], uncached.
+    fn next_step(&self, ws: &Workspace, n: Node) -> Option<Step> {
         let here = self.dist(ws, n);
         let q = ws.node_point(n);
-        let step = if !here.is_finite() {
+        if !here.is_finite() {
             None
         } else if q.distance(self.goal) <= hop(ws)
             && (q.distance(self.goal) - here).abs() < 1e-4
@@ -366,12 +425,33 @@ impl GoalField {
                 .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
                 .filter(|&(m, _)| self.dist(ws, m) < here)
                 .map(|(m, _)| Step::Node(m))
-        };
-        self.next.borrow_mut().insert(n as u32, step);
-        step
+        }
     }
 }
 
+/// The straight way from `p` to `goal` in equal moves of at most `hop`: its first `max_points`
+/// points (from `p`) and the length of the rest.
+fn straight(p: Point, goal: Point, hop: f64, max_points: usize) -> (Vec<Point>, f64) {
+    let d = p.distance(goal);
+    // `hop` carries a hair of slack over the speed limit: stay under it.
+    let moves = (d / (hop - 2e-9)).ceil().max(0.0) as usize;
+    let take = moves.min(max_points.max(2) - 1);
+    let mut out = Vec::with_capacity(take + 1);
+    out.push(p);
+    for k in 1..=take {
+        out.push(if k == moves {
+            goal
+        } else {
+            p + (goal - p) * (k as f64 / moves as f64)
+        });
+    }
+    let rest = if take == moves {
+        0.0
+    } else {
+        out[take].distance(goal)
+    };
+    (out, rest)
+}
 /// Every robot's distance-to-goal field, each made on first use (`Some(None)`: made, and the goal
 /// cannot be reached from where the robot stood).
 #[derive(Debug, Clone, Default)]
@@ -409,5 +489,23 @@ impl GoalFields {
             .flatten()
             .map(|f| f.settled())
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_straight_way_moves_under_the_speed_limit_and_ends_on_the_goal() {
+        let hop = std::f64::consts::SQRT_2 + 1e-9;
+        let (p, g) = (Point::new(0.3, 0.1), Point::new(7.7, -4.2));
+        let (all, rest) = straight(p, g, hop, usize::MAX);
+        assert_eq!((all[0], *all.last().unwrap(), rest), (p, g, 0.0));
+        assert!(all.windows(2).all(|w| w[0].distance(w[1]) <= hop - 1e-9));
+        let (first, rest) = straight(p, g, hop, 3);
+        assert_eq!(first.len(), 3);
+        assert!((rest + first[0].distance(first[2]) - p.distance(g)).abs() < 1e-9);
+        assert_eq!(straight(g, g, hop, 48), (vec![g], 0.0));
     }
 }
