@@ -130,21 +130,28 @@ fn the_blocks_table_says_what_brute_force_says_for_every_move() {
         cut > 100 && cut < checked / 4,
         "{cut} of {checked} moves cut"
     );
-    // Moved on by a step, the table is the one made from there.
-    let (longer, _) = foresee(&sc, 13);
+    // Moved on a step at a time (its doomed nodes recomputed only as far back as they change),
+    // the table is the one made from there, at every step.
+    let (longer, _) = foresee(&sc, 12 + 40);
     let mut shifted = table.clone();
-    shifted.shift(&ws, &longer[13]);
-    let fresh = BlockTable::new(&ws, &longer[1..], &half, 0.5);
-    for s in 1..=12 {
-        for a in (0..ws.len() as u32).filter(|&n| ws.free.data[n as usize]) {
-            assert_eq!(shifted.alive(s, a), fresh.alive(s, a), "step {s}, node {a}");
-            for (b, _) in ws.neighbors(a as Node) {
-                let b = b as u32;
+    for k in 1..=40 {
+        shifted.shift(&ws, &longer[12 + k]);
+        let fresh = BlockTable::new(&ws, &longer[k..=12 + k], &half, 0.5);
+        for s in 0..=12 {
+            for a in (0..ws.len() as u32).filter(|&n| ws.free.data[n as usize]) {
                 assert_eq!(
-                    shifted.clear(s, a, b),
-                    fresh.clear(s, a, b),
-                    "step {s}, {a}->{b}"
+                    shifted.alive(s, a),
+                    fresh.alive(s, a),
+                    "shift {k}, step {s}, node {a}"
                 );
+                for (b, _) in ws.neighbors(a as Node).filter(|_| s > 0) {
+                    let b = b as u32;
+                    assert_eq!(
+                        shifted.clear(s, a, b),
+                        fresh.clear(s, a, b),
+                        "shift {k}, step {s}, {a}->{b}"
+                    );
+                }
             }
         }
     }

@@ -166,16 +166,28 @@ impl<'g> Pibt<'g> {
             // Moves that leave no way out of the blocks' way last, and of those the ones a
             // block's sweep cuts now after the others; then nodes a block takes the step after (a robot there would have to leave at once);
             // then as without blocks.
+            // Each key is computed once (the table's tests search its lists); a stable sort of
+            // the keys gives the order a stable sort by them would.
             let s = self.step;
-            cands.sort_by_key(|&v| {
+            let key = |v: u32| {
+                let clear = t.clear(s, here, v);
                 (
-                    !t.safe(s, here, v),
-                    !t.clear(s, here, v),
+                    !(clear && t.alive(s, v)),
+                    !clear,
                     t.near(s + 1, v) && !t.clear(s + 1, v, v),
                     d[v as usize],
                     (occ[v as usize] != NONE && occ[v as usize] != i) as u8,
                 )
-            });
+            };
+            let mut keyed = [((false, false, false, 0, 0), 0u32); 9];
+            for (k, &v) in keyed.iter_mut().zip(cands.iter()) {
+                *k = (key(v), v);
+            }
+            let keyed = &mut keyed[..cands.len()];
+            keyed.sort_by_key(|&(k, _)| k);
+            for (c, &(_, v)) in cands.iter_mut().zip(keyed.iter()) {
+                *c = v;
+            }
         } else {
             cands.sort_by_key(|&v| {
                 (

@@ -61,7 +61,7 @@ impl BlockTable {
         for c in &future[1..=horizon] {
             table.push(ws, c.clone());
         }
-        table.find_doomed(ws);
+        table.find_doomed(ws, false);
         table
     }
 
@@ -77,7 +77,7 @@ impl BlockTable {
             *b >>= 1;
         }
         self.push(ws, last.to_vec());
-        self.find_doomed(ws);
+        self.find_doomed(ws, true);
     }
 
     /// Adds the step from the last centres to `next`.
@@ -135,26 +135,67 @@ impl BlockTable {
     /// every node is safe), a node is doomed at `s` when every move from it over step `s + 1` is
     /// cut by a block or ends on a node doomed at `s + 1`. Nodes no block comes near from `s` on
     /// are never doomed there (the robot can stay), so only the blocks' band is computed.
-    fn find_doomed(&mut self, ws: &Workspace) {
-        self.doomed.fill(0);
+    ///
+    /// After a [`Self::shift`] (`shifted`), step `s` depends only on step `s + 1` and on cuts the
+    /// old table knew already, so the old answer moved on by one step is right from the first
+    /// step (going backwards) that comes out the same: the walk stops there. The answer is the
+    /// same as the whole computation's; it only skips what cannot change.
+    fn find_doomed(&mut self, ws: &Workspace, shifted: bool) {
         let band: Vec<u32> = (0..self.near.len() as u32)
-            .filter(|&n| self.near[n as usize] != 0)
+            .filter(|&n| self.near[n as usize] != 0 || self.doomed[n as usize] != 0)
             .collect();
-        for s in (0..self.horizon()).rev() {
-            for &v in &band {
+        let old: Vec<u64> = if shifted {
+            band.iter().map(|&v| self.doomed[v as usize] >> 1).collect()
+        } else {
+            Vec::new()
+        };
+        for &v in &band {
+            self.doomed[v as usize] = 0;
+        }
+        let h = self.horizon();
+        for s in (0..h).rev() {
+            let mut same = true;
+            for (k, &v) in band.iter().enumerate() {
                 if self.near[v as usize] >> s == 0 {
+                    same &= old.get(k).is_none_or(|&o| o & (1 << s) == 0);
                     continue;
                 }
+                let cut = self.cut_mask(s + 1, v);
+                let nx = self.nx as i64;
                 let escape = ws
                     .neighbors(v as Node)
                     .map(|(w, _)| w as u32)
                     .chain([v])
-                    .any(|w| self.clear(s + 1, v, w) && self.alive(s + 1, w));
+                    .any(|w| {
+                        let (dx, dy) =
+                            (w as i64 % nx - v as i64 % nx, w as i64 / nx - v as i64 / nx);
+                        cut & (1 << ((dy + 1) * 3 + (dx + 1))) == 0 && self.alive(s + 1, w)
+                    });
                 if !escape {
                     self.doomed[v as usize] |= 1 << s;
                 }
+                same &= old
+                    .get(k)
+                    .is_none_or(|&o| (o >> s) & 1 == u64::from(!escape));
+            }
+            if shifted && same {
+                for (k, &v) in band.iter().enumerate() {
+                    let below = (1u64 << s) - 1;
+                    self.doomed[v as usize] |= old[k] & below;
+                }
+                break;
             }
         }
+    }
+
+    /// The moves a block's sweep cuts from node `n` over step `s` (a mask as in [`MOVES`]).
+    #[inline]
+    fn cut_mask(&self, s: usize, n: u32) -> u16 {
+        if !self.near(s, n) {
+            return 0;
+        }
+        let cuts = &self.cuts[s - 1];
+        cuts.nodes.binary_search(&n).map_or(0, |i| cuts.masks[i])
     }
 
     /// Steps ahead the table knows.
