@@ -240,14 +240,19 @@ impl<'w> Planner<'w> {
                     began.elapsed().as_secs_f64()
                 );
             }
-            self.refined.get_or_insert(JointPlan {
-                first_seconds: first,
-                first_sum_of_costs: done.first_cost,
-                sum_of_costs: done.cost,
-                seconds: began.elapsed().as_secs_f64(),
-                rounds: done.rounds,
-                kept: done.kept,
-            });
+            // Only a plan from the run's start (step 1 is the first move) is the run's first
+            // solution: one found after partial plans covers the last leg alone, and its cost is
+            // not the run's.
+            if t == 1 {
+                self.refined.get_or_insert(JointPlan {
+                    first_seconds: first,
+                    first_sum_of_costs: done.first_cost,
+                    sum_of_costs: done.cost,
+                    seconds: began.elapsed().as_secs_f64(),
+                    rounds: done.rounds,
+                    kept: done.kept,
+                });
+            }
         }
         let steps_left = (sc.sim.max_steps as usize + 2).saturating_sub(t);
         let plan = |configs: Vec<Vec<Node>>, partial| FleetPlan {
