@@ -7,8 +7,9 @@ LaCAM3's first solution (`--no-star`) beside catswarm at separation 0.7 and 1.0 
 LACAM3_MAIN is LaCAM3's `main` (Kei18/lacam3, built outside this repository with CMake in
 Release mode), CATSWARM the release binary, DATA_DIR the MovingAI folder. Without instances it
 runs the table of docs/benchmarks.md. Times are wall-clock to the first solution (LaCAM3's
-`comp_time_initial_solution`; catswarm's offline + online seconds of `catswarm bench`, which
-include executing and verifying the plan), printed with their ratio to LaCAM3's.
+`comp_time_initial_solution`; catswarm's offline seconds plus results.csv's `first_seconds`, the
+search's time to its first plan), printed with their ratio to LaCAM3's, and catswarm's whole
+instance (offline + online: the anytime refinement, following and verifying the plan).
 """
 import csv
 import os
@@ -38,9 +39,10 @@ def catswarm(bin_, data, m, n, scen, sep, out):
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     with open(os.path.join(out, "results.csv"), newline="") as f:
         r = next(csv.DictReader(f))
-    secs = float(r["offline_seconds"]) + float(r["online_seconds"])
+    whole = float(r["offline_seconds"]) + float(r["online_seconds"])
+    first = float(r["offline_seconds"]) + float(r["first_seconds"]) if r.get("first_seconds") else None
     soc = int(r["sum_of_costs"]) if r["status"] == "solved" else None
-    return r["status"], r["reached"], soc, secs
+    return r["status"], r["reached"], soc, first, whole
 
 
 def main(argv):
@@ -58,14 +60,17 @@ def main(argv):
             ok, soc, t = lacam3(main_, data, m, n, scen, os.path.join(tmp, "l3.txt"))
             cells = [f"{t:.2f} s, SoC {soc:,}" if ok else f"not solved, {t:.2f} s"]
             for sep in ("0.7", "1.0"):
-                status, reached, csoc, secs = catswarm(bin_, data, m, n, scen, sep,
-                                                       os.path.join(tmp, sep))
-                ratio = f" ({secs / t:.2f}×)" if t > 0 else ""
+                status, reached, csoc, first, whole = catswarm(bin_, data, m, n, scen, sep,
+                                                               os.path.join(tmp, sep))
+                timing = f"whole {whole:.2f} s"
+                if first is not None:
+                    ratio = f" ({first / t:.2f}×)" if t > 0 else ""
+                    timing = f"first {first:.2f} s{ratio}, " + timing
                 if status == "solved":
-                    cells.append(f"{secs:.2f} s{ratio}, SoC {csoc:,} ({csoc / soc:.3f}×)"
-                                 if ok else f"{secs:.2f} s, SoC {csoc:,}")
+                    cost = f"SoC {csoc:,}" + (f" ({csoc / soc:.3f}×)" if ok else "")
+                    cells.append(f"{timing}, {cost}")
                 else:
-                    cells.append(f"{status} ({reached}), {secs:.2f} s")
+                    cells.append(f"{status} ({reached}), {timing}")
             print(f"| {m} × {n} (random-{scen}) | " + " | ".join(cells) + " |", flush=True)
     return 0
 
