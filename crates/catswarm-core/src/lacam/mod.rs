@@ -103,6 +103,16 @@ struct Constraint {
 
 const ROOT: u32 = u32::MAX;
 
+impl Constraint {
+    /// The root of every visit's tree: no robot fixed.
+    const ROOT: Constraint = Constraint {
+        parent: ROOT,
+        who: 0,
+        node: 0,
+        depth: 0,
+    };
+}
+
 /// The grid and every robot's distances to its goal, made once for the searches of a run (a
 /// breadth-first search per robot: on Berlin_1_256 with 1,000 robots, a third of a second).
 pub struct Fleet<'w> {
@@ -287,7 +297,7 @@ fn search(
     nearest: Option<&mut Option<Vec<Vec<Node>>>>,
 ) -> Outcome {
     let n = starts.len();
-    let (g, dist, ws) = (&fleet.g, &fleet.dist[..], fleet.g.ws);
+    let (g, dist) = (&fleet.g, &fleet.dist[..]);
     if (0..n).any(|i| dist[i][starts[i]] == FAR) {
         return Outcome::NoPlan;
     }
@@ -310,20 +320,13 @@ fn search(
     };
     let until = among.map_or(Until::Home, |a| a.until);
     let mut visits: Vec<Visit> = Vec::new();
-    let mut constraints: Vec<Constraint> = vec![Constraint {
-        parent: ROOT,
-        who: 0,
-        node: 0,
-        depth: 0,
-    }];
+    let mut constraints: Vec<Constraint> = vec![Constraint::ROOT];
     let mut seen: HashMap<Rc<[u32]>, u32> = HashMap::new();
 
     let start: Rc<[u32]> = starts.iter().map(|&v| v as u32).collect();
     let priority: Vec<f32> = match among.and_then(|a| a.priority) {
         Some(p) => p.to_vec(),
-        None => (0..n)
-            .map(|i| dist[i][starts[i]] as f32 / (ws.len() as f32 + 1.0))
-            .collect(),
+        None => fleet.first_priority(starts),
     };
     seen.insert(key(&start, 0), 0);
     visits.push(visit(start, ROOT, 0, priority, table));

@@ -151,15 +151,18 @@ impl<'g> Pibt<'g> {
         true
     }
 
-    /// Robot `i` picks its next node; `pusher` is the robot that wants `i`'s node, `leave`: `i`
-    /// must leave its node (staying is its last resort, and a failure).
-    fn push(&mut self, i: u32, pusher: u32, leave: bool, rng: &mut ChaCha8Rng) -> bool {
-        let here = self.cur[i as usize];
-        let mut cands = [0u32; 9];
+    /// Robot `i`'s next nodes from `here` (its neighbours and `here`), best first, in `buf`.
+    fn candidates<'b>(
+        &self,
+        i: u32,
+        here: u32,
+        buf: &'b mut [u32; 9],
+        rng: &mut ChaCha8Rng,
+    ) -> &'b mut [u32] {
         let nb = self.g.neighbors(here);
-        cands[..nb.len()].copy_from_slice(nb);
-        cands[nb.len()] = here;
-        let cands = &mut cands[..nb.len() + 1];
+        buf[..nb.len()].copy_from_slice(nb);
+        buf[nb.len()] = here;
+        let cands = &mut buf[..nb.len() + 1];
         // Ties (common: many moves are equally good on a grid) are broken at random, and a free
         // node before one another robot stands on.
         cands.shuffle(rng);
@@ -199,6 +202,16 @@ impl<'g> Pibt<'g> {
                 )
             });
         }
+        cands
+    }
+
+    /// Robot `i` picks its next node; `pusher` is the robot that wants `i`'s node, `leave`: `i`
+    /// must leave its node (staying is its last resort, and a failure).
+    fn push(&mut self, i: u32, pusher: u32, leave: bool, rng: &mut ChaCha8Rng) -> bool {
+        let here = self.cur[i as usize];
+        let mut buf = [0u32; 9];
+        let cands = self.candidates(i, here, &mut buf, rng);
+        let d = &self.dist[i as usize];
         // Head-on in a corridor: neither robot can make way where it stands, so `i` backs off
         // (its preferences reversed) and pulls the other after it, until a side way opens.
         let best = cands[0];
