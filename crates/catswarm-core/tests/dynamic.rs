@@ -8,7 +8,7 @@ use catswarm_core::online::obstacles::{robot_block_distance, Blocks};
 use catswarm_core::online::simulate;
 use catswarm_core::report::{self, RunReport, Timings};
 use catswarm_core::run::Run;
-use catswarm_core::scenario::{Format, Scenario, Source};
+use catswarm_core::scenario::Scenario;
 use catswarm_core::verify::{verify, Verdict};
 use catswarm_core::workspace::Node;
 use catswarm_core::{Point, Workspace};
@@ -17,24 +17,10 @@ use rand_chacha::ChaCha8Rng;
 
 /// A scenario on a map given as text (`map.map`), or from tests/data.
 fn load(text: &str, map: Option<&str>) -> Scenario {
-    let src = Source {
-        path: "test.toml",
-        stem: "test",
-        text,
-        format: Format::Toml,
-    };
-    let mut resolve = |name: &str| -> Result<(String, String), String> {
-        if let (Some(m), "map.map") = (map, name) {
-            return Ok((name.to_string(), m.to_string()));
-        }
-        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("tests/data")
-            .join(name);
-        std::fs::read_to_string(&p)
-            .map(|t| (p.display().to_string(), t))
-            .map_err(|e| e.to_string())
-    };
-    Scenario::load(src, &mut resolve).unwrap_or_else(|e| panic!("{e}"))
+    match map {
+        Some(m) => crate::common::load(text, &[("map.map", m)]),
+        None => crate::common::load(text, &[]),
+    }
 }
 
 fn run(sc: &Scenario) -> (Run, Verdict, RunReport) {

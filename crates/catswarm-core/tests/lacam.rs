@@ -4,53 +4,10 @@
 use catswarm_core::geometry::closest_approach;
 use catswarm_core::lacam::{cost, solve, Budget, Fleet, Outcome};
 use catswarm_core::run::Mode;
-use catswarm_core::scenario::{Format, Scenario, Source};
 use catswarm_core::workspace::Node;
 use catswarm_core::Workspace;
 
-use crate::common::run;
-
-/// A scenario whose files come from tests/data, or from `extra` (name, text) pairs.
-fn load(text: &str, extra: &[(&str, &str)]) -> Scenario {
-    let src = Source {
-        path: "test.toml",
-        stem: "test",
-        text,
-        format: Format::Toml,
-    };
-    let mut resolve = |name: &str| -> Result<(String, String), String> {
-        if let Some((_, t)) = extra.iter().find(|(n, _)| *n == name) {
-            return Ok((name.to_string(), t.to_string()));
-        }
-        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("tests/data")
-            .join(name);
-        std::fs::read_to_string(&p)
-            .map(|t| (p.display().to_string(), t))
-            .map_err(|e| e.to_string())
-    };
-    Scenario::load(src, &mut resolve).unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// The first `robots` agents of `{map}-random-1.scen` on `{map}.map`.
-fn on_map(map: &str, robots: usize, moves: u8, sep: f64, method: &str) -> Scenario {
-    load(
-        &format!(
-            "seed = 1\n[workspace]\nmap = \"{map}.map\"\n[robots_from_scen]\n\
-             file = \"{map}-random-1.scen\"\ncount = {robots}\n\
-             [sim]\nmoves = {moves}\nrobot_separation = {sep}\nmethod = \"{method}\"\n"
-        ),
-        &[],
-    )
-}
-
-fn nodes(ws: &Workspace, sc: &Scenario) -> (Vec<Node>, Vec<Node>) {
-    let at = |p| ws.node_at(p).expect("on a node");
-    (
-        sc.robots.iter().map(|r| at(r.start)).collect(),
-        sc.robots.iter().map(|r| at(r.goal)).collect(),
-    )
-}
+use crate::common::{load, nodes, on_map, run};
 
 fn budget(robot_moves: u64) -> Budget {
     Budget {

@@ -3,42 +3,15 @@
 
 use catswarm_core::geometry::closest_approach;
 use catswarm_core::lacam::{cost, Budget, Fleet, Outcome, Refine};
-use catswarm_core::scenario::{Format, Scenario, Source};
+use catswarm_core::scenario::Scenario;
 use catswarm_core::workspace::Node;
 use catswarm_core::Workspace;
 
-use crate::common::run;
+use crate::common::{nodes, run};
 
-/// The first `robots` agents of `{map}-random-1.scen` on `{map}.map` from tests/data.
+/// The first `robots` agents of `{map}-random-1.scen` on `{map}.map`, catswarm's method.
 fn on_map(map: &str, robots: usize, moves: u8, sep: f64) -> Scenario {
-    let text = format!(
-        "seed = 1\n[workspace]\nmap = \"{map}.map\"\n[robots_from_scen]\n\
-         file = \"{map}-random-1.scen\"\ncount = {robots}\n\
-         [sim]\nmoves = {moves}\nrobot_separation = {sep}\nmethod = \"catswarm\"\n"
-    );
-    let src = Source {
-        path: "test.toml",
-        stem: "test",
-        text: &text,
-        format: Format::Toml,
-    };
-    let mut resolve = |name: &str| -> Result<(String, String), String> {
-        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("tests/data")
-            .join(name);
-        std::fs::read_to_string(&p)
-            .map(|t| (p.display().to_string(), t))
-            .map_err(|e| e.to_string())
-    };
-    Scenario::load(src, &mut resolve).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn nodes(ws: &Workspace, sc: &Scenario) -> (Vec<Node>, Vec<Node>) {
-    let at = |p| ws.node_at(p).expect("on a node");
-    (
-        sc.robots.iter().map(|r| at(r.start)).collect(),
-        sc.robots.iter().map(|r| at(r.goal)).collect(),
-    )
+    crate::common::on_map(map, robots, moves, sep, "catswarm")
 }
 
 const BUDGET: Budget = Budget {
