@@ -234,12 +234,6 @@ impl<'w> Planner<'w> {
                 refine_budget(starts.len(), steps, deadline),
             );
             *plan = better;
-            if std::env::var_os("CATSWARM_DEBUG_LNS").is_some() {
-                eprintln!(
-                    "lns: first {first:.3} s {done:?} at {:.3} s",
-                    began.elapsed().as_secs_f64()
-                );
-            }
             // Only a plan from the run's start (step 1 is the first move) is the run's first
             // solution: one found after partial plans covers the last leg alone, and its cost is
             // not the run's.
