@@ -131,4 +131,8 @@ pub struct BenchOpts {
     /// Steps per run [default: the scenario default] (with --map)
     #[arg(long, value_name = "N", requires = "map")]
     pub max_steps: Option<u32>,
+    /// Also write each instance's scenario file into DIR (its name with `/` as `_`, the map and
+    /// .scen by absolute path), so that any row can be run again alone with `catswarm run`
+    #[arg(long, value_name = "DIR")]
+    pub scenarios: Option<PathBuf>,
 }

@@ -98,6 +98,9 @@ pub fn run(opts: &BenchOpts, bar: bool, out: Option<&Path>) -> Result<Ran, Fatal
         data_dir(opts.data.as_deref())?
     };
     let cases = scenarios(&instances, &data)?;
+    if let Some(dir) = &opts.scenarios {
+        write_scenarios(&cases, &data, dir)?;
+    }
     // Every input is good: find out now, not after the last instance, if --out is not writable.
     if let Some(out) = out {
         output::check_writable(out)?;
@@ -331,6 +334,32 @@ fn scenarios(instances: &[Instance], data: &Path) -> Result<Vec<(Instance, Scena
         out.push((inst.clone(), sc));
     }
     Ok(out)
+}
+
+/// Writes each instance's scenario file into `dir` (see `--scenarios`): the same scenario the
+/// bench runs, the map and `.scen` named by absolute path so the file runs from anywhere.
+fn write_scenarios(cases: &[(Instance, Scenario)], data: &Path, dir: &Path) -> Result<(), Fatal> {
+    let fail = |p: &Path, e: std::io::Error| Fatal(format!("--scenarios: {}: {e}", p.display()));
+    std::fs::create_dir_all(dir).map_err(|e| fail(dir, e))?;
+    for (inst, sc) in cases {
+        let text = if bench::is_generated(&inst.map) {
+            bench::continuous_toml(inst)
+        } else {
+            let abs = |name: String| {
+                let p = data.join(name);
+                std::fs::canonicalize(&p).unwrap_or(p).display().to_string()
+            };
+            bench::scenario_toml_at(
+                inst,
+                &sc.moving,
+                &abs(inst.map_file()),
+                &abs(inst.scen_file()),
+            )
+        };
+        let path = dir.join(format!("{}.toml", inst.name().replace('/', "_")));
+        std::fs::write(&path, text).map_err(|e| fail(&path, e))?;
+    }
+    Ok(())
 }
 
 /// The process's peak resident memory so far (`VmHWM` of /proc/self/status), in MiB: a

@@ -1046,6 +1046,48 @@ fn bench_with_flags_runs_the_same_instances_as_a_suite_file() {
 }
 
 #[test]
+fn bench_scenarios_run_alone_give_the_bench_rows() {
+    let case = Case::new();
+    case.file("tiny.toml", TINY_SUITE);
+    let out = bench(&case, &["tiny.toml", "--out", "b", "--scenarios", "sc"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let rows = results(&case.path().join("b"));
+    let dir = case.path().join("sc");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), rows.len());
+    for r in &rows {
+        let name = format!(
+            "{}_{}_r{}_b{}_m{}_s{}.toml",
+            r[0],
+            r[1],
+            r[column("robots")],
+            r[column("blocks")],
+            r[column("moves")],
+            r[column("seed")]
+        );
+        let file = dir.join(&name);
+        assert!(file.is_file(), "{name} is written");
+        let run = catswarm(
+            case.path(),
+            &["run", file.to_str().unwrap(), "--out", "r", "--no-figures"],
+        );
+        assert_eq!(run.status.code(), Some(0), "{name}: {}", stderr(&run));
+        let report = read_report(&case.path().join("r"));
+        let s = &report["summary"];
+        assert_eq!(
+            s["moving_obstacles"].to_string(),
+            r[column("blocks")],
+            "{name}"
+        );
+        assert_eq!(s["reached"].to_string(), r[column("reached")], "{name}");
+        assert_eq!(
+            s["sum_of_costs"].to_string(),
+            r[column("sum_of_costs")],
+            "{name}"
+        );
+    }
+}
+
+#[test]
 fn bench_twice_writes_the_same_results_apart_from_seconds_and_memory() {
     let case = Case::new();
     case.file("tiny.toml", TINY_SUITE);

@@ -126,6 +126,7 @@ fn _bench<'py>(
         scen_kind: None,
         seeds: None,
         max_steps: None,
+        scenarios: None,
     };
     let ran = py.detach(|| {
         let ran = cli_bench::run(&opts, false, out.as_deref())?;

@@ -34,16 +34,22 @@ pub struct Files<'a> {
 /// The scenario file of an instance, written in memory (the suite's instances are scenarios like
 /// any other, validated by [`Scenario::load`]).
 pub fn scenario_toml(inst: &Instance, blocks: &[MovingBlock]) -> String {
+    scenario_toml_at(inst, blocks, &inst.map_file(), &inst.scen_file())
+}
+
+/// [`scenario_toml`] naming the map and `.scen` files by the paths given (a scenario file to
+/// run alone: `catswarm bench --scenarios`).
+pub fn scenario_toml_at(inst: &Instance, blocks: &[MovingBlock], map: &str, scen: &str) -> String {
     // A TOML string, quoted and escaped (map names are file names, but any may be given).
-    let quote = |v: String| toml::Value::String(v).to_string();
+    let quote = |v: &str| toml::Value::String(v.to_string()).to_string();
     let mut s = String::new();
-    let _ = writeln!(s, "name = {}", quote(inst.name()));
+    let _ = writeln!(s, "name = {}", quote(&inst.name()));
     let _ = writeln!(s, "seed = {}", inst.seed);
-    let _ = writeln!(s, "[workspace]\nmap = {}", quote(inst.map_file()));
+    let _ = writeln!(s, "[workspace]\nmap = {}", quote(map));
     let _ = writeln!(
         s,
         "[robots_from_scen]\nfile = {}\ncount = {}",
-        quote(inst.scen_file()),
+        quote(scen),
         inst.robots
     );
     let _ = writeln!(
