@@ -121,7 +121,8 @@ pub struct RunSummary {
 pub struct PlannerSteps {
     pub joint_plan: usize,
     pub partial_plan: usize,
-    pub reactive: usize,
+    /// Steps of the reactive layer (the cat swarm's modes and catswarm's escapes and pushes).
+    pub cat_swarm: usize,
 }
 
 /// One robot's line of the run report.
@@ -287,7 +288,7 @@ impl RunReport {
                 planner_steps: PlannerSteps {
                     joint_plan: run.planned_by.joint,
                     partial_plan: run.planned_by.partial,
-                    reactive: run.planned_by.reactive,
+                    cat_swarm: run.planned_by.reactive,
                 },
             },
             robots,

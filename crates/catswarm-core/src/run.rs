@@ -147,7 +147,8 @@ pub struct JointPlan {
 
 /// Steps of a run by the planner that produced the robots' moves: the fleet's joint plan
 /// ([`crate::lacam`]) whole, the best partial plan of a search that stopped short, or the
-/// reactive layer (the cat swarm's modes, escapes and pushes).
+/// reactive layer (the cat swarm's seek and track modes, escapes and pushes: Algorithm 4 and
+/// what catswarm adds to it).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct PlannedBy {
     /// Steps of a whole joint plan (among blocks: any step the joint planner made).
@@ -160,8 +161,10 @@ pub struct PlannedBy {
 
 impl PlannedBy {
     /// `report.json`'s `summary.planner`: `joint-plan` when every step came from whole joint
-    /// plans, `joint-plan+partial` when some came from partial ones, `+reactive` added when the
-    /// reactive layer made some, `reactive` when it made all (and `none` for a run of no step).
+    /// plans, `joint-plan+partial` when some came from partial ones, `+cat-swarm` added when the
+    /// reactive layer made some, `cat-swarm` when it made all (and `none` for a run of no step).
+    /// The reactive layer is named after the paper's method, not after `method = "reactive"`:
+    /// it moves the robots under every method (the paper demo, every continuous world).
     pub fn as_str(&self) -> &'static str {
         match (
             self.joint + self.partial > 0,
@@ -169,11 +172,11 @@ impl PlannedBy {
             self.reactive > 0,
         ) {
             (false, _, false) => "none",
-            (false, _, true) => "reactive",
+            (false, _, true) => "cat-swarm",
             (true, false, false) => "joint-plan",
             (true, true, false) => "joint-plan+partial",
-            (true, false, true) => "joint-plan+reactive",
-            (true, true, true) => "joint-plan+partial+reactive",
+            (true, false, true) => "joint-plan+cat-swarm",
+            (true, true, true) => "joint-plan+partial+cat-swarm",
         }
     }
 }

@@ -71,3 +71,19 @@ fn arrival_step_is_the_first_step_from_which_the_robot_stays_on_its_goal() {
     assert_eq!(report.summary.reached, 2);
     assert!(!report.success());
 }
+
+/// `summary.planner` names what moved the robots: the paper's demo is moved by the cat swarm
+/// layer alone (named after the paper's method, not after `method = "reactive"`), a static grid
+/// map by the fleet's joint plan alone; the steps of each add up to the run's.
+#[test]
+fn summary_planner_names_the_cat_swarm_layer_and_the_joint_plan() {
+    let paper = crate::common::scenario(include_str!("../../../scenarios/paper.toml"));
+    let grid = crate::common::on_map("random-32-32-10", 30, 4, 0.7, "catswarm");
+    for (sc, planner) in [(paper, "cat-swarm"), (grid, "joint-plan")] {
+        let (run, verdict) = crate::common::run(&sc);
+        assert!(verdict.violations.is_empty());
+        let by = run.planned_by;
+        assert_eq!(by.as_str(), planner);
+        assert_eq!(by.joint + by.partial + by.reactive, run.steps, "{planner}");
+    }
+}
