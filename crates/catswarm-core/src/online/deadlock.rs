@@ -14,8 +14,7 @@ use std::collections::VecDeque;
 use crate::geometry::{Point, SAME_POINT};
 use crate::online::bot::{Bot, Evade};
 use crate::online::detect::SpatialHash;
-use crate::online::navigate::attach;
-use crate::online::navigate::GoalFields;
+use crate::online::navigate::{attach, GoalFields, NodeHash};
 use crate::workspace::Workspace;
 
 /// Steps without progress after which a robot counts as deadlocked.
@@ -264,14 +263,14 @@ fn refuge(
     avoid.extend_from_slice(s.ahead(PATH_HORIZON));
     let on_path = |q: Point| avoid.iter().any(|p| p.distance(q) < sep + hop * 0.5);
     let blocked_by_served = |q: Point| q.distance(s.pos) < sep + 1e-6;
-    let mut near = Vec::new();
-    let taken = |q: Point, near: &mut Vec<usize>| {
-        hash.within(q, sep + hop, near);
-        near.iter()
-            .any(|&j| j != mover && bots[j].pos.distance(q) < sep + 1e-6)
+    // No robot has moved yet this step: the hash's points are where the robots stand.
+    let taken = |q: Point| {
+        hash.any_within(q, sep + 1e-6, |j| {
+            j != mover && bots[j].pos.distance(q) < sep + 1e-6
+        })
     };
     let start = bots[mover].pos;
-    let mut parent = std::collections::HashMap::new();
+    let mut parent: std::collections::HashMap<usize, usize, NodeHash> = Default::default();
     let mut queue = VecDeque::new();
     for (n, _) in attach(ws, start) {
         if !blocked_by_served(ws.node_point(n)) && !parent.contains_key(&n) {
@@ -286,7 +285,7 @@ fn refuge(
             return None;
         }
         let q = ws.node_point(n);
-        if !on_path(q) && !taken(q, &mut near) {
+        if !on_path(q) && !taken(q) {
             let mut way = vec![q];
             let mut k = n;
             while let Some(&p) = parent.get(&k) {

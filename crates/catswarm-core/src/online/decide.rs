@@ -3,7 +3,7 @@
 
 use rand_chacha::ChaCha8Rng;
 
-use crate::geometry::Point;
+use crate::geometry::{Point, SAME_POINT};
 use crate::online::bot::Bot;
 use crate::online::csa;
 use crate::online::detect::{classify, DistanceClass};
@@ -32,7 +32,14 @@ pub(super) fn decide(
 ) -> (Point, Mode, bool) {
     let b = &bots[i];
     let here = b.pos;
-    let stay_ok = view.safe(i, here, here) && view.danger(here) == 0.0;
+    // In an open world a robot with room around it may stay where a block will come while it
+    // can still get out of the way in time (see `may_cross_lanes`): it leaves at the last safe
+    // step, not when the block first comes into its foresight.
+    let stay_ok = view.safe(i, here, here)
+        && (view.danger(here) == 0.0
+            || !view.dodges.is_empty()
+                && may_cross_lanes(b, view, i, unit, scratch)
+                && crate::online::escape::can_clear(i, here, sc.sim.moves, view));
     if !stay_ok && view.danger(here) > 0.0 {
         // A block will come where the robot stands: escape through its foreseen positions.
         let target = b.evade.as_ref().map_or(b.goal, |e| e.refuge);
@@ -52,11 +59,11 @@ pub(super) fn decide(
     }
     let intent = b.next_point();
     let block_near = view.block_near(here, unit) || view.block_near(intent, unit);
-    let may_cross = may_cross_lanes(b, view, i, unit, scratch);
     let intent_ok = intent != here
         && view.safe(i, here, intent)
         && (view.danger(intent) == 0.0
-            || may_cross && crate::online::escape::can_clear(i, intent, sc.sim.moves, view));
+            || may_cross_lanes(b, view, i, unit, scratch)
+                && crate::online::escape::can_clear(i, intent, sc.sim.moves, view));
     // Algorithm 2, asked only when its answer matters.
     if !block_near && intent_ok && !collision(i, here, intent, bots, view, unit) {
         return (intent, Mode::Path, false);
@@ -109,10 +116,15 @@ fn collision(
         })
 }
 
-/// Whether robot `i` may step into a block's lane while the block is still some steps off: only
-/// when it has waited at the lane for a while ([`crate::online::deadlock::STALL_STEPS`]; a lane swept
-/// every few steps would otherwise stop it for good) and no robot stands within two separations
-/// (a crowd may close the way out it counted on).
+/// Whether robot `i` may step into a block's lane, or stay in it, while the block is still some
+/// steps off (and the escape search finds it a way out in time): only when no robot stands within
+/// two separations (a crowd may close the way out it counted on), and, on the grid, only when it
+/// has waited at the lane for a while ([`crate::online::deadlock::STALL_STEPS`]; a lane swept
+/// every few steps would otherwise stop it for good). In an open world without the wait (beyond
+/// the paper): there blocks roam everywhere, and a robot that left its goal whenever a block came
+/// into its foresight, and came back only when none was foreseen there, was away so often that
+/// the 100 robots among 10 blocks of `bench/square.toml` were never all home at once (7 away at
+/// a typical step, 0 of 10 seeds solved).
 fn may_cross_lanes(
     b: &Bot,
     view: &StepView<'_>,
@@ -120,7 +132,9 @@ fn may_cross_lanes(
     unit: f64,
     scratch: &mut Vec<usize>,
 ) -> bool {
-    if b.stall < crate::online::deadlock::STALL_STEPS {
+    let homing =
+        !view.dodges.is_empty() && (b.arrived || b.next_point().distance(b.goal) <= SAME_POINT);
+    if b.stall < crate::online::deadlock::STALL_STEPS && !homing {
         return false;
     }
     view.hash.within(b.pos, 2.0 * unit, scratch);
@@ -144,7 +158,16 @@ fn seek(
 ) -> (Point, Mode, bool) {
     let ws = view.ws;
     let here = b.pos;
-    let copies = csa::seek_copies(here, ws.resolution, &sc.csa, sc.sim.moves, rng);
+    let mut copies = csa::seek_copies(here, ws.resolution, &sc.csa, sc.sim.moves, rng);
+    // Near a block in an open world the robot stands off the grid, where the copies a cell away
+    // rarely land on its goal or its straight way: the plan's next point is a copy too (beyond
+    // the paper), so a robot that stepped aside for a block comes straight back.
+    if view.fine_at(here) && b.evade.is_none() {
+        let next = b.next_point();
+        if !copies.iter().any(|c| c.distance(next) <= 1e-12) {
+            copies.push(next);
+        }
+    }
     let target = b.evade.as_ref().map_or(b.goal, |e| e.refuge);
     let f = if b.evade.is_none() {
         fields.field(ws, i, b.goal, b.pos)
@@ -188,8 +211,8 @@ fn seek(
         let stay = view.safe(i, here, here);
         if !stay || view.danger(here) > 0.0 {
             let mut best: Option<(Point, f64)> = None;
-            for d in crate::workspace::unit_moves(sc.sim.moves) {
-                let c = here + d * ws.resolution;
+            for d in view.moves_at(here, sc.sim.moves) {
+                let c = here + d;
                 if view.safe(i, here, c) {
                     let s = view.danger(c) * 1e3 + c.distance(target);
                     if best.is_none_or(|(_, bs)| s < bs) {

@@ -28,6 +28,9 @@ const MAX_SEARCH: usize = 1 << 20;
 pub(super) struct Watch {
     /// Per robot, every position it has stood on (quantised to 1e-6).
     seen: Vec<HashSet<(i64, i64), PlaceHash>>,
+    /// Per robot, the place it stood on at the last step (in `seen` already: a robot that did not
+    /// move costs no lookup).
+    last: Vec<(i64, i64)>,
     /// Per robot, the last step it stood somewhere new.
     pub(super) new_at: Vec<usize>,
     /// The last step anything new happened (a new position, an arrival or departure, a block
@@ -72,6 +75,7 @@ impl Watch {
                 .iter()
                 .map(|&p| [key(p)].into_iter().collect())
                 .collect(),
+            last: pos.iter().map(|&p| key(p)).collect(),
             new_at: vec![0; pos.len()],
             changed_at: 0,
             home: pos
@@ -92,10 +96,12 @@ impl Watch {
         blocks: &[Point],
     ) -> bool {
         for (i, &p) in pos.iter().enumerate() {
-            if self.seen[i].insert(key(p)) {
+            let k = key(p);
+            if k != self.last[i] && self.seen[i].insert(k) {
                 self.new_at[i] = t;
                 self.changed_at = t;
             }
+            self.last[i] = k;
             let home = p.distance(goals[i]) <= SAME_POINT;
             if home != self.home[i] {
                 self.home[i] = home;

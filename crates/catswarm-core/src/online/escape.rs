@@ -94,15 +94,23 @@ pub(crate) fn escape(
     moves: u8,
     view: &StepView<'_>,
 ) -> Option<Point> {
-    let res = view.ws.resolution;
+    // Near a block in an open world, finer first moves than the grid's (see `view::dodges`).
     let first: Vec<(Point, Point)> = std::iter::once(Point::ZERO)
-        .chain(unit_moves(moves).map(|d| d * res))
+        .chain(view.moves_at(here, moves))
         .map(|d| here + d)
         .filter(|&q| view.safe(i, here, q))
         .map(|q| (q, q))
         .collect();
     if first.is_empty() {
         return None;
+    }
+    // In an open world, first a way out around the other robots where they stand (a crowd does
+    // not part by itself: a way out through robots that stay is no way out); then one through
+    // them, as on the grid.
+    if !view.dodges.is_empty() {
+        if let Found::Clear(q) = search(view, moves, target, first.clone(), 1, Some(i)) {
+            return Some(q);
+        }
     }
     match search(view, moves, target, first, 1, None) {
         Found::Clear(q) | Found::Survive(q) => Some(q),

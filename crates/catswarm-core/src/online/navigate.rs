@@ -225,7 +225,7 @@ pub(crate) fn open_world(ws: &Workspace) -> bool {
 /// Node ids are small distinct integers: one multiply hashes them well enough, far cheaper than
 /// SipHash on this hot path (no untrusted keys here).
 #[derive(Debug, Clone, Default)]
-struct NodeHasher(u64);
+pub(crate) struct NodeHasher(u64);
 
 impl std::hash::Hasher for NodeHasher {
     fn finish(&self) -> u64 {
@@ -239,9 +239,12 @@ impl std::hash::Hasher for NodeHasher {
     fn write_u32(&mut self, n: u32) {
         self.0 = (n as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
     }
+    fn write_usize(&mut self, n: usize) {
+        self.0 = (n as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
 }
 
-type NodeHash = std::hash::BuildHasherDefault<NodeHasher>;
+pub(crate) type NodeHash = std::hash::BuildHasherDefault<NodeHasher>;
 
 /// The next step of a shortest path.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -49,6 +49,8 @@ pub(super) struct Online<'a> {
     block_tracks: Vec<Vec<Point>>,
     hash: SpatialHash,
     near_blocks: BlockIndex,
+    /// The finer moves near blocks in an open world (see [`crate::online::view::dodges`]).
+    dodges: Vec<Point>,
     run: Run,
     planner: Planner<'a>,
     fleet: Option<FleetPlan>,
@@ -140,6 +142,7 @@ impl<'a> Online<'a> {
             block_tracks,
             hash: SpatialHash::new((sep + 2.0 * hop).max(ws.resolution), lo, hi),
             near_blocks: BlockIndex::new(lo, hi),
+            dodges: crate::online::view::dodges(ws),
             run: Run::default(),
             planner,
             fleet: None,
@@ -266,6 +269,7 @@ impl<'a> Online<'a> {
             half: &self.half,
             near_blocks: &self.near_blocks,
             reach: self.hop,
+            dodges: &self.dodges,
         };
         if !plan.clear(&view) {
             self.fleet = None;
@@ -327,6 +331,7 @@ impl<'a> Online<'a> {
             future: &self.future_now,
             half: &self.half,
             near_blocks: &self.near_blocks,
+            dodges: &self.dodges,
             flags: &flags,
             bots: &mut self.bots,
             committed: vec![None; n],

@@ -31,6 +31,7 @@ pub(super) struct Step<'a> {
     pub(super) future: &'a [Vec<Point>],
     pub(super) half: &'a [Point],
     pub(super) near_blocks: &'a BlockIndex,
+    pub(super) dodges: &'a [Point],
     pub(super) flags: &'a [bool],
     pub(super) bots: &'a mut Vec<Bot>,
     pub(super) committed: Vec<Option<Point>>,
@@ -56,6 +57,7 @@ macro_rules! view {
             half: $s.half,
             near_blocks: $s.near_blocks,
             reach: $s.hop,
+            dodges: $s.dodges,
         }
     };
 }
@@ -126,7 +128,15 @@ impl Step<'_> {
             }
         };
         if next == here && depth < PUSH_DEPTH && self.wants_push(i, requester) {
-            let priority = inherited.max(self.bots[i].priority());
+            // In an open world a robot a block threatens outranks every robot it pushes: a
+            // block never yields, so the robots around must make way (beyond the paper; on the
+            // grid the age rule stands).
+            let threatened = !self.dodges.is_empty() && view!(self).danger(here) > 0.0;
+            let priority = if threatened {
+                u64::MAX
+            } else {
+                inherited.max(self.bots[i].priority())
+            };
             if let Some(q) = self.push(i, requester, depth, priority) {
                 (next, mode, replan) = (q, Mode::Seek, self.bots[i].evade.is_none());
                 if requester.is_none() && self.bots[i].stall >= PUSH_STALL {
@@ -200,6 +210,18 @@ impl Step<'_> {
         false
     }
 
+    /// Whether robot `i` is on its goal or one move from it. Such a robot pushes and vacates with
+    /// the finer moves near a block in an open world, so that it steps just aside and comes back
+    /// (the 100 robots among 10 blocks of `bench/square.toml`: with unit moves 6 of 10 seeds
+    /// solved, with the finer moves 10). Robots on their way keep the unit moves: in the ring's
+    /// crowd, where a block drives through, finer pushes packed the robots tighter and more were
+    /// hit (ring of 100, 250, 1,000 among 10 blocks, seeds 1–3: 68, 51, 11 robot–block
+    /// violations with unit pushes, 86, 118, 34 with finer ones).
+    fn homing(&self, i: usize) -> bool {
+        let b = &self.bots[i];
+        b.arrived || b.next_point().distance(b.goal) <= crate::geometry::SAME_POINT
+    }
+
     fn wants_push(&self, i: usize, requester: Option<usize>) -> bool {
         let b = &self.bots[i];
         self.sc.sim.method != crate::scenario::Method::Paper
@@ -223,12 +245,21 @@ impl Step<'_> {
         base + 1e3 * danger
     }
 
-    /// The unit moves around robot `i`, best first by [`Self::preference`], that leave its place.
-    fn moves_by_preference(&mut self, i: usize) -> Vec<(Point, f64)> {
+    /// The unit moves around robot `i`, best first by [`Self::preference`], that leave its place;
+    /// with `fine`, the finer moves near a block in an open world (see [`StepView::moves_at`]).
+    fn moves_by_preference(&mut self, i: usize, fine: bool) -> Vec<(Point, f64)> {
         let here = self.bots[i].pos;
-        let res = self.ws.resolution;
-        let mut out: Vec<(Point, f64)> = crate::workspace::unit_moves(self.sc.sim.moves)
-            .map(|d| here + d * res)
+        let steps: Vec<Point> = if fine {
+            view!(self).moves_at(here, self.sc.sim.moves)
+        } else {
+            let res = self.ws.resolution;
+            crate::workspace::unit_moves(self.sc.sim.moves)
+                .map(|d| d * res)
+                .collect()
+        };
+        let mut out: Vec<(Point, f64)> = steps
+            .into_iter()
+            .map(|d| here + d)
             .filter(|&q| self.ws.segment_free(here, q))
             .map(|q| (q, 0.0))
             .collect();
@@ -248,7 +279,8 @@ impl Step<'_> {
     /// the asking robot's place fail the safety test: it has not moved yet.)
     fn vacate(&mut self, i: usize) -> (Point, Mode, bool) {
         let here = self.bots[i].pos;
-        for (q, _) in self.moves_by_preference(i) {
+        let fine = self.homing(i);
+        for (q, _) in self.moves_by_preference(i, fine) {
             if view!(self).safe(i, here, q) {
                 return (q, Mode::Seek, self.bots[i].evade.is_none());
             }
@@ -271,7 +303,10 @@ impl Step<'_> {
         let sep = self.sc.sim.robot_separation;
         let stay = self.preference(i, here);
         let urgent = requester.is_some() || view!(self).danger(here) > 0.0;
-        for (q, pref) in self.moves_by_preference(i) {
+        // The robots any move from here could come too close to: the same for every move.
+        let mut near = Vec::new();
+        self.hash.within(here, sep + 2.0 * self.hop, &mut near);
+        for (q, pref) in self.moves_by_preference(i, self.homing(i)) {
             if !urgent && pref >= stay {
                 break;
             }
@@ -280,8 +315,6 @@ impl Step<'_> {
             {
                 continue;
             }
-            let mut near = std::mem::take(&mut self.scratch);
-            self.hash.within(here, sep + 2.0 * self.hop, &mut near);
             let mut blockers = Vec::new();
             let mut fixed = false;
             for &j in &near {
@@ -301,7 +334,6 @@ impl Step<'_> {
                     }
                 }
             }
-            self.scratch = near;
             if fixed || blockers.len() > 2 {
                 continue;
             }

@@ -24,9 +24,32 @@ pub(crate) struct StepView<'a> {
     /// Which blocks' sweeps pass near each cell of the workspace this step.
     pub near_blocks: &'a BlockIndex,
     pub reach: f64,
+    /// The moves a robot a block may reach tries, in an open world (see [`dodges`]); empty
+    /// elsewhere, where the move rule's unit moves serve.
+    pub dodges: &'a [Point],
 }
 
 impl StepView<'_> {
+    /// The moves (offsets) a robot at `p` tries when it must get out of a block's way, or make
+    /// room for one that must: in an open world near a block, [`dodges`]; else the move rule's
+    /// unit moves.
+    pub fn moves_at(&self, p: Point, moves: u8) -> Vec<Point> {
+        if self.fine_at(p) {
+            self.dodges.to_vec()
+        } else {
+            let res = self.ws.resolution;
+            crate::workspace::unit_moves(moves)
+                .map(|d| d * res)
+                .collect()
+        }
+    }
+
+    /// Whether a robot at `p` is in an open world near a block's foreseen sweep: there it moves
+    /// off the grid (see [`dodges`]).
+    pub fn fine_at(&self, p: Point) -> bool {
+        !self.dodges.is_empty() && !self.near_blocks.at(p).is_empty()
+    }
+
     /// Whether robot `i` may move `from`→`to` this step: free of static obstacles, never closer
     /// than the separation to a committed move or an undecided robot, never closer than the
     /// clearance to a block's motion.
@@ -36,6 +59,12 @@ impl StepView<'_> {
 
     /// [`Self::safe`], leaving robot `except` out (a partner whose move is checked with ours).
     pub fn safe_except(&self, i: usize, except: usize, from: Point, to: Point) -> bool {
+        if from == to {
+            // Staying put is always safe from the robots for a robot still to decide (every one
+            // asked here is): each committed move was checked against where it stands. The
+            // robot test would only find nothing, at the cost of a neighbour query.
+            return self.clear_of_blocks(from, to, 1);
+        }
         if from != to && (from.distance(to) > self.reach + 1e-9 || !self.ws.segment_free(from, to))
         {
             return false;
@@ -114,6 +143,34 @@ impl StepView<'_> {
             d - self.clear <= 3.0 * unit
         })
     }
+}
+
+/// Directions of [`dodges`]: every 22.5°.
+const DODGE_DIRECTIONS: usize = 16;
+
+/// The moves a robot near a block may try in an open world, beyond the paper: 16 directions at
+/// the longest move, one cell and half a cell, longest first. Robots there follow straight lines
+/// off the grid, so the eight unit moves of a robot in a crowd rarely land where the separation
+/// allows (on the grid they do: the neighbours stand on nodes a cell apart), and a robot in a
+/// block's lane with neighbours around it could not step out of the way (`bench/continuous.toml`:
+/// the ring of 250 among 10 blocks, 37 robot–block violations with unit moves only, all robots
+/// hit while waiting). Empty when the world is not open: there the grid's moves serve.
+pub(crate) fn dodges(ws: &Workspace) -> Vec<Point> {
+    if !crate::online::navigate::open_world(ws) {
+        return Vec::new();
+    }
+    // A hair under the speed limit, so that rounding cannot push a move over it.
+    let longest = ws.max_step() * (1.0 - 1e-9);
+    let mut lengths = vec![longest, ws.resolution, 0.5 * ws.resolution];
+    lengths.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
+    let mut out = Vec::new();
+    for len in lengths {
+        for k in 0..DODGE_DIRECTIONS {
+            let a = std::f64::consts::TAU * k as f64 / DODGE_DIRECTIONS as f64;
+            out.push(Point::new(a.cos(), a.sin()) * len);
+        }
+    }
+    out
 }
 
 /// The blocks whose foreseen sweep (grown by their half size, the clearance and two moves)
