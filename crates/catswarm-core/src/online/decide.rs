@@ -190,8 +190,10 @@ fn seek(
         scratch,
     );
     let mut cands: Vec<(Point, f64)> = Vec::new();
+    let mut around = Vec::new();
+    view.around(i, here, &mut around);
     for c in copies {
-        if view.safe(i, here, c) {
+        if view.safe_among(here, c, &around) {
             // A place a block will reach costs heavily, unless the robot may cross and can still
             // get clear.
             let danger = view.danger(c);
@@ -213,7 +215,7 @@ fn seek(
             let mut best: Option<(Point, f64)> = None;
             for d in view.moves_at(here, sc.sim.moves) {
                 let c = here + d;
-                if view.safe(i, here, c) {
+                if view.safe_among(here, c, &around) {
                     let s = view.danger(c) * 1e3 + c.distance(target);
                     if best.is_none_or(|(_, bs)| s < bs) {
                         best = Some((c, s));

@@ -95,10 +95,12 @@ pub(crate) fn escape(
     view: &StepView<'_>,
 ) -> Option<Point> {
     // Near a block in an open world, finer first moves than the grid's (see `view::dodges`).
+    let mut around = Vec::new();
+    view.around(i, here, &mut around);
     let first: Vec<(Point, Point)> = std::iter::once(Point::ZERO)
         .chain(view.moves_at(here, moves))
         .map(|d| here + d)
-        .filter(|&q| view.safe(i, here, q))
+        .filter(|&q| view.safe_among(here, q, &around))
         .map(|q| (q, q))
         .collect();
     if first.is_empty() {

@@ -280,8 +280,10 @@ impl Step<'_> {
     fn vacate(&mut self, i: usize) -> (Point, Mode, bool) {
         let here = self.bots[i].pos;
         let fine = self.homing(i);
+        let mut around = Vec::new();
+        view!(self).around(i, here, &mut around);
         for (q, _) in self.moves_by_preference(i, fine) {
-            if view!(self).safe(i, here, q) {
+            if view!(self).safe_among(here, q, &around) {
                 return (q, Mode::Seek, self.bots[i].evade.is_none());
             }
         }

@@ -69,14 +69,47 @@ impl StepView<'_> {
         {
             return false;
         }
-        // Robot j's move stays within `reach` of where it stands, ours within `reach` of
-        // `from`: a robot farther than the separation and both reaches cannot come too close.
+        let len = from.distance(to) + 1e-6;
         let hit = self
             .hash
-            .any_within(from, self.sep + 2.0 * self.reach, |j| {
-                j != i && j != except && self.too_close(j, from, to)
+            .any_within(from, self.sep + self.reach + len, |j| {
+                j != i && j != except && self.hits(j, from, to, len)
             });
         !hit && self.clear_of_blocks(from, to, 1)
+    }
+
+    /// Whether the move `from`→`to`, `len` long (a hair more), comes too close to robot `j`.
+    /// Robot j's move stays within `reach` of where it stands, ours within `len` of `from`: a
+    /// robot farther than the separation and both cannot come too close, and one still to decide
+    /// (it stands still) not when farther than the separation and `len`. Exact bounds, so only
+    /// robots that cannot pass are left out before [`Self::too_close`].
+    #[inline]
+    fn hits(&self, j: usize, from: Point, to: Point, len: f64) -> bool {
+        let still = (self.sep + len) * (self.sep + len);
+        (self.committed[j].is_some() || self.pos[j].distance_squared(from) <= still)
+            && self.too_close(j, from, to)
+    }
+
+    /// The robots other than `i` that a move from `from` could come too close to: those within
+    /// the separation and two moves (for [`Self::safe_among`], when many moves from one place are
+    /// tested).
+    pub fn around(&self, i: usize, from: Point, out: &mut Vec<usize>) {
+        self.hash
+            .within(from, self.sep + 2.0 * self.reach + 1e-6, out);
+        out.retain(|&j| j != i);
+    }
+
+    /// [`Self::safe`] against the robots of [`Self::around`] (made for the same robot and `from`):
+    /// the same answer, one neighbour query for all the moves from one place.
+    pub fn safe_among(&self, from: Point, to: Point, around: &[usize]) -> bool {
+        if from == to {
+            return self.clear_of_blocks(from, to, 1);
+        }
+        if from.distance(to) > self.reach + 1e-9 || !self.ws.segment_free(from, to) {
+            return false;
+        }
+        let len = from.distance(to) + 1e-6;
+        !around.iter().any(|&j| self.hits(j, from, to, len)) && self.clear_of_blocks(from, to, 1)
     }
 
     /// Whether the move `from`→`to` comes closer than the separation to robot `j`: to its
