@@ -159,3 +159,56 @@ fn square_holds_100_pairs_in_60_by_60_and_blocks_away_from_the_starts() {
         assert!(sc.moving.iter().all(|m| m.center.distance(r.start) >= 3.0));
     }
 }
+
+/// A robot off the grid, in a crowd, in a block's lane: with the grid's eight unit moves none
+/// fitted between its neighbours and it was hit while waiting (the ring of 60 among 5 blocks,
+/// seed 3: 14 robot–block violations, 36 of 60 home after 1,500 steps). The finer moves near a
+/// block, the way out searched around the robots where they stand, and pushes by the threatened
+/// robot get everyone home untouched.
+#[test]
+fn ring_of_60_among_5_blocks_seed_3_brings_every_robot_home_without_a_touch() {
+    let mut inst = instance(RING, 60, 5);
+    inst.seed = 3;
+    inst.max_steps = Some(1500);
+    let sc = continuous_scenario(&inst).unwrap();
+    let (run, v) = run(&sc);
+    assert!(
+        v.violations.is_empty(),
+        "{} violations, first {:?}",
+        v.violations.len(),
+        &v.violations[..v.violations.len().min(3)]
+    );
+    assert!(
+        missing(&sc, &v.reached).is_empty(),
+        "not home after {} steps: {:?}",
+        run.steps,
+        missing(&sc, &v.reached)
+    );
+}
+
+/// The world among blocks: 100 robots, 10 blocks roaming a 60 × 60 square. Robots left
+/// their goals whenever a block came into their foresight and came back only once none was
+/// foreseen there, so some were always away: seed 3 had 91 of 100 home after 3,000 steps, seed
+/// 9 got all home at step 1,157 but was hit twice on the way. A robot at home now stays until it
+/// must go and comes straight back; both seeds end with everyone home, untouched.
+#[test]
+fn square_of_100_among_10_blocks_has_every_robot_home_at_once_without_a_touch() {
+    for seed in [3, 9] {
+        let mut inst = instance(SQUARE, 100, 10);
+        inst.seed = seed;
+        let sc = continuous_scenario(&inst).unwrap();
+        let (run, v) = run(&sc);
+        assert!(
+            v.violations.is_empty(),
+            "seed {seed}: {:?}",
+            &v.violations[..v.violations.len().min(3)]
+        );
+        assert!(
+            missing(&sc, &v.reached).is_empty(),
+            "seed {seed}: not home after {} steps: {:?}",
+            run.steps,
+            missing(&sc, &v.reached)
+        );
+        assert!(run.steps < 1000, "seed {seed}: {} steps", run.steps);
+    }
+}
