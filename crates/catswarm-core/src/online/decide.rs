@@ -118,13 +118,15 @@ fn collision(
 
 /// Whether robot `i` may step into a block's lane, or stay in it, while the block is still some
 /// steps off (and the escape search finds it a way out in time): only when no robot stands within
-/// two separations (a crowd may close the way out it counted on), and, on the grid, only when it
-/// has waited at the lane for a while ([`crate::online::deadlock::STALL_STEPS`]; a lane swept
-/// every few steps would otherwise stop it for good). In an open world without the wait (beyond
-/// the paper): there blocks roam everywhere, and a robot that left its goal whenever a block came
-/// into its foresight, and came back only when none was foreseen there, was away so often that
-/// the 100 robots among 10 blocks of `bench/square.toml` were never all home at once (7 away at
-/// a typical step, 0 of 10 seeds solved).
+/// two separations (a crowd may close the way out it counted on), and only when it has waited at
+/// the lane for a while ([`crate::online::deadlock::STALL_STEPS`]; a lane swept every few steps
+/// would otherwise stop it for good). In an open world a robot on its goal or one move from it
+/// needs no wait (beyond the paper): there blocks roam everywhere, and a robot that left its goal
+/// whenever a block came into its foresight, and came back only when none was foreseen there, was
+/// away so often that the 100 robots among 10 blocks of `bench/square.toml` were never all home
+/// at once (7 away at a typical step, 0 of 10 seeds solved; with this rule, the finer moves and
+/// the plan's next point as a seek copy, 10 of 10). Robots on their way keep the wait, as on the
+/// grid.
 fn may_cross_lanes(
     b: &Bot,
     view: &StepView<'_>,
