@@ -22,7 +22,16 @@ pub(crate) struct Graph<'w> {
     /// grid, from `sep > 1/sqrt(2)`: robots as wide as a cell). PIBT then plans its pushes by
     /// this rule instead of finding it out by failing (see [`super::pibt`]).
     pub straight_only: bool,
+    /// Each node's cell, to read the moves' offsets without dividing.
+    cell: Vec<[i32; 2]>,
+    /// [`Self::conflict`]'s continuous test for one-cell moves of robots at most
+    /// [`CONFLICT_SPAN`] cells apart, by offsets (see [`conflict_table`]); `None` unless the
+    /// resolution is a power of two.
+    near_conflict: Option<Vec<bool>>,
 }
+
+/// The offsets (cells, on either axis) between two robots the conflict table covers.
+const CONFLICT_SPAN: i32 = 4;
 
 impl<'w> Graph<'w> {
     pub fn new(ws: &'w Workspace, sep: f64) -> Graph<'w> {
@@ -47,6 +56,9 @@ impl<'w> Graph<'w> {
             Point::new(h, 0.0),
             Point::new(h, h),
         );
+        let cell = (0..ws.len())
+            .map(|n| [(n % ws.nx) as i32, (n / ws.nx) as i32])
+            .collect();
         Graph {
             ws,
             start,
@@ -54,6 +66,8 @@ impl<'w> Graph<'w> {
             sep,
             reach,
             straight_only: turn < sep + crate::geometry::MARGIN,
+            cell,
+            near_conflict: conflict_table(h, sep),
         }
     }
 
@@ -72,11 +86,26 @@ impl<'w> Graph<'w> {
     /// a robot turning away from one that follows it into its cell all do).
     #[inline]
     pub fn conflict(&self, a0: u32, a1: u32, b0: u32, b1: u32) -> bool {
-        let p = |n: u32| self.ws.node_point(n as Node);
         // The node and swap rules first: they hold whatever the separation (even 0).
-        a1 == b1
-            || (a0 == b1 && a1 == b0)
-            || closest_approach(p(a0), p(a1), p(b0), p(b1)) < self.sep + crate::geometry::MARGIN
+        if a1 == b1 || (a0 == b1 && a1 == b0) {
+            return true;
+        }
+        if let Some(t) = &self.near_conflict {
+            let c = |n: u32| self.cell[n as usize];
+            let (pa, pb) = (c(a0), c(b0));
+            let (qa, qb) = (c(a1), c(b1));
+            let ma = [qa[0] - pa[0], qa[1] - pa[1]];
+            let mb = [qb[0] - pb[0], qb[1] - pb[1]];
+            let o = [pb[0] - pa[0], pb[1] - pa[1]];
+            if o[0].abs() <= CONFLICT_SPAN
+                && o[1].abs() <= CONFLICT_SPAN
+                && ma.iter().chain(&mb).all(|m| m.abs() <= 1)
+            {
+                return t[conflict_index(o, ma, mb)];
+            }
+        }
+        let p = |n: u32| self.ws.node_point(n as Node);
+        closest_approach(p(a0), p(a1), p(b0), p(b1)) < self.sep + crate::geometry::MARGIN
     }
 
     /// Calls `f` for every node within [`Self::reach`] cells of `n` on both axes.
@@ -99,18 +128,99 @@ impl<'w> Graph<'w> {
     /// where it cannot be reached.
     pub fn distances(&self, goal: u32) -> Vec<u32> {
         let mut d = vec![FAR; self.ws.len()];
-        let mut queue = std::collections::VecDeque::new();
+        // Each node enters the queue once: a plain vector read from the front is the queue.
+        let mut queue: Vec<u32> = Vec::with_capacity(self.ws.len());
         d[goal as usize] = 0;
-        queue.push_back(goal);
-        while let Some(v) = queue.pop_front() {
+        queue.push(goal);
+        let mut head = 0;
+        while let Some(&v) = queue.get(head) {
+            head += 1;
             let next = d[v as usize] + 1;
             for &m in self.neighbors(v) {
                 if d[m as usize] == FAR {
                     d[m as usize] = next;
-                    queue.push_back(m);
+                    queue.push(m);
                 }
             }
         }
         d
+    }
+}
+
+/// Where the continuous test of robots `o` cells apart, moving by `ma` and `mb` cells, sits in the
+/// conflict table.
+#[inline]
+fn conflict_index(o: [i32; 2], ma: [i32; 2], mb: [i32; 2]) -> usize {
+    let side = 2 * CONFLICT_SPAN + 1;
+    let at = (o[1] + CONFLICT_SPAN) * side + (o[0] + CONFLICT_SPAN);
+    let m = |d: [i32; 2]| (d[1] + 1) * 3 + (d[0] + 1);
+    (at * 81 + m(ma) * 9 + m(mb)) as usize
+}
+
+/// [`Graph::conflict`]'s continuous test (closest approach below the separation) for every
+/// offset between two robots up to [`CONFLICT_SPAN`] cells and every pair of one-cell moves,
+/// computed once: the test is most of PIBT's time and every robot asks it of each robot around,
+/// for each of its moves. Only when the resolution `h` is a power of two: the nodes' coordinates
+/// are then whole multiples of it, so their differences (all the test reads) come out exactly
+/// the same from the first robot at the origin as from anywhere on the grid, and the table
+/// answers bit for bit what the test would.
+fn conflict_table(h: f64, sep: f64) -> Option<Vec<bool>> {
+    let power_of_two = h > 0.0 && h.is_finite() && h.to_bits() & ((1u64 << 52) - 1) == 0;
+    if !power_of_two {
+        return None;
+    }
+    let side = 2 * CONFLICT_SPAN + 1;
+    let mut t = vec![false; (side * side * 81) as usize];
+    let p = |x: i32, y: i32| Point::new(x as f64, y as f64) * h;
+    for oy in -CONFLICT_SPAN..=CONFLICT_SPAN {
+        for ox in -CONFLICT_SPAN..=CONFLICT_SPAN {
+            for ma in 0..9 {
+                for mb in 0..9 {
+                    let (ax, ay) = (ma % 3 - 1, ma / 3 - 1);
+                    let (bx, by) = (mb % 3 - 1, mb / 3 - 1);
+                    let d = closest_approach(p(0, 0), p(ax, ay), p(ox, oy), p(ox + bx, oy + by));
+                    t[conflict_index([ox, oy], [ax, ay], [bx, by])] =
+                        d < sep + crate::geometry::MARGIN;
+                }
+            }
+        }
+    }
+    Some(t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The table is a shortcut: for every pair of moves it covers, on a grid whose resolution is
+    /// a power of two, it must answer what the continuous test answers.
+    #[test]
+    fn the_conflict_table_answers_what_the_continuous_test_does() {
+        let sc = crate::Scenario::paper();
+        let ws = Workspace::with_moves(&sc.world, 8);
+        for sep in [0.0, 0.5, 0.7, 1.0, 1.5] {
+            let g = Graph::new(&ws, sep);
+            assert!(g.near_conflict.is_some() == (ws.resolution.to_bits() << 12 == 0));
+            let p = |n: u32| ws.node_point(n as Node);
+            let (x, y) = (ws.nx as u32 / 2, ws.ny as u32 / 2);
+            let a0 = y * ws.nx as u32 + x;
+            let mut checked = 0;
+            for b0 in (0..ws.len() as u32).filter(|&b| ws.free.data[b as usize]) {
+                if (b0 % ws.nx as u32).abs_diff(x) > 5 || (b0 / ws.nx as u32).abs_diff(y) > 5 {
+                    continue;
+                }
+                for &a1 in g.neighbors(a0).iter().chain([&a0]) {
+                    for &b1 in g.neighbors(b0).iter().chain([&b0]) {
+                        let want = a1 == b1
+                            || (a0 == b1 && a1 == b0)
+                            || closest_approach(p(a0), p(a1), p(b0), p(b1))
+                                < sep + crate::geometry::MARGIN;
+                        assert_eq!(g.conflict(a0, a1, b0, b1), want, "{a0}->{a1}, {b0}->{b1}");
+                        checked += 1;
+                    }
+                }
+            }
+            assert!(checked > 1000, "{checked}");
+        }
     }
 }

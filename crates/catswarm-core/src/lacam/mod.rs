@@ -114,7 +114,8 @@ impl Constraint {
 }
 
 /// The grid and every robot's distances to its goal, made once for the searches of a run (a
-/// breadth-first search per robot: on Berlin_1_256 with 1,000 robots, a third of a second).
+/// breadth-first search per robot, on the caller's rayon threads: on Berlin_1_256 with 1,000
+/// robots about a second of one core here, and 260 MB).
 pub struct Fleet<'w> {
     g: Graph<'w>,
     dist: Vec<Vec<u32>>,
@@ -126,8 +127,11 @@ pub struct Fleet<'w> {
 impl<'w> Fleet<'w> {
     /// Robots bound for `goals` (workspace nodes, all distinct), kept `sep` apart at every instant.
     pub fn new(ws: &'w Workspace, goals: &[Node], sep: f64) -> Fleet<'w> {
+        use rayon::prelude::*;
         let g = Graph::new(ws, sep);
-        let dist = goals.iter().map(|&v| g.distances(v as u32)).collect();
+        // One search per robot, each on its own: on the caller's threads (each table is the
+        // same whoever computes it).
+        let dist = goals.par_iter().map(|&v| g.distances(v as u32)).collect();
         Fleet {
             g,
             dist,

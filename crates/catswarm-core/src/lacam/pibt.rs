@@ -170,29 +170,30 @@ impl<'g> Pibt<'g> {
         let occ = &self.occ_now;
         if let Some(t) = self.blocks {
             // Moves that leave no way out of the blocks' way last, and of those the ones a
-            // block's sweep cuts now after the others; then nodes a block takes the step after (a robot there would have to leave at once);
-            // then as without blocks.
-            // Each key is computed once (the table's tests search its lists); a stable sort of
-            // the keys gives the order a stable sort by them would.
+            // block's sweep cuts now after the others; then nodes a block takes the step after
+            // (a robot there would have to leave at once); then as without blocks.
+            // Each key is computed once and packed in a word with the candidate's place last:
+            // an unstable sort of the words gives the order a stable sort by the keys would.
             let s = self.step;
-            let key = |v: u32| {
+            let mut keyed = [0u64; 9];
+            for (k, (slot, &v)) in keyed.iter_mut().zip(cands.iter()).enumerate() {
                 let clear = t.clear(s, here, v);
-                (
-                    !(clear && t.alive(s, v)),
-                    !clear,
-                    t.near(s + 1, v) && !t.clear(s + 1, v, v),
-                    d[v as usize],
-                    (occ[v as usize] != NONE && occ[v as usize] != i) as u8,
-                )
-            };
-            let mut keyed = [((false, false, false, 0, 0), 0u32); 9];
-            for (k, &v) in keyed.iter_mut().zip(cands.iter()) {
-                *k = (key(v), v);
+                let unsafe_move = !(clear && t.alive(s, v));
+                let taken_next = t.near(s + 1, v) && !t.clear(s + 1, v, v);
+                let occupied = occ[v as usize] != NONE && occ[v as usize] != i;
+                *slot = (unsafe_move as u64) << 63
+                    | (!clear as u64) << 62
+                    | (taken_next as u64) << 61
+                    | (d[v as usize] as u64) << 5
+                    | (occupied as u64) << 4
+                    | k as u64;
             }
             let keyed = &mut keyed[..cands.len()];
-            keyed.sort_by_key(|&(k, _)| k);
-            for (c, &(_, v)) in cands.iter_mut().zip(keyed.iter()) {
-                *c = v;
+            keyed.sort_unstable();
+            let mut was = [0u32; 9];
+            was[..cands.len()].copy_from_slice(cands);
+            for (c, &w) in cands.iter_mut().zip(keyed.iter()) {
+                *c = was[(w & 15) as usize];
             }
         } else {
             cands.sort_by_key(|&v| {

@@ -16,14 +16,6 @@ use crate::workspace::{Node, Workspace};
 /// Steps a table may hold (one bit per step in `near`, one more for `doomed`).
 pub const MAX_HORIZON: usize = 63;
 
-/// One step ahead: the nodes a block's sweep comes near (sorted) and, for each, the moves it cuts.
-#[derive(Debug, Clone, Default)]
-struct Cuts {
-    nodes: Vec<u32>,
-    /// Bit `(dy + 1) * 3 + (dx + 1)`: the move by `(dx, dy)` cells loses the clearance.
-    masks: Vec<u16>,
-}
-
 /// The blocks over the next steps, and which moves they cut.
 #[derive(Debug, Clone)]
 pub struct BlockTable {
@@ -32,16 +24,39 @@ pub struct BlockTable {
     half: Vec<Point>,
     clear: f64,
     nx: usize,
-    /// `cuts[s - 1]`: over step `s` (from `s - 1` to `s` steps ahead).
-    cuts: VecDeque<Cuts>,
-    /// Bit `s - 1` set: the node is in `cuts[s - 1]`.
+    /// `touched[s - 1]`: the nodes a block's sweep comes near over step `s` (from `s - 1` to `s`
+    /// steps ahead), to forget them when the step is dropped.
+    touched: VecDeque<Vec<u32>>,
+    /// The moves cut, one mask per node and step in a ring of `slots` steps (step `s` in slot
+    /// `(head + s - 1) % slots`): bit `(dy + 1) * 3 + (dx + 1)`, the move by `(dx, dy)` cells
+    /// loses the clearance. Dense, so that the planner's test is one load (it was a binary
+    /// search in each step's list of nodes, a fifth of a search's time among 40 blocks).
+    masks: Vec<u16>,
+    head: usize,
+    slots: usize,
+    /// Bit `s - 1` set: the node is in `touched[s - 1]`.
     near: Vec<u64>,
     /// Bit `s` set: a robot on the node `s` steps ahead cannot stay clear of the blocks up to the
     /// horizon, whatever it does (alone on the grid).
     doomed: Vec<u64>,
-    /// Scratch: moves cut per node while a step is computed.
-    scratch: Vec<u16>,
+    /// The cut masks of one block's motion by offset from its cell, computed once per motion
+    /// (see [`Memo`]).
+    memo: Vec<Memo>,
 }
+
+/// The cut masks of a block moving by `v` with half size `half`, by a node's offset in cells from
+/// the block's cell (a square of side `2 * radius + 1`; `UNKNOWN` until computed). Only for blocks
+/// on grid points moving by whole cells on a grid whose resolution is a power of two: the
+/// distance test then reads the same numbers wherever the block is (every difference is exact),
+/// so a mask computed once is the mask computed anew, bit for bit.
+#[derive(Debug, Clone)]
+struct Memo {
+    key: [u64; 4],
+    radius: i64,
+    masks: Vec<u16>,
+}
+
+const UNKNOWN: u16 = u16::MAX;
 
 impl BlockTable {
     /// The table of blocks with half sizes `half` at centres `future[s]` (`s` steps ahead, at
@@ -53,10 +68,13 @@ impl BlockTable {
             half: half.to_vec(),
             clear,
             nx: ws.nx,
-            cuts: VecDeque::new(),
+            touched: VecDeque::new(),
+            masks: vec![0; horizon.max(1) * ws.len()],
+            head: 0,
+            slots: horizon.max(1),
             near: vec![0; ws.len()],
             doomed: vec![0; ws.len()],
-            scratch: vec![0; ws.len()],
+            memo: Vec::new(),
         };
         for c in &future[1..=horizon] {
             table.push(ws, c.clone());
@@ -68,11 +86,15 @@ impl BlockTable {
     /// The same table one step later: the first step dropped, `last` (the blocks one step
     /// beyond the old horizon) added.
     pub fn shift(&mut self, ws: &Workspace, last: &[Point]) {
-        if self.cuts.is_empty() {
+        let Some(gone) = self.touched.pop_front() else {
             return;
-        }
+        };
         self.centers.pop_front();
-        self.cuts.pop_front();
+        let base = self.head * self.near.len();
+        for &n in &gone {
+            self.masks[base + n as usize] = 0;
+        }
+        self.head = (self.head + 1) % self.slots;
         for b in &mut self.near {
             *b >>= 1;
         }
@@ -82,12 +104,17 @@ impl BlockTable {
 
     /// Adds the step from the last centres to `next`.
     fn push(&mut self, ws: &Workspace, next: Vec<Point>) {
-        let s = self.cuts.len() + 1;
-        let a = self.centers.back().expect("the table starts from now");
+        let s = self.touched.len() + 1;
+        let a = self
+            .centers
+            .back()
+            .expect("the table starts from now")
+            .clone();
         let res = ws.resolution;
+        let base = ((self.head + s - 1) % self.slots) * ws.len();
         // A robot moves at most one cell per axis in a step, so a node further than this from the
         // block's swept box (on some axis) cannot lose the clearance over the step.
-        let reach = self.clear + res + 1e-6;
+        let (clear, reach) = (self.clear, self.clear + res + 1e-6);
         let mut touched: Vec<u32> = Vec::new();
         for k in 0..self.half.len() {
             let (c0, c1, h) = (a[k], next[k], self.half[k]);
@@ -97,6 +124,8 @@ impl BlockTable {
             let y0 = (lo.y / res).ceil().max(0.0) as i64;
             let x1 = ((hi.x / res).floor() as i64).min(ws.nx as i64 - 1);
             let y1 = ((hi.y / res).floor() as i64).min(ws.ny as i64 - 1);
+            let radius = (((c1 - c0).abs().max_element() + h.max_element() + reach) / res).ceil();
+            let memo = self.memo_for(res, c0, c1, h, radius as i64 + 1);
             for y in y0..=y1 {
                 for x in x0..=x1 {
                     let n = y as usize * ws.nx + x as usize;
@@ -108,27 +137,69 @@ impl BlockTable {
                         touched.push(n as u32);
                     }
                     let p = ws.node_point(n as Node);
-                    for (bit, d) in MOVES.iter().enumerate() {
-                        let q = p + Point::new(d.0 as f64, d.1 as f64) * res;
-                        if robot_block_distance(p, q, c0, c1, h)
-                            < self.clear + crate::geometry::MARGIN
-                        {
-                            self.scratch[n] |= 1 << bit;
+                    let m = match memo {
+                        Some((i, cx, cy)) => {
+                            let memo = &mut self.memo[i];
+                            let r = memo.radius;
+                            let at = ((y - cy + r) * (2 * r + 1) + (x - cx + r)) as usize;
+                            if memo.masks[at] == UNKNOWN {
+                                // The block moved to the origin: the same differences.
+                                let o = Point::new(cx as f64, cy as f64) * res;
+                                memo.masks[at] = cuts(p - o, Point::ZERO, c1 - c0, h, res, clear);
+                            }
+                            memo.masks[at]
                         }
-                    }
+                        None => cuts(p, c0, c1, h, res, clear),
+                    };
+                    self.masks[base + n] |= m;
                 }
             }
         }
         touched.sort_unstable();
-        let masks = touched
-            .iter()
-            .map(|&n| std::mem::take(&mut self.scratch[n as usize]))
-            .collect();
-        self.cuts.push_back(Cuts {
-            nodes: touched,
-            masks,
-        });
+        self.touched.push_back(touched);
         self.centers.push_back(next);
+    }
+
+    /// The memo for a block moving from `c0` to `c1` with half size `h`, whose box reaches at
+    /// most `radius` cells from the block's cell: its index and the block's cell, when the
+    /// block's motion qualifies (see [`Memo`]).
+    fn memo_for(
+        &mut self,
+        res: f64,
+        c0: Point,
+        c1: Point,
+        h: Point,
+        radius: i64,
+    ) -> Option<(usize, i64, i64)> {
+        let power_of_two = res > 0.0 && res.to_bits() & ((1u64 << 52) - 1) == 0;
+        let cells = [c0.x / res, c0.y / res, c1.x / res, c1.y / res];
+        if !power_of_two || cells.iter().any(|c| c.fract() != 0.0 || c.abs() > 1e9) {
+            return None;
+        }
+        let v = c1 - c0;
+        let key = [v.x.to_bits(), v.y.to_bits(), h.x.to_bits(), h.y.to_bits()];
+        let i = match self.memo.iter().position(|m| m.key == key) {
+            Some(i) if self.memo[i].radius >= radius => i,
+            found => {
+                let side = (2 * radius + 1) as usize;
+                let m = Memo {
+                    key,
+                    radius,
+                    masks: vec![UNKNOWN; side * side],
+                };
+                match found {
+                    Some(i) => {
+                        self.memo[i] = m;
+                        i
+                    }
+                    None => {
+                        self.memo.push(m);
+                        self.memo.len() - 1
+                    }
+                }
+            }
+        };
+        Some((i, cells[0] as i64, cells[1] as i64))
     }
 
     /// Which (node, step) a lone robot cannot survive from: backwards from the horizon (where
@@ -191,16 +262,16 @@ impl BlockTable {
     /// The moves a block's sweep cuts from node `n` over step `s` (a mask as in [`MOVES`]).
     #[inline]
     fn cut_mask(&self, s: usize, n: u32) -> u16 {
-        if !self.near(s, n) {
+        if s < 1 || s > self.horizon() {
             return 0;
         }
-        let cuts = &self.cuts[s - 1];
-        cuts.nodes.binary_search(&n).map_or(0, |i| cuts.masks[i])
+        let slot = (self.head + s - 1) % self.slots;
+        self.masks[slot * self.near.len() + n as usize]
     }
 
     /// Steps ahead the table knows.
     pub fn horizon(&self) -> usize {
-        self.cuts.len()
+        self.touched.len()
     }
 
     /// The blocks, `s` steps ahead.
@@ -214,18 +285,15 @@ impl BlockTable {
     /// unknown: clear.
     #[inline]
     pub fn clear(&self, s: usize, from: u32, to: u32) -> bool {
-        if !self.near(s, from) {
+        let cut = self.cut_mask(s, from);
+        if cut == 0 {
             return true;
         }
-        let cuts = &self.cuts[s - 1];
-        let Ok(i) = cuts.nodes.binary_search(&from) else {
-            return true;
-        };
         let nx = self.nx as i64;
         let (f, t) = (from as i64, to as i64);
         let (dx, dy) = (t % nx - f % nx, t / nx - f / nx);
         let bit = (dy + 1) * 3 + (dx + 1);
-        cuts.masks[i] & (1 << bit) == 0
+        cut & (1 << bit) == 0
     }
 
     /// Whether a block's sweep comes near node `n` over step `s` (the cheap test before
@@ -256,6 +324,19 @@ impl BlockTable {
     pub fn allowed(&self, s: usize, from: u32, to: u32) -> bool {
         self.safe(s, from, to) || (!self.alive(s - 1, from) && self.clear(s, from, to))
     }
+}
+
+/// The moves from `p` (of the nine, a mask as in [`MOVES`]) that come within `clear` of a block
+/// with half size `h` moving from `c0` to `c1` over the step.
+fn cuts(p: Point, c0: Point, c1: Point, h: Point, res: f64, clear: f64) -> u16 {
+    let mut m = 0u16;
+    for (bit, d) in MOVES.iter().enumerate() {
+        let q = p + Point::new(d.0 as f64, d.1 as f64) * res;
+        if robot_block_distance(p, q, c0, c1, h) < clear + crate::geometry::MARGIN {
+            m |= 1 << bit;
+        }
+    }
+    m
 }
 
 /// The nine moves of a node, in the order of the bits of a cut mask: `(dy + 1) * 3 + (dx + 1)`.
