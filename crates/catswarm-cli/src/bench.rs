@@ -150,7 +150,8 @@ pub fn run(opts: &BenchOpts, bar: bool, out: Option<&Path>) -> Result<Ran, Fatal
     })
 }
 
-/// Writes `results.csv`, `summary.md` and `scaling.svg` into `out`; returns their paths.
+/// Writes `results.csv`, `summary.md`, `scaling.svg` and (when the suite varies the number of
+/// blocks) `blocks.svg` into `out`; returns their paths.
 pub fn write(ran: &Ran, out: &Path) -> Result<Vec<PathBuf>, Fatal> {
     let rows = &ran.rows;
     let info = RunInfo {
@@ -159,11 +160,15 @@ pub fn write(ran: &Ran, out: &Path) -> Result<Vec<PathBuf>, Fatal> {
         jobs: ran.jobs,
         interrupted_of: ran.interrupted_of,
     };
-    let files = [
+    let mut files = vec![
         ("results.csv", bench::results_csv(rows).into_bytes()),
         ("summary.md", bench::summary_md(rows, info).into_bytes()),
         ("scaling.svg", catswarm_viz::scaling_svg(rows).into_bytes()),
     ];
+    // The blocks' figure only when the suite varies their number (bench/blocks.toml).
+    if let Some(svg) = catswarm_viz::blocks_svg(rows) {
+        files.push(("blocks.svg", svg.into_bytes()));
+    }
     crate::interrupt::enter(crate::interrupt::Phase::Writing);
     let written = output::write(out, &files);
     crate::interrupt::enter(crate::interrupt::Phase::Other);

@@ -9,11 +9,13 @@
 //! | [`replay_gif`] | `replay.gif` | Fig. 7: the online phase, robots coloured by mode, moving blocks |
 //! | [`replay_html`] | `replay.html` | all of it, interactive, in one self-contained file |
 //! | [`scaling_svg`] | `scaling.svg` (`catswarm bench`) | — : runtime and success against the number of robots |
+//! | [`blocks_svg`] | `blocks.svg` (`catswarm bench`, when the suite varies the blocks) | — : success, violations and SoC / LB against the number of moving blocks |
 //!
 //! Every figure draws a MovingAI map with row 0 at the top (y down), as the map's text does;
 //! every other workspace with y up.
 #![forbid(unsafe_code)]
 
+mod blocks;
 mod encode;
 pub mod field;
 mod font;
@@ -33,6 +35,7 @@ use catswarm_core::run::Run;
 use catswarm_core::verify::Verdict;
 use catswarm_core::{Scenario, Workspace};
 
+pub use blocks::blocks_svg;
 pub use field::Field;
 pub use html::replay_html;
 pub use paths::paths_svg;

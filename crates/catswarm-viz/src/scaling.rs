@@ -6,26 +6,27 @@ use std::fmt::Write;
 use catswarm_core::bench::{groups, median, Row, Separation, Status};
 use catswarm_core::scenario::Method;
 
-const PANEL_W: f64 = 420.0;
-const PANEL_H: f64 = 280.0;
-const LEFT: f64 = 64.0;
-const TOP: f64 = 40.0;
-const GAP: f64 = 90.0;
-const COLOURS: [&str; 8] = [
+pub(crate) const PANEL_W: f64 = 420.0;
+pub(crate) const PANEL_H: f64 = 280.0;
+pub(crate) const LEFT: f64 = 64.0;
+pub(crate) const TOP: f64 = 40.0;
+pub(crate) const GAP: f64 = 90.0;
+pub(crate) const COLOURS: [&str; 8] = [
     "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf",
 ];
-const DASHES: [&str; 4] = ["", "6 3", "2 3", "8 3 2 3"];
+pub(crate) const DASHES: [&str; 4] = ["", "6 3", "2 3", "8 3 2 3"];
 
-/// One line: a map and a variant, with (robots, median seconds, success %) per robot count.
-struct Series {
-    label: String,
-    colour: &'static str,
-    dash: &'static str,
-    points: Vec<(f64, f64, f64)>,
+/// One line: a map and a variant, with (robots, median seconds, success %) per robot count (in
+/// `blocks.svg`: (blocks, value, value) per panel).
+pub(crate) struct Series {
+    pub label: String,
+    pub colour: &'static str,
+    pub dash: &'static str,
+    pub points: Vec<(f64, f64, f64)>,
 }
 
 /// A "nice" step (1, 2 or 5 times a power of ten) for about `n` ticks over `span`.
-fn nice_step(span: f64, n: f64) -> f64 {
+pub(crate) fn nice_step(span: f64, n: f64) -> f64 {
     let raw = (span / n).max(1e-12);
     let p = 10f64.powf(raw.log10().floor());
     let f = raw / p;
@@ -40,7 +41,7 @@ fn nice_step(span: f64, n: f64) -> f64 {
     }
 }
 
-fn esc(s: &str) -> String {
+pub(crate) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -90,9 +91,10 @@ fn series(rows: &[Row]) -> Vec<Series> {
 }
 
 /// A panel: axes, ticks, grid, and each series as a polyline with markers. `y` maps a value to
-/// the panel's [0, 1] height; `ticks` are (value, label) on the y axis.
+/// the panel's [0, 1] height; `ticks` are (value, label) on the y axis; `xlabel` names the x
+/// axis.
 #[allow(clippy::too_many_arguments)]
-fn panel(
+pub(crate) fn panel(
     s: &mut String,
     x0: f64,
     title: &str,
@@ -102,6 +104,7 @@ fn panel(
     y: &dyn Fn(f64) -> f64,
     all: &[Series],
     pick: fn(&(f64, f64, f64)) -> f64,
+    xlabel: &str,
 ) {
     let (left, top) = (x0 + LEFT, TOP);
     let px = |v: f64| left + PANEL_W * v / xmax;
@@ -142,9 +145,10 @@ fn panel(
     }
     let _ = writeln!(
         s,
-        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">robots</text>"#,
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
         left + PANEL_W / 2.0,
-        top + PANEL_H + 36.0
+        top + PANEL_H + 36.0,
+        esc(xlabel)
     );
     let _ = writeln!(
         s,
@@ -234,6 +238,7 @@ pub fn scaling_svg(rows: &[Row]) -> String {
         &log_y,
         &all,
         |p| p.1,
+        "robots",
     );
     panel(
         &mut s,
@@ -245,6 +250,7 @@ pub fn scaling_svg(rows: &[Row]) -> String {
         &|v| v / 100.0,
         &all,
         |p| p.2,
+        "robots",
     );
     let ly = TOP + PANEL_H + 60.0;
     for (k, se) in all.iter().enumerate() {

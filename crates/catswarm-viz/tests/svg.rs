@@ -226,3 +226,38 @@ fn scaling_svg_draws_one_line_per_variant_in_each_of_its_two_panels() {
     let text = catswarm_viz::scaling_svg(&one);
     assert_eq!(text.matches("<polyline").count(), 2);
 }
+
+#[test]
+fn blocks_svg_draws_success_violations_and_cost_against_the_blocks_only_when_they_vary() {
+    use catswarm_core::bench::Status;
+    let mut rows = Vec::new();
+    for blocks in [0, 5, 10] {
+        for scen in 1..=2 {
+            let mut r = bench_row(4, blocks, 8, 0.1);
+            r.instance.scen = scen;
+            r.violations = blocks * scen as usize;
+            if scen == 2 && blocks == 10 {
+                r.status = Status::Incomplete;
+                r.makespan = None;
+            }
+            rows.push(r);
+        }
+    }
+    let text = catswarm_viz::blocks_svg(&rows).expect("the suite varies the blocks");
+    let doc = Document::parse(&text).expect("blocks.svg is XML");
+    assert_eq!(
+        text.matches("<polyline").count(),
+        3,
+        "one line, three panels"
+    );
+    assert!(text.contains("moving blocks") && text.contains("SoC / LB"));
+    // 10 blocks: one of two instances solved, 15 violations on average.
+    let texts: Vec<&str> = doc.descendants().filter_map(|n| n.text()).collect();
+    assert!(texts.iter().any(|t| t.contains("empty-8-8, 4 robots")));
+    let one: Vec<_> = rows
+        .iter()
+        .filter(|r| r.instance.blocks == 5)
+        .cloned()
+        .collect();
+    assert!(catswarm_viz::blocks_svg(&one).is_none());
+}

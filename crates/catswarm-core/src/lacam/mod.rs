@@ -269,6 +269,9 @@ pub fn solve(
     Fleet::new(ws, goals, sep).solve(starts, seed, budget)
 }
 
+/// Robots from which a search reads the clock at every configuration it generates.
+const LARGE_FLEET: usize = 100;
+
 /// Failed constraints after which a search among blocks gives a configuration up.
 pub const NODE_FAILS: u32 = 8;
 /// Steps ahead a block near a robot puts it early in the order of a search among blocks.
@@ -341,7 +344,9 @@ fn search(
 
     while let Some(&top) = open.last() {
         rounds += 1;
-        let late = rounds % 64 == 0
+        // The clock is read every round for a large fleet (a generation of 1,000 robots takes
+        // milliseconds: 64 of them overran the deadline by a fifth of a second), else every 64.
+        let late = (rounds % 64 == 0 || n >= LARGE_FLEET)
             && budget
                 .deadline
                 .is_some_and(|d| std::time::Instant::now() >= d);

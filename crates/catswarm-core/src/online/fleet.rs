@@ -85,6 +85,8 @@ pub(crate) const SAFE_STEPS: usize = 8;
 pub(crate) const SEARCH_CONFIGS: u64 = 4_000;
 /// Configurations a safe search may generate.
 pub(crate) const SAFE_CONFIGS: u64 = 64;
+/// The share of the time left before the deadline one whole search among blocks may take.
+pub(crate) const WHOLE_SHARE: f64 = 0.25;
 
 /// The plan being followed: every robot's position at each step, the current one at `at`.
 pub(super) struct FleetPlan {
@@ -380,6 +382,12 @@ impl<'w> Planner<'w> {
         };
         if t >= self.next_try && self.left > 0 {
             self.searches += 1;
+            // A whole search that fails would otherwise take all the time left (200 robots
+            // among 40 blocks: 4,000 configurations, 7 s here under load): it has a share of it,
+            // and when that runs out it is tried again later, as when its budget runs out.
+            let now = std::time::Instant::now();
+            let slice =
+                deadline.map(|d| now + d.saturating_duration_since(now).mul_f64(WHOLE_SHARE));
             let budget = Budget {
                 robot_moves: self.left.min(SEARCH_CONFIGS * n),
                 retries: if self.searches == 1 {
@@ -387,17 +395,18 @@ impl<'w> Planner<'w> {
                 } else {
                     0
                 },
-                deadline,
+                deadline: slice,
             };
             let (outcome, spent) = fleet.solve_among(cur, seed, budget, Some(among(Until::Home)));
             self.left = self.left.saturating_sub(spent);
+            let past = deadline.is_some_and(|d| std::time::Instant::now() >= d);
             match outcome {
                 Outcome::Solved(c)
                     if c.len() <= (sc.sim.max_steps as usize + 2).saturating_sub(t) =>
                 {
                     return Some((c, 0, true));
                 }
-                Outcome::Deadline => self.next_try = usize::MAX,
+                Outcome::Deadline if past => self.next_try = usize::MAX,
                 _ => self.next_try = t + REPLAN_EVERY,
             }
         }
