@@ -2,6 +2,7 @@
 //! subject.
 
 mod bench;
+mod collisions;
 mod common;
 mod continuous;
 mod dynamic;

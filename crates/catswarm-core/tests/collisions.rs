@@ -1,0 +1,81 @@
+//! Every robot–block collision explained (issue 9, item 6): a collision is a defect unless no
+//! plan could have avoided it. Here a block drives down a dead end where two robots stand (R1 on
+//! its goal at the closed end, R2 in front of it, bound past the block): neither can get out of
+//! its way. Every hit must be named in the report; R1's as `surrounded`, and each such claim must
+//! be true by brute force (every move open to the robot, staying too, comes within the
+//! clearance). (R2 is named `crowded`: its one clear move was onto R1's node, R1 could not make
+//! way; it then slips past the block behind it and reaches its goal.)
+
+use catswarm_core::offline::plan_all;
+use catswarm_core::online::obstacles::robot_block_distance;
+use catswarm_core::online::simulate;
+use catswarm_core::report::{self, RunReport, Timings};
+use catswarm_core::verify::verify;
+use catswarm_core::Workspace;
+
+/// A dead end one cell wide, closed at the bottom (y = 6): M1 comes down from y = 2 and bounces
+/// back off the end.
+const MAP: &str = "type octile\nheight 8\nwidth 3\nmap\n@@@\n@.@\n@.@\n@.@\n@.@\n@.@\n@.@\n@@@\n";
+
+fn dead_end(sep: f64) -> catswarm_core::Scenario {
+    let text = format!(
+        "seed = 1\n[workspace]\nmap = \"map.map\"\n[sim]\nrobot_separation = {sep:?}\nmax_steps = 12\n\
+         [[robots]]\nname = \"R1\"\nstart = [1.0, 6.0]\ngoal = [1.0, 6.0]\n\
+         [[robots]]\nname = \"R2\"\nstart = [1.0, 5.0]\ngoal = [1.0, 1.0]\n\
+         [[moving_obstacles]]\nname = \"M1\"\ncenter = [1.0, 2.0]\nsize = [1.0, 1.0]\nvelocity = [0.0, 1.0]\n"
+    );
+    crate::common::load(&text, &[("map.map", MAP)])
+}
+
+#[test]
+fn a_block_driving_into_a_dead_end_hits_robots_the_report_names_surrounded_truly() {
+    for sep in [0.7, 1.0] {
+        let sc = dead_end(sep);
+        let ws = Workspace::for_scenario(&sc);
+        let paths = plan_all(&ws, &sc.robots, &sc.apf).unwrap();
+        let run = simulate(&sc, &ws, &paths);
+        let verdict = verify(&sc, &report::trajectories(&sc, &run));
+        let rep = RunReport::new(&sc, &paths, &run, &verdict, Timings::default());
+        let hits: Vec<_> = verdict
+            .violations
+            .iter()
+            .filter(|v| v.kind.as_str() == "robot-moving-obstacle")
+            .collect();
+        assert!(!hits.is_empty(), "sep {sep}: the block must hit someone");
+        // Every collision carries a reason; R1, at the closed end, had no move clear.
+        for v in &hits {
+            let named = rep
+                .cornered
+                .iter()
+                .find(|c| c.step == v.step && c.robot == v.agents[0])
+                .unwrap_or_else(|| panic!("sep {sep}, step {}: {} not named", v.step, v.agents[0]));
+            if v.agents[0] == "R1" {
+                assert!(named.reason.starts_with("surrounded"), "{}", named.reason);
+            }
+        }
+        assert!(hits.iter().any(|v| v.agents[0] == "R1"));
+        // Every `surrounded` claim holds: from where the robot stood, each neighbour and
+        // staying comes within the clearance of the block over that step.
+        let clear = sc.sim.obstacle_clearance;
+        let half = catswarm_core::Point::new(0.5, 0.5);
+        for c in rep
+            .cornered
+            .iter()
+            .filter(|c| c.reason.starts_with("surrounded"))
+        {
+            let i = sc.robots.iter().position(|r| r.name == c.robot).unwrap();
+            let p = run.robots[i].positions[c.step - 1];
+            let n = ws.node_at(p).expect("on a node");
+            let (b0, b1) = (run.blocks[0][c.step - 1], run.blocks[0][c.step]);
+            for m in ws.neighbors(n).map(|(m, _)| m).chain([n]) {
+                let q = ws.node_point(m);
+                let d = robot_block_distance(p, q, b0, b1, half);
+                assert!(
+                    d < clear + 1e-6,
+                    "sep {sep}, step {}: {p:?}->{q:?} is clear ({d})",
+                    c.step
+                );
+            }
+        }
+    }
+}
