@@ -60,8 +60,13 @@ fn brute_clear(
 }
 
 fn random_map_with_blocks(robots: usize, blocks: usize) -> Scenario {
+    map_with_blocks("random-32-32-10", robots, blocks)
+}
+
+/// The bench's instance of `map` (tests/data), scen 1, 8 moves, separation 0.7, seed 1.
+fn map_with_blocks(map: &str, robots: usize, blocks: usize) -> Scenario {
     let inst = catswarm_core::bench::Instance {
-        map: "random-32-32-10".into(),
+        map: map.into(),
         scen_kind: "random".into(),
         scen: 1,
         robots,
@@ -192,6 +197,22 @@ fn a_plan_among_blocks_keeps_every_move_clear_of_them_by_brute_force() {
         (0..starts.len()).any(|i| !brute_clear(&ws, &future, &half, t + 1, w[0][i], w[1][i]))
     });
     assert!(hit, "the plan that ignores the blocks is hit by one");
+}
+
+#[test]
+fn a_knot_at_a_rooms_doors_that_a_block_keeps_closing_is_undone_and_every_robot_gets_home() {
+    // room-32-32-4 × 50 with 10 blocks (the bench's row, scen 1, separation 0.7): M5 bounces in
+    // the 3 × 3 room at x 9-11, y 29-31 and leaves its two doors passable only every few steps.
+    // Robots crossing it both ways stood there to the end of the run (43/50 home after 2,000
+    // steps): the search among blocks left the knot to be undone past its table's horizon,
+    // where it sees no block, and the plan was cut each time the table saw that far. The plan's
+    // refinement among the blocks (space-time A*) times the crossings within the horizon.
+    let sc = map_with_blocks("room-32-32-4", 50, 10);
+    assert!(sc.moving.iter().any(|b| b.center == Point::new(10.0, 30.0)));
+    let (_, verdict, rep) = run(&sc);
+    assert!(verdict.violations.is_empty(), "{:?}", verdict.violations);
+    assert!(rep.success(), "{:?}", rep.summary);
+    assert!(rep.cornered.is_empty());
 }
 
 /// An empty 9 × 5 map.

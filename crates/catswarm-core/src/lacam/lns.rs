@@ -17,6 +17,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::graph::Graph;
 use super::reserve::{FxMap, Reservations};
+use super::table::BlockTable;
 use crate::workspace::Node;
 
 const NONE: u32 = u32::MAX;
@@ -32,6 +33,33 @@ const REACTION: f64 = 0.1;
 pub struct Refine {
     pub expansions: u64,
     pub stop: Option<Instant>,
+}
+
+/// The moving blocks a refinement among them keeps clear of (beyond MAPF-LNS): every move of
+/// a new path is one the table allows at its step (the plan's configuration `t` is `t` steps
+/// ahead), and a robot comes to rest on its goal only where the table lets it stay there up to
+/// step `rest_until` (the plan's end, as the search that made it checked it).
+#[derive(Clone, Copy)]
+pub(crate) struct AmongBlocks<'t> {
+    pub table: &'t BlockTable,
+    pub rest_until: usize,
+}
+
+impl AmongBlocks<'_> {
+    /// Whether the table allows the move `u`→`v` over the plan's step `t` → `t + 1`.
+    #[inline]
+    fn allows(&self, t: u32, u: u32, v: u32) -> bool {
+        self.table.allowed(t as usize + 1, u, v)
+    }
+
+    /// The first step from which a robot may rest on `goal` up to [`Self::rest_until`]: after
+    /// the last step over which staying there is not allowed.
+    fn rest_from(&self, goal: u32) -> u32 {
+        (1..=self.rest_until.min(self.table.horizon()))
+            .rev()
+            .find(|&s| !self.table.allowed(s, goal, goal))
+            .map_or(0, |s| s as u32)
+    }
 }
 
 /// What a refinement did: the sums of costs before and after, neighbourhoods tried and kept.
@@ -52,6 +80,7 @@ pub(crate) fn refine(
     plan: Vec<Vec<Node>>,
     seed: u64,
     budget: Refine,
+    blocks: Option<AmongBlocks<'_>>,
 ) -> (Vec<Vec<Node>>, Refined) {
     let n = goals.len();
     let mut table = Reservations::new(g, n);
@@ -71,6 +100,7 @@ pub(crate) fn refine(
             .collect(),
         spent: 0,
         cost: first_cost,
+        blocks,
     };
     s.rng.set_stream(7);
     let mut rounds = 0;
@@ -80,7 +110,13 @@ pub(crate) fn refine(
             break;
         }
         rounds += 1;
+        let before = s.spent;
         kept += s.round(budget.expansions) as u64;
+        // Among blocks a round can end before any node is expanded (a robot's rest on its goal
+        // out of the limit's reach): it still counts, so that the budget ends the rounds.
+        if blocks.is_some() {
+            s.spent = s.spent.max(before + 1);
+        }
     }
     let info = Refined {
         first_cost,
@@ -91,7 +127,7 @@ pub(crate) fn refine(
     };
     // The table's rule is the contract's: a plan it let through that breaks it would be a bug.
     // Then the first plan stands.
-    if kept == 0 || !valid(&s.table) {
+    if kept == 0 || !valid(&s.table, blocks) {
         debug_assert!(kept == 0, "the refined plan breaks the rule");
         return (
             plan,
@@ -129,14 +165,16 @@ fn configs(table: &Reservations<'_>) -> Vec<Vec<Node>> {
         .collect()
 }
 
-/// Every move an edge (or a wait) and every pair of moves keeping the rule, at every step.
-fn valid(table: &Reservations<'_>) -> bool {
+/// Every move an edge (or a wait) and every pair of moves keeping the rule, at every step; among
+/// blocks, every move one the table allows.
+fn valid(table: &Reservations<'_>, blocks: Option<AmongBlocks<'_>>) -> bool {
     let g = table.g;
     let len = table.paths.iter().map(Vec::len).max().unwrap_or(1) as u32;
     (0..len.saturating_sub(1)).all(|t| {
         (0..table.paths.len() as u32).all(|i| {
             let (u, v) = (table.node(i, t), table.node(i, t + 1));
             (u == v || g.neighbors(u).contains(&v))
+                && blocks.is_none_or(|b| b.allows(t, u, v))
                 && g.around(u, |w| {
                     let j = table.who(w, t);
                     j == NONE || j <= i || !g.conflict(u, v, w, table.node(j, t + 1))
@@ -157,6 +195,7 @@ struct Search<'a, 'g> {
     crossings: Vec<u32>,
     spent: u64,
     cost: u64,
+    blocks: Option<AmongBlocks<'a>>,
 }
 
 impl Search<'_, '_> {
@@ -300,6 +339,7 @@ impl Search<'_, '_> {
                 self.goals[i as usize],
                 limit,
                 left,
+                self.blocks,
             );
             self.spent += spent;
             let Some(path) = path else {
@@ -326,6 +366,8 @@ impl Search<'_, '_> {
 /// Robot `i`'s cheapest path from `start` to rest on `goal` for good, arriving by step `limit`,
 /// against every robot in the table (space-time A*, the distance to the goal as heuristic, ties
 /// to the later step); `None` when there is none within `expansions`; with the nodes expanded.
+/// Among blocks only moves the table allows, and rest where it allows staying.
+#[allow(clippy::too_many_arguments)]
 fn space_time_astar(
     table: &Reservations<'_>,
     dist: &[Vec<u32>],
@@ -334,9 +376,11 @@ fn space_time_astar(
     goal: u32,
     limit: u64,
     expansions: u64,
+    blocks: Option<AmongBlocks<'_>>,
 ) -> (Option<Vec<u32>>, u64) {
     let d = &dist[i as usize];
     let free = table.free_from(i, goal);
+    let free = blocks.map_or(free, |b| free.max(b.rest_from(goal)));
     let limit = limit.min(u32::MAX as u64 - 1) as u32;
     if free > limit || d[start as usize] > limit {
         return (None, 0);
@@ -361,7 +405,10 @@ fn space_time_astar(
         let g = table.g;
         for &w in g.neighbors(v).iter().chain([v].iter()) {
             let fw = f(w, t + 1);
-            if fw > limit || !table.move_ok(i, t, v, w) {
+            if fw > limit
+                || !table.move_ok(i, t, v, w)
+                || blocks.is_some_and(|b| !b.allows(t, v, w))
+            {
                 continue;
             }
             if let std::collections::hash_map::Entry::Vacant(e) = parent.entry(key(t + 1, w)) {

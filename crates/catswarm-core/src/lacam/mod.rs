@@ -165,7 +165,34 @@ impl<'w> Fleet<'w> {
         budget: Refine,
     ) -> (Vec<Vec<Node>>, Refined) {
         let goals: Vec<u32> = self.goals.iter().map(|&v| v as u32).collect();
-        lns::refine(&self.g, &self.dist, &goals, plan, seed, budget)
+        lns::refine(&self.g, &self.dist, &goals, plan, seed, budget, None)
+    }
+
+    /// [`Self::refine`] for a plan of [`Self::solve_among`] with `table`: every new move one
+    /// the table allows, and robots rest on their goals only where it lets them stay to the
+    /// plan's end. A search among blocks is a chain of PIBT steps (the depth in its key means a
+    /// configuration is never met again within the table's horizon, so LaCAM grows no
+    /// constraint there), and it leaves a knot by the blocks to be undone past the horizon,
+    /// where it sees no block; space-time A* takes the gaps the blocks leave within it.
+    pub fn refine_among(
+        &self,
+        plan: Vec<Vec<Node>>,
+        table: &BlockTable,
+        seed: u64,
+        budget: Refine,
+    ) -> (Vec<Vec<Node>>, Refined) {
+        let goals: Vec<u32> = self.goals.iter().map(|&v| v as u32).collect();
+        let rest_until = plan.len().saturating_sub(1);
+        let blocks = lns::AmongBlocks { table, rest_until };
+        lns::refine(
+            &self.g,
+            &self.dist,
+            &goals,
+            plan,
+            seed,
+            budget,
+            Some(blocks),
+        )
     }
 
     /// What the step from configuration `cur` to `next` costs plus what is left (the

@@ -41,14 +41,15 @@ pub struct Cornered {
 impl Fleet<'_> {
     /// One step from `cur` by PIBT alone, in `priority` order (robots a block is about to reach
     /// first), preferring moves clear of `table` but taking the best other when a robot has
-    /// none; with the robots left uncleared. Robot–robot separation holds as in every step.
+    /// none ([`Self::uncleared`] names the robots left so). Robot–robot separation holds as in
+    /// every step.
     pub fn cornered_step(
         &self,
         cur: &[Node],
         table: &BlockTable,
         priority: &[f32],
         seed: u64,
-    ) -> (Vec<Node>, Vec<Cornered>) {
+    ) -> Vec<Node> {
         let cur: Vec<u32> = cur.iter().map(|&v| v as u32).collect();
         let mut order: Vec<u32> = (0..cur.len() as u32).collect();
         order.sort_by(|&a, &b| priority[b as usize].total_cmp(&priority[a as usize]));
@@ -62,7 +63,13 @@ impl Fleet<'_> {
         let next = pibt
             .generate(&cur, &order, &[], &mut rng)
             .unwrap_or_else(|| cur.clone());
-        let cornered = (0..cur.len())
+        next.iter().map(|&v| v as Node).collect()
+    }
+
+    /// The robots whose move `cur` → `next` (this step) a block's sweep cuts, each with the
+    /// reason: a plan may hold such a move too, for a robot no move could keep clear.
+    pub fn uncleared(&self, cur: &[u32], next: &[u32], table: &BlockTable) -> Vec<Cornered> {
+        (0..cur.len())
             .filter(|&i| !table.clear(1, cur[i], next[i]))
             .map(|i| {
                 let v = cur[i];
@@ -81,7 +88,6 @@ impl Fleet<'_> {
                     },
                 }
             })
-            .collect();
-        (next.iter().map(|&v| v as Node).collect(), cornered)
+            .collect()
     }
 }

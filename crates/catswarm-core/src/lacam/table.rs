@@ -41,6 +41,9 @@ pub struct BlockTable {
     doomed: Vec<u64>,
     /// Scratch: moves cut per node while a step is computed.
     scratch: Vec<u16>,
+    /// Per node: the moves open to a robot there (its grid moves and staying, bits as in
+    /// [`MOVES`]).
+    open: Vec<u16>,
 }
 
 impl BlockTable {
@@ -57,6 +60,15 @@ impl BlockTable {
             near: vec![0; ws.len()],
             doomed: vec![0; ws.len()],
             scratch: vec![0; ws.len()],
+            open: (0..ws.len())
+                .map(|v| {
+                    let (x, y) = ((v % ws.nx) as i64, (v / ws.nx) as i64);
+                    ws.neighbors(v as Node)
+                        .map(|(w, _)| (w as i64 % ws.nx as i64 - x, w as i64 / ws.nx as i64 - y))
+                        .chain([(0, 0)])
+                        .fold(0u16, |m, (dx, dy)| m | 1 << ((dy + 1) * 3 + (dx + 1)))
+                })
+                .collect(),
         };
         for c in &future[1..=horizon] {
             table.push(ws, c.clone());
@@ -251,10 +263,20 @@ impl BlockTable {
 
     /// [`Self::safe`] for a robot that can still be saved; for one already doomed where it
     /// stands (`from`, `s - 1` steps ahead), a clear move: it is kept clear as long as it can be,
-    /// and the others are still planned around it.
+    /// and the others are still planned around it; and once no move at all is clear for it
+    /// ([`Self::surrounded`]), any move: no plan can save it, and a search that failed on it
+    /// would leave every other robot unplanned too.
     #[inline]
     pub fn allowed(&self, s: usize, from: u32, to: u32) -> bool {
-        self.safe(s, from, to) || (!self.alive(s - 1, from) && self.clear(s, from, to))
+        self.safe(s, from, to)
+            || (!self.alive(s - 1, from) && (self.clear(s, from, to) || self.surrounded(s, from)))
+    }
+
+    /// Whether every move open to a robot on `n` over step `s` (staying too) loses the
+    /// clearance from a block.
+    pub fn surrounded(&self, s: usize, n: u32) -> bool {
+        let open = self.open[n as usize];
+        self.near(s, n) && self.cut_mask(s, n) & open == open
     }
 }
 

@@ -83,6 +83,9 @@ pub(crate) const FOLLOW_CHECK: usize = 8;
 pub(crate) const SAFE_STEPS: usize = 8;
 /// Configurations one whole search among blocks may generate (times the robots: its budget).
 pub(crate) const SEARCH_CONFIGS: u64 = 4_000;
+/// A* expansions per robot the refinement of a whole plan among blocks may make
+/// ([`Fleet::refine_among`]; deterministic).
+pub(crate) const REFINE_AMONG_PER_ROBOT: u64 = 1_000;
 /// Configurations a safe search may generate.
 pub(crate) const SAFE_CONFIGS: u64 = 64;
 
@@ -321,7 +324,6 @@ impl<'w> Planner<'w> {
         {
             self.among = None;
         }
-        let mut cornered = Vec::new();
         let next: Vec<Node> = match self.among.as_mut() {
             Some((plan, at, whole)) => {
                 *at += 1;
@@ -336,18 +338,22 @@ impl<'w> Planner<'w> {
             None => {
                 let seed = sc.seed ^ (t as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
                 let fleet = self.fleet.as_ref()?;
-                let (next, left) = fleet.cornered_step(&cur, table, &self.priority, seed);
-                cornered = left
-                    .iter()
-                    .map(|c| CorneredAt {
-                        step: t,
-                        robot: c.robot,
-                        reason: c.reason.as_str(),
-                    })
-                    .collect();
-                next
+                fleet.cornered_step(&cur, table, &self.priority, seed)
             }
         };
+        // A plan may hold a move a block cuts too: a robot no move could keep clear (the
+        // search lets it take any, so that the others are still planned).
+        let fleet = self.fleet.as_ref()?;
+        let as32 = |c: &[Node]| c.iter().map(|&v| v as u32).collect::<Vec<u32>>();
+        let cornered = fleet
+            .uncleared(&as32(&cur), &as32(&next), table)
+            .iter()
+            .map(|c| CorneredAt {
+                step: t,
+                robot: c.robot,
+                reason: c.reason.as_str(),
+            })
+            .collect();
         // PIBT's rule, kept across steps: a robot off its goal rises, one on it drops back.
         let goals = self.fleet.as_ref()?.goals();
         for (i, p) in self.priority.iter_mut().enumerate() {
@@ -395,6 +401,11 @@ impl<'w> Planner<'w> {
                 Outcome::Solved(c)
                     if c.len() <= (sc.sim.max_steps as usize + 2).saturating_sub(t) =>
                 {
+                    let refine = lacam::Refine {
+                        expansions: REFINE_AMONG_PER_ROBOT * n,
+                        stop: deadline,
+                    };
+                    let (c, _) = fleet.refine_among(c, table, seed, refine);
                     return Some((c, 0, true));
                 }
                 Outcome::Deadline => self.next_try = usize::MAX,
