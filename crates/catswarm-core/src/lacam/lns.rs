@@ -6,6 +6,11 @@
 //! random), each chosen as often as it has paid lately. The plan is never worse and always keeps
 //! the contract's rule (the table's, checked once more whole at the end). Seeded; a wall-clock
 //! stop ends it early (then, and only then, the plan depends on the machine).
+//!
+//! Among moving blocks ([`AmongBlocks`], beyond MAPF-LNS) the A* also keeps every move the
+//! blocks' table allows at its step and rests a robot on its goal only where the table lets it
+//! stay: a plan searched among blocks leaves its knots to be undone past the table's horizon,
+//! and the A* times them into the gaps the blocks leave within it.
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -25,6 +30,8 @@ const NONE: u32 = u32::MAX;
 pub const NEIGHBOURHOOD: usize = 8;
 /// Nodes one A* may expand before it gives up (the neighbourhood is then left as it was).
 const SEARCH_EXPANSIONS: u64 = 20_000;
+/// Expansions a round among blocks counts at least (see [`refine`]).
+const ROUND_AMONG_BLOCKS: u64 = 1_000;
 /// How fast a way of drawing neighbourhoods forgets what it paid.
 const REACTION: f64 = 0.1;
 
@@ -112,10 +119,12 @@ pub(crate) fn refine(
         rounds += 1;
         let before = s.spent;
         kept += s.round(budget.expansions) as u64;
-        // Among blocks a round can end before any node is expanded (a robot's rest on its goal
-        // out of the limit's reach): it still counts, so that the budget ends the rounds.
+        // Among blocks a round can end having expanded next to nothing (a robot's rest on its
+        // goal out of the limit's reach): it counts as [`ROUND_AMONG_BLOCKS`], so that the budget
+        // ends the rounds (counted as one, 100 robots on empty-32-32 with 20 blocks ran 100,000
+        // rounds a refinement, 265 s of a run).
         if blocks.is_some() {
-            s.spent = s.spent.max(before + 1);
+            s.spent = s.spent.max(before + ROUND_AMONG_BLOCKS);
         }
     }
     let info = Refined {

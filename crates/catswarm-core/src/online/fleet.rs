@@ -83,8 +83,12 @@ pub(crate) const FOLLOW_CHECK: usize = 8;
 pub(crate) const SAFE_STEPS: usize = 8;
 /// Configurations one whole search among blocks may generate (times the robots: its budget).
 pub(crate) const SEARCH_CONFIGS: u64 = 4_000;
-/// A* expansions per robot the refinement of a whole plan among blocks may make
-/// ([`Fleet::refine_among`]; deterministic).
+/// A* expansions the refinement of a whole plan among blocks may make ([`Fleet::refine_among`];
+/// deterministic): this many per robot away from its goal, at most [`REFINE_AMONG_PER_ROBOT`]
+/// per robot of the fleet (measured on room-32-32-4 × 50, 10 blocks: every robot home at step
+/// 857 with 1,000 per robot away, 413 with these, 249 with 1,000 per robot of the fleet, which
+/// made a run that never ends, empty-32-32 × 100 with 20 blocks at 1.0, 3 times slower).
+pub(crate) const REFINE_AMONG_PER_AWAY: u64 = 5_000;
 pub(crate) const REFINE_AMONG_PER_ROBOT: u64 = 1_000;
 /// Configurations a safe search may generate.
 pub(crate) const SAFE_CONFIGS: u64 = 64;
@@ -401,8 +405,15 @@ impl<'w> Planner<'w> {
                 Outcome::Solved(c)
                     if c.len() <= (sc.sim.max_steps as usize + 2).saturating_sub(t) =>
                 {
+                    // The robots still away from their goals are the ones worth the A*s.
+                    let away = cur
+                        .iter()
+                        .zip(fleet.goals())
+                        .filter(|(a, b)| a != b)
+                        .count();
                     let refine = lacam::Refine {
-                        expansions: REFINE_AMONG_PER_ROBOT * n,
+                        expansions: (REFINE_AMONG_PER_AWAY * away as u64)
+                            .min(REFINE_AMONG_PER_ROBOT * n),
                         stop: deadline,
                     };
                     let (c, _) = fleet.refine_among(c, table, seed, refine);
