@@ -392,7 +392,6 @@ impl<'g> Pibt<'g> {
             if k != NONE
                 && k != i
                 && u != best
-                && self.next[k as usize] == NONE
                 && self.swap_required(k, i, here, best)
                 && self.swap_possible(best, here)
             {
