@@ -146,6 +146,49 @@ fn at_separation_one_a_room_map_of_100_robots_is_solved_within_a_small_budget() 
     }
 }
 
+/// One-cell aisles (issue 10): two robots bound along the same aisle, the one with the nearer
+/// goal ahead, must let the other pass at the junction. PIBT's swap in its "clear" case backs the
+/// one ahead off even when the one behind has already chosen its move (LaCAM3's rule); without
+/// that the pair shuttled between two nodes at the junction for ever, and warehouse-10-20-10-2-1
+/// with 250 robots was not solved in 20,000 configurations (19 robots short). Now it takes
+/// a few hundred.
+#[test]
+fn warehouse_aisles_with_250_robots_are_solved_within_2000_configurations() {
+    let sc = on_map("warehouse-10-20-10-2-1", 250, 4, 0.7, "catswarm");
+    let ws = Workspace::for_scenario(&sc);
+    let (starts, goals) = nodes(&ws, &sc);
+    match solve(&ws, &starts, &goals, 0.7, 1, budget(2_000 * 250)).0 {
+        Outcome::Solved(plan) => assert_plan_safe(&ws, &plan, &starts, &goals, 0.7),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Space-utilisation optimisation (issue 10): with every robot's path scattered away from the
+/// others' first, PIBT's flows no longer meet head-on in the aisles, and warehouse-10-20-10-2-1
+/// × 250's first plan costs about LaCAM3's (21,440; measured 21,754) instead of half as much
+/// again (31,558 without).
+#[test]
+fn scattered_paths_cut_the_warehouse_first_plan_by_a_fifth() {
+    let sc = on_map("warehouse-10-20-10-2-1", 250, 4, 0.7, "catswarm");
+    let ws = Workspace::for_scenario(&sc);
+    let (starts, goals) = nodes(&ws, &sc);
+    let first = |scatter: bool| {
+        let fleet = Fleet::new(&ws, &goals, 0.7).with_scatter(scatter);
+        match fleet.solve(&starts, 1, budget(2_000 * 250)).0 {
+            Outcome::Solved(plan) => {
+                assert_plan_safe(&ws, &plan, &starts, &goals, 0.7);
+                cost(&plan, &goals)
+            }
+            other => panic!("{other:?}"),
+        }
+    };
+    let (plain, scattered) = (first(false), first(true));
+    assert!(
+        scattered * 5 <= plain * 4 && scattered <= 23_000,
+        "scattered {scattered}, plain {plain}"
+    );
+}
+
 /// Steps from every node to `goal` on the workspace's grid (breadth-first, for the tests).
 fn steps_to(ws: &Workspace, goal: Node) -> Vec<u64> {
     let mut d = vec![u64::MAX; ws.len()];

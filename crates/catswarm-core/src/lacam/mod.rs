@@ -15,6 +15,7 @@ mod monte_carlo;
 mod online;
 mod pibt;
 mod reserve;
+mod scatter;
 mod table;
 
 pub use lns::{Refine, Refined, NEIGHBOURHOOD};
@@ -32,6 +33,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::workspace::{Node, Workspace};
 use graph::{Graph, FAR};
 use pibt::Pibt;
+use scatter::Scatter;
 
 /// How much a search may do: configurations generated times robots (deterministic: the same
 /// budget stops the same search at the same place on any machine), and a wall-clock deadline
@@ -121,6 +123,8 @@ pub struct Fleet<'w> {
     goals: Vec<Node>,
     /// PIBT draws per configuration in a search without blocks ([`monte_carlo`]).
     draws: usize,
+    /// Whether a search without blocks scatters the robots' paths first ([`scatter`]).
+    scatter: bool,
 }
 
 impl<'w> Fleet<'w> {
@@ -133,7 +137,14 @@ impl<'w> Fleet<'w> {
             dist,
             goals: goals.to_vec(),
             draws: monte_carlo::DRAWS,
+            scatter: true,
         }
+    }
+
+    /// The same fleet, its searches without blocks scattering the paths first or not.
+    pub fn with_scatter(mut self, scatter: bool) -> Fleet<'w> {
+        self.scatter = scatter;
+        self
     }
 
     /// The same fleet searching with `draws` PIBT draws per configuration (at least one).
@@ -217,7 +228,26 @@ impl<'w> Fleet<'w> {
     ) -> (Outcome, u64) {
         let goals = &self.goals[..];
         let mut spent: u64 = 0;
-        let first = search(self, starts, (seed, 2), budget, among, &mut spent, nearest);
+        // Scattered once for all the retries: the paths depend on the starts alone. Under a
+        // deadline the scattering may take a third of the search's time (then the robots not
+        // reached get no path: PIBT chooses for them as without).
+        let c: Vec<u32> = starts.iter().map(|&v| v as u32).collect();
+        let until = budget.deadline.map(|d| {
+            let now = std::time::Instant::now();
+            now + d.saturating_duration_since(now) / 3
+        });
+        let spread =
+            (among.is_none() && self.scatter).then(|| Scatter::new(&self.g, &self.dist, &c, until));
+        let spread = spread.as_ref();
+        let first = search(
+            self,
+            starts,
+            (seed, 2),
+            budget,
+            (among, spread),
+            &mut spent,
+            nearest,
+        );
         let Outcome::Solved(mut best) = first else {
             return (first, spent);
         };
@@ -236,7 +266,8 @@ impl<'w> Fleet<'w> {
                 robot_moves: spent + once,
                 ..budget
             };
-            match search(self, starts, (seed, 3 + k), retry, among, &mut spent, None) {
+            let with = (among, spread);
+            match search(self, starts, (seed, 3 + k), retry, with, &mut spent, None) {
                 Outcome::Solved(plan) => {
                     let c = cost(&plan, goals);
                     if c < best_cost {
@@ -292,7 +323,7 @@ fn search(
     starts: &[Node],
     (seed, stream): (u64, u64),
     budget: Budget,
-    among: Option<Among<'_>>,
+    (among, spread): (Option<Among<'_>>, Option<&Scatter>),
     spent: &mut u64,
     nearest: Option<&mut Option<Vec<Vec<Node>>>>,
 ) -> Outcome {
@@ -305,9 +336,11 @@ fn search(
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(stream);
     let table = among.map(|a| a.table);
-    let mut pibt = match table {
-        Some(t) => Pibt::among(g, dist, t),
-        None => Pibt::new(g, dist),
+    let start: Rc<[u32]> = starts.iter().map(|&v| v as u32).collect();
+    let mut pibt = match (table, spread) {
+        (Some(t), _) => Pibt::among(g, dist, t),
+        (None, Some(s)) => Pibt::scattered(g, dist, s),
+        (None, None) => Pibt::new(g, dist),
     };
     // Among the blocks a configuration is a different place at each step the table knows (its
     // safe moves differ); from the horizon on, the same as without blocks.
@@ -323,7 +356,6 @@ fn search(
     let mut constraints: Vec<Constraint> = vec![Constraint::ROOT];
     let mut seen: HashMap<Rc<[u32]>, u32> = HashMap::new();
 
-    let start: Rc<[u32]> = starts.iter().map(|&v| v as u32).collect();
     let priority: Vec<f32> = match among.and_then(|a| a.priority) {
         Some(p) => p.to_vec(),
         None => fleet.first_priority(starts),

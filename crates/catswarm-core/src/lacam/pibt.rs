@@ -13,6 +13,7 @@ use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 
 use super::graph::Graph;
+use super::scatter::Scatter;
 use super::table::BlockTable;
 
 const NONE: u32 = u32::MAX;
@@ -34,6 +35,8 @@ pub(crate) struct Pibt<'g> {
     /// being generated moves over; `soft`: a robot with no move clear of the blocks takes the
     /// best of the others rather than failing the configuration (the last resort of a step).
     blocks: Option<&'g BlockTable>,
+    /// Without blocks: each robot's scattered path, its next node taken first ([`Scatter`]).
+    scatter: Option<&'g Scatter>,
     pub step: usize,
     pub soft: bool,
 }
@@ -49,6 +52,7 @@ impl<'g> Pibt<'g> {
             cur: vec![NONE; n],
             next: vec![NONE; n],
             blocks: None,
+            scatter: None,
             step: 1,
             soft: false,
         }
@@ -58,6 +62,14 @@ impl<'g> Pibt<'g> {
     pub fn among(g: &'g Graph<'g>, dist: &'g [Vec<u32>], table: &'g BlockTable) -> Pibt<'g> {
         Pibt {
             blocks: Some(table),
+            ..Pibt::new(g, dist)
+        }
+    }
+
+    /// The generator that takes each robot's next node on its scattered path first.
+    pub fn scattered(g: &'g Graph<'g>, dist: &'g [Vec<u32>], scatter: &'g Scatter) -> Pibt<'g> {
+        Pibt {
+            scatter: Some(scatter),
             ..Pibt::new(g, dist)
         }
     }
@@ -201,6 +213,12 @@ impl<'g> Pibt<'g> {
                     (occ[v as usize] != NONE && occ[v as usize] != i) as u8,
                 )
             });
+            // On its scattered path, the robot's next node on it before all others (LaCAM3's
+            // rule: the path is at most a few steps longer, and keeps flows apart).
+            let on = self.scatter.and_then(|s| s.next(i, here));
+            if let Some(k) = on.and_then(|u| cands.iter().position(|&v| v == u)) {
+                cands[..=k].rotate_right(1);
+            }
         }
         cands
     }

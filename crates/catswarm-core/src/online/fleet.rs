@@ -45,10 +45,16 @@ pub(crate) const REFINE_EXPANSIONS: u64 = 20_000_000;
 /// run's, to follow the plan.
 pub(crate) const REFINE_SHARE: f64 = 0.7;
 
-/// Seconds the run may take to follow one robot's step of a plan, at most (under load here:
-/// den312d × 500 took about 25 µs): the refinement leaves twice that per robot-step of the plan
-/// before the deadline, so that the plan refined can still be followed to its end.
-pub(crate) const FOLLOW_SECONDS: f64 = 30e-6;
+/// Seconds the run takes to follow one robot's step of a plan, with room for load: measured
+/// (issue 10) 2.9–3.6 µs on Berlin_1_256 × 1,000 on a quiet machine (session 4's reference run,
+/// which had no time to refine: online seconds less the search, over robots × steps, the
+/// distance tables included) and 4.8 µs on warehouse-10-20-10-2-1 × 1,000 under load (session
+/// 5); about twice the quiet figure here. The refinement leaves twice this per
+/// robot-step of the plan before the deadline (the refined plan may be a little longer, and a
+/// loaded machine slower), so that the plan can still be followed to its end. (It was 30 µs,
+/// from a den312d run whose figure included the reactive layer: then 1,000 robots × 300 steps
+/// left no time to refine at a 10 s limit.)
+pub(crate) const FOLLOW_SECONDS: f64 = 6e-6;
 
 /// The refinement's budget for a plan of `robots` over `steps`: see [`REFINE_PER_ROBOT`] and
 /// [`FOLLOW_SECONDS`].

@@ -1,0 +1,211 @@
+//! Space-utilisation optimisation (beyond the paper, after LaCAM3's "scatter", Okumura 2024; our
+//! own formulation): before a static search, every robot gets one path to its goal that avoids
+//! the nodes the other robots' paths use, within [`MARGIN`] steps of its shortest. PIBT then takes
+//! a robot's next node on that path first when the robot stands on it ([`Scatter::next`]), so
+//! flows spread over parallel aisles instead of all taking the one shortest way and meeting
+//! head-on in it. Without blocks only (a search among blocks plans around them instead).
+//!
+//! A path's cost is its collisions with the others' paths, step by step (as LaCAM3 counts them):
+//! another robot on the node it enters at that step, another taking the same edge the other way,
+//! and a node where another robot already rests on its goal. Each robot's path is found by a
+//! best-first search over nodes (fewest collisions, then shortest), and all are improved in
+//! rounds against the others while the total falls. Departure from LaCAM3: robots in their index
+//! order each round, not a random one (no random draw at all), and at most [`ROUNDS`] rounds.
+
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, HashMap};
+use std::time::Instant;
+
+use super::graph::{Graph, FAR};
+use super::reserve::FxMap;
+
+/// Steps a scattered path may be longer than the robot's shortest.
+pub const MARGIN: u32 = 10;
+/// Rounds of replanning every robot against the others' paths, at most (the first plans each
+/// against those planned before it; after the second, only while the collisions fall and more
+/// than one in [`FEW`] robots collides). Measured on warehouse-10-20-10-2-1 × 1,000 random-1: the
+/// first plan's sum of costs 173,303 after two rounds, 159,637 after four.
+pub const ROUNDS: usize = 4;
+/// Collisions per robot below which more rounds are not worth their time (Berlin_1_256 × 1,000:
+/// 810, then 38 collisions, then 18 at the cost of another second).
+const FEW: u64 = 20;
+
+/// Every robot's next node along its scattered path, by the node it stands on.
+pub(crate) struct Scatter {
+    next: Vec<HashMap<u32, u32>>,
+}
+
+impl Scatter {
+    /// Paths for robots from `starts` to their goals (`dist`: each robot's distance table).
+    /// Rounds stop at `deadline` (robots not planned yet get no path).
+    pub fn new(
+        g: &Graph<'_>,
+        dist: &[Vec<u32>],
+        starts: &[u32],
+        deadline: Option<Instant>,
+    ) -> Scatter {
+        let n = starts.len();
+        let mut table = Collisions::default();
+        let mut paths: Vec<Vec<u32>> = vec![Vec::new(); n];
+        let mut search = Search::new(g.ws.len());
+        let mut last = u64::MAX;
+        for round in 0..ROUNDS {
+            for i in 0..n {
+                if i % 64 == 0 && deadline.is_some_and(|d| Instant::now() >= d) {
+                    break;
+                }
+                table.enroll(&paths[i], -1);
+                paths[i] = search.path(g, &dist[i], starts[i], &table);
+                table.enroll(&paths[i], 1);
+            }
+            let now = paths.iter().map(|p| table.along(p)).sum::<u64>();
+            if now * FEW <= n as u64 || (round >= 1 && now >= last) {
+                break;
+            }
+            last = now;
+        }
+        let next = paths
+            .iter()
+            .map(|p| p.windows(2).map(|w| (w[0], w[1])).collect())
+            .collect();
+        Scatter { next }
+    }
+
+    /// Robot `i`'s next node on its path from `here`, when it stands on the path (not at its end).
+    #[inline]
+    pub fn next(&self, i: u32, here: u32) -> Option<u32> {
+        self.next[i as usize].get(&here).copied()
+    }
+}
+
+/// A best-first search's working arrays, reused from robot to robot.
+struct Search {
+    /// The search each node was last settled in, and where from.
+    seen: Vec<u32>,
+    from: Vec<u32>,
+    round: u32,
+}
+
+impl Search {
+    fn new(len: usize) -> Search {
+        Search {
+            seen: vec![0; len],
+            from: vec![0; len],
+            round: 0,
+        }
+    }
+
+    /// The path from `start` to the goal (`d`'s zero) with the fewest collisions with the others' paths (`table`),
+    /// then the shortest, among those at most [`MARGIN`] steps longer than the shortest; a node
+    /// is settled by the first entry taken off the queue for it.
+    fn path(&mut self, g: &Graph<'_>, d: &[u32], start: u32, table: &Collisions) -> Vec<u32> {
+        if d[start as usize] == FAR {
+            return vec![start];
+        }
+        self.round += 1;
+        let limit = d[start as usize] + MARGIN;
+        // Entries: (collisions, steps + distance left, steps, node, where from), least first,
+        // and of equals the deepest (on an open grid every node between start and goal lies on
+        // a shortest path: breadth first among them would settle them all).
+        let mut open = BinaryHeap::new();
+        open.push(Reverse((
+            0u32,
+            d[start as usize],
+            Reverse(0u32),
+            start,
+            start,
+        )));
+        let mut end = start;
+        while let Some(Reverse((cost, _, Reverse(steps), v, from))) = open.pop() {
+            if self.seen[v as usize] == self.round {
+                continue;
+            }
+            (self.seen[v as usize], self.from[v as usize]) = (self.round, from);
+            if d[v as usize] == 0 {
+                end = v;
+                break;
+            }
+            let s = steps + 1;
+            for &w in g.neighbors(v) {
+                let f = s.saturating_add(d[w as usize]);
+                if f > limit || self.seen[w as usize] == self.round {
+                    continue;
+                }
+                open.push(Reverse((
+                    cost + table.cost(v, w, steps),
+                    f,
+                    Reverse(s),
+                    w,
+                    v,
+                )));
+            }
+        }
+        let mut path = vec![end];
+        while *path.last().unwrap() != start {
+            let v = *path.last().unwrap();
+            path.push(self.from[v as usize]);
+        }
+        path.reverse();
+        path
+    }
+}
+
+/// The others' paths, step by step: who enters a node at a step, who takes an edge, and when
+/// robots come to rest on their goals.
+#[derive(Default)]
+struct Collisions {
+    at: FxMap<u64, u32>,
+    moves: FxMap<u64, u32>,
+    /// Per goal node: the steps robots' paths end there (they rest there from then on).
+    rest: FxMap<u32, Vec<u32>>,
+}
+
+impl Collisions {
+    /// The collisions of a move `from`→`to` at step `t` (to `t + 1`) with the paths enrolled.
+    fn cost(&self, from: u32, to: u32, t: u32) -> u32 {
+        let get = |m: &FxMap<u64, u32>, k| m.get(&k).copied().unwrap_or(0);
+        let resting = self
+            .rest
+            .get(&to)
+            .map_or(0, |r| r.iter().filter(|&&end| t + 1 > end).count() as u32);
+        get(&self.at, node_key(t + 1, to)) + get(&self.moves, move_key(t, to, from)) + resting
+    }
+
+    /// The collisions along `path` with the paths enrolled (its own included, where counted).
+    fn along(&self, path: &[u32]) -> u64 {
+        path.windows(2)
+            .enumerate()
+            .map(|(t, w)| self.cost(w[0], w[1], t as u32).saturating_sub(1) as u64)
+            .sum()
+    }
+
+    /// Adds (`by` 1) or removes (`by` -1) `path`.
+    fn enroll(&mut self, path: &[u32], by: i32) {
+        let Some(&end) = path.last() else {
+            return;
+        };
+        let bump = |m: &mut FxMap<u64, u32>, k| {
+            let c = m.entry(k).or_insert(0);
+            *c = c.wrapping_add_signed(by);
+        };
+        for (t, w) in path.windows(2).enumerate() {
+            bump(&mut self.at, node_key(t as u32 + 1, w[1]));
+            bump(&mut self.moves, move_key(t as u32, w[0], w[1]));
+        }
+        let steps = path.len() as u32 - 1;
+        let r = self.rest.entry(end).or_default();
+        if by > 0 {
+            r.push(steps);
+        } else if let Some(k) = r.iter().position(|&s| s == steps) {
+            r.swap_remove(k);
+        }
+    }
+}
+
+fn node_key(t: u32, v: u32) -> u64 {
+    ((t as u64) << 32) | v as u64
+}
+
+fn move_key(t: u32, from: u32, to: u32) -> u64 {
+    ((t as u64) << 44) ^ ((from as u64) << 22) ^ to as u64
+}
