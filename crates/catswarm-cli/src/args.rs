@@ -36,7 +36,8 @@ pub enum Command {
         out: OutOpts,
     },
     /// Run a benchmark suite of MovingAI instances (maps x robots x moving blocks x move rules x
-    /// .scen files x seeds) in parallel; write results.csv, summary.md and scaling.svg
+    /// .scen files x seeds) in parallel; write results.csv, summary.md, scaling.svg (and
+    /// blocks.svg when the suite varies the blocks)
     Bench(Box<BenchOpts>),
     /// Re-check DIR/trajectories.csv (or a trajectories.csv, or a MAPF solution file such as
     /// LaCAM3's result.txt) against the scenario; print each violation
@@ -86,7 +87,7 @@ pub struct BenchOpts {
     /// The MovingAI folder holding {map}.map and {map}-{kind}-{k}.scen [default: ../shared/data/mapf, when it exists]
     #[arg(long, value_name = "DIR")]
     pub data: Option<PathBuf>,
-    /// Where to write results.csv, summary.md and scaling.svg
+    /// Where to write results.csv, summary.md, scaling.svg and blocks.svg
     #[arg(long, value_name = "DIR", default_value = "catswarm-bench")]
     pub out: PathBuf,
     /// Seconds per instance before it is stopped and recorded as `timeout` [default: the suite's

@@ -1,5 +1,5 @@
 //! `catswarm bench`: reads the suite and the MovingAI files, hands the scenarios to the core's
-//! bench runner, shows progress, writes results.csv, summary.md and scaling.svg.
+//! bench runner, shows progress, writes results.csv, summary.md, scaling.svg and blocks.svg.
 
 use std::collections::HashMap;
 use std::io::IsTerminal;
