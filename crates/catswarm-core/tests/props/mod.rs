@@ -88,3 +88,36 @@ proptest! {
         prop_assert!(hit.is_empty(), "{:?}\n{}", hit, w.toml());
     }
 }
+
+proptest! {
+    #![proptest_config(config(1000, "tests/props/regressions/sim-blocks-named.txt"))]
+
+    /// On a grid map under `method = "catswarm"` the joint planner moves the fleet among the
+    /// blocks and names every robot it could not keep clear (`cornered`, with the reason): a
+    /// robot–block hit the verifier finds is never one the planner did not see coming. (That no
+    /// hit happens at all is the ignored property above: not yet true.) About one in ten worlds is
+    /// a map under catswarm, and one in twenty of those has a hit (measured at 1,000 cases).
+    #[test]
+    fn every_robot_block_hit_on_a_grid_map_is_named_by_the_planner(w in world()) {
+        if w.kind != world::Kind::Map || w.method != "catswarm" {
+            return Ok(());
+        }
+        let Ok(sc) = w.scenario() else { return Ok(()) };
+        let ws = Workspace::for_scenario(&sc);
+        let Ok(paths) = plan_all(&ws, &sc.robots, &sc.apf) else { return Ok(()) };
+        let run = simulate(&sc, &ws, &paths);
+        let v = verify(&sc, &trajectories(&sc, &run));
+        let named: std::collections::HashSet<(usize, &str)> = run
+            .cornered
+            .iter()
+            .map(|c| (c.step, sc.robots[c.robot].name.as_str()))
+            .collect();
+        let silent: Vec<_> = v
+            .violations
+            .iter()
+            .filter(|x| x.kind == ViolationKind::RobotMovingObstacle)
+            .filter(|x| !named.contains(&(x.step, x.agents[0].as_str())))
+            .collect();
+        prop_assert!(silent.is_empty(), "{:?}\n{}", silent, w.toml());
+    }
+}
