@@ -4,12 +4,11 @@
 //! instances); one line per map, robot count and variant (colour per map and robot count, dash
 //! per variant). Written by `catswarm bench` when a suite varies the number of blocks.
 
-use std::fmt::Write;
-
 use catswarm_core::bench::{median, Row, Status};
 
 use crate::scaling::{
-    esc, nice_step, panel, Series, COLOURS, DASHES, GAP, LEFT, PANEL_H, PANEL_W, TOP,
+    axis_top, close, nice_step, open, panel, rate_ticks, Series, COLOURS, DASHES, GAP, LEFT,
+    PANEL_W,
 };
 
 /// The values one instance group gives at one number of blocks.
@@ -111,7 +110,7 @@ pub fn blocks_svg(rows: &[Row]) -> Option<String> {
         .iter()
         .flat_map(|l| l.3.iter().map(|p| p.blocks))
         .fold(1.0f64, f64::max);
-    let xmax = nice_step(xmax, 5.0) * (xmax / nice_step(xmax, 5.0)).ceil();
+    let xmax = axis_top(xmax);
     let ticks = |hi: f64, unit: &str| -> (f64, Vec<(f64, String)>) {
         let step = nice_step(hi.max(1e-9), 4.0);
         let top = step * (hi.max(1e-9) / step).ceil();
@@ -124,9 +123,7 @@ pub fn blocks_svg(rows: &[Row]) -> Option<String> {
             .collect();
         (top, t)
     };
-    let rate_ticks: Vec<(f64, String)> = (0..=5)
-        .map(|k| (20.0 * k as f64, format!("{}%", 20 * k)))
-        .collect();
+    let rate_ticks = rate_ticks();
     let vmax = viol
         .iter()
         .flat_map(|s| s.points.iter().map(|p| p.1))
@@ -138,15 +135,7 @@ pub fn blocks_svg(rows: &[Row]) -> Option<String> {
         .fold(1.0, f64::max);
     let (rtop, ratio_ticks) = ticks(rmax, "");
     let per = PANEL_W + GAP;
-    let width = 3.0 * per - GAP + LEFT + 24.0;
-    let legend_rows = all.len().div_ceil(3);
-    let height = TOP + PANEL_H + 60.0 + 18.0 * legend_rows as f64 + 10.0;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif" font-size="12">"#
-    );
-    s.push_str("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
+    let mut s = open(3.0 * per - GAP + LEFT + 24.0, all.len(), 3);
     let x = "moving blocks";
     let p1 = |p: &(f64, f64, f64)| p.1;
     panel(
@@ -185,23 +174,7 @@ pub fn blocks_svg(rows: &[Row]) -> Option<String> {
         p1,
         x,
     );
-    let ly = TOP + PANEL_H + 60.0;
-    for (k, se) in rate.iter().enumerate() {
-        let x = LEFT + (k % 3) as f64 * per;
-        let y = ly + 18.0 * (k / 3) as f64;
-        let _ = writeln!(
-            s,
-            r#"<line x1="{x:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{}" stroke-width="2" stroke-dasharray="{}"/><text x="{:.1}" y="{:.1}">{}</text>"#,
-            x + 28.0,
-            se.colour,
-            se.dash,
-            x + 34.0,
-            y + 4.0,
-            esc(&se.label)
-        );
-    }
-    s.push_str("</svg>\n");
-    Some(s)
+    Some(close(s, &rate, 3))
 }
 
 /// A tick's number without trailing zeros.

@@ -195,7 +195,7 @@ pub fn scaling_svg(rows: &[Row]) -> String {
         .iter()
         .flat_map(|s| s.points.iter().map(|p| p.0))
         .fold(1.0f64, f64::max);
-    let xmax = nice_step(xmax, 5.0) * (xmax / nice_step(xmax, 5.0)).ceil();
+    let xmax = axis_top(xmax);
     // Log scale over whole decades around the medians.
     let secs: Vec<f64> = all
         .iter()
@@ -216,18 +216,8 @@ pub fn scaling_svg(rows: &[Row]) -> String {
             (v, label)
         })
         .collect();
-    let rate_ticks: Vec<(f64, String)> = (0..=5)
-        .map(|k| (20.0 * k as f64, format!("{}%", 20 * k)))
-        .collect();
-    let legend_rows = all.len().div_ceil(2);
-    let width = 2.0 * (LEFT + PANEL_W) + GAP - LEFT + 24.0;
-    let height = TOP + PANEL_H + 60.0 + 18.0 * legend_rows as f64 + 10.0;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif" font-size="12">"#
-    );
-    s.push_str("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
+    let rate_ticks = rate_ticks();
+    let mut s = open(2.0 * (LEFT + PANEL_W) + GAP - LEFT + 24.0, all.len(), 2);
     panel(
         &mut s,
         0.0,
@@ -252,10 +242,29 @@ pub fn scaling_svg(rows: &[Row]) -> String {
         |p| p.2,
         "robots",
     );
+    close(s, &all, 2)
+}
+
+/// A figure's opening: an SVG `width` wide on white, tall enough for one row of panels and a
+/// legend of `entries` lines in `columns` (see [`close`]).
+pub(crate) fn open(width: f64, entries: usize, columns: usize) -> String {
+    let height = TOP + PANEL_H + 60.0 + 18.0 * entries.div_ceil(columns) as f64 + 10.0;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif" font-size="12">"#
+    );
+    s.push_str("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
+    s
+}
+
+/// A figure's end: the legend under the panels, `columns` lines a row, one panel apart, and the
+/// closing tag.
+pub(crate) fn close(mut s: String, series: &[Series], columns: usize) -> String {
     let ly = TOP + PANEL_H + 60.0;
-    for (k, se) in all.iter().enumerate() {
-        let x = LEFT + (k % 2) as f64 * (PANEL_W + GAP);
-        let y = ly + 18.0 * (k / 2) as f64;
+    for (k, se) in series.iter().enumerate() {
+        let x = LEFT + (k % columns) as f64 * (PANEL_W + GAP);
+        let y = ly + 18.0 * (k / columns) as f64;
         let _ = writeln!(
             s,
             r#"<line x1="{x:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{}" stroke-width="2" stroke-dasharray="{}"/><text x="{:.1}" y="{:.1}">{}</text>"#,
@@ -269,4 +278,16 @@ pub fn scaling_svg(rows: &[Row]) -> String {
     }
     s.push_str("</svg>\n");
     s
+}
+
+/// The success-rate axis: 0 to 100% by 20.
+pub(crate) fn rate_ticks() -> Vec<(f64, String)> {
+    (0..=5)
+        .map(|k| (20.0 * k as f64, format!("{}%", 20 * k)))
+        .collect()
+}
+
+/// `x` rounded up to a whole number of the step [`nice_step`] picks for five ticks.
+pub(crate) fn axis_top(x: f64) -> f64 {
+    nice_step(x, 5.0) * (x / nice_step(x, 5.0)).ceil()
 }
