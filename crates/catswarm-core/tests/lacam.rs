@@ -137,12 +137,27 @@ fn search_stops_at_its_budget() {
 /// now a search of 20,000 configurations finds a plan, safe at every instant.
 #[test]
 fn at_separation_one_a_room_map_of_100_robots_is_solved_within_a_small_budget() {
-    let sc = on_map("room-32-32-4", 100, 4, 1.0, "catswarm");
+    assert_solved_within("room-32-32-4", 100, 1.0, 20_000);
+}
+
+/// The first `robots` agents of `map` (4 moves, seed 1) solved within `per_robot`
+/// configurations per robot, by a plan safe at every instant.
+fn assert_solved_within(map: &str, robots: usize, sep: f64, per_robot: u64) {
+    let sc = on_map(map, robots, 4, sep, "catswarm");
     let ws = Workspace::for_scenario(&sc);
     let (starts, goals) = nodes(&ws, &sc);
-    match solve(&ws, &starts, &goals, 1.0, 1, budget(20_000 * 100)).0 {
-        Outcome::Solved(plan) => assert_plan_safe(&ws, &plan, &starts, &goals, 1.0),
-        other => panic!("{other:?}"),
+    match solve(
+        &ws,
+        &starts,
+        &goals,
+        sep,
+        1,
+        budget(per_robot * robots as u64),
+    )
+    .0
+    {
+        Outcome::Solved(plan) => assert_plan_safe(&ws, &plan, &starts, &goals, sep),
+        other => panic!("{map} x {robots}: {other:?}"),
     }
 }
 
@@ -154,13 +169,7 @@ fn at_separation_one_a_room_map_of_100_robots_is_solved_within_a_small_budget() 
 /// a few hundred.
 #[test]
 fn warehouse_aisles_with_250_robots_are_solved_within_2000_configurations() {
-    let sc = on_map("warehouse-10-20-10-2-1", 250, 4, 0.7, "catswarm");
-    let ws = Workspace::for_scenario(&sc);
-    let (starts, goals) = nodes(&ws, &sc);
-    match solve(&ws, &starts, &goals, 0.7, 1, budget(2_000 * 250)).0 {
-        Outcome::Solved(plan) => assert_plan_safe(&ws, &plan, &starts, &goals, 0.7),
-        other => panic!("{other:?}"),
-    }
+    assert_solved_within("warehouse-10-20-10-2-1", 250, 0.7, 2_000);
 }
 
 /// Space-utilisation optimisation (issue 10): with every robot's path scattered away from the
