@@ -138,14 +138,7 @@ pub(crate) fn refine(
     // The table's rule is the contract's: a plan it let through that breaks it would be a bug.
     // Then the first plan stands.
     if kept == 0 || !valid(&s.table, blocks) {
-        // Among blocks a refined plan does fail this check now and then (found by proptest:
-        // tests/props/regressions/sim-rules.txt's last case; the cause is not found yet): it is
-        // dropped and the first plan stands, so no run breaks the rule, but the refinement's time
-        // is lost. Without blocks it would be a bug.
-        debug_assert!(
-            kept == 0 || blocks.is_some(),
-            "the refined plan breaks the rule"
-        );
+        debug_assert!(kept == 0, "the refined plan breaks the rule");
         return (
             plan,
             Refined {
@@ -398,6 +391,10 @@ fn space_time_astar(
     let d = &dist[i as usize];
     let free = table.free_from(i, goal);
     let free = blocks.map_or(free, |b| free.max(b.rest_from(goal)));
+    // Among blocks no new path may end after the plan's last step: the rest on a goal is known
+    // to be allowed only up to there (`rest_until`, what the search checked), and a longer plan
+    // would rest robots on goals a block may cross (proptest found one: sim-rules.txt's case).
+    let limit = blocks.map_or(limit, |b| limit.min(b.rest_until as u64));
     let limit = limit.min(u32::MAX as u64 - 1) as u32;
     if free > limit || d[start as usize] > limit {
         return (None, 0);
