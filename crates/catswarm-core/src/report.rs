@@ -2,10 +2,13 @@
 //! `trajectories.csv` ([`trajectories_csv`]). No I/O: the CLI writes the strings.
 //!
 //! Numbers are written so that they re-read bit-identical: JSON through `serde_json` (shortest
-//! round-trip), CSV through Rust's `{}` for `f64` (also shortest round-trip, never an exponent).
+//! round-trip), CSV as Rust's `{}` writes `f64` (also shortest round-trip, never an exponent; `decimal`
+//! writes the same text faster).
 //! So `catswarm verify` on the files finds exactly what the in-process verifier found.
 
 use serde::Serialize;
+
+mod decimal;
 
 use crate::geometry::Point;
 use crate::offline::OfflinePath;
@@ -387,77 +390,101 @@ fn to_json<T: Serialize>(v: &T) -> String {
 }
 
 /// Joins onto one line each array of `pretty` that contains no object.
+///
+/// Byte by byte: outside strings JSON is ASCII (structure, numbers, `true`, whitespace), so
+/// nothing outside a string can be part of a wider character; strings are copied whole.
 fn inline_flat_arrays(pretty: &str) -> String {
     let b = pretty.as_bytes();
-    // Pass 1: for each `[`, whether an object opens before its `]`.
-    let mut flat = vec![false; b.len()];
+    // Pass 1: for the k-th `[` outside strings, whether an object opens before its `]`.
+    let mut flat: Vec<bool> = Vec::new();
     let mut stack: Vec<(usize, bool)> = Vec::new();
-    let mut in_str = false;
     let mut i = 0;
     while i < b.len() {
-        let c = b[i];
-        if in_str {
-            match c {
-                b'\\' => i += 1,
-                b'"' => in_str = false,
-                _ => {}
+        match b[i] {
+            b'"' => i = string_end(b, i),
+            b'[' => {
+                stack.push((flat.len(), false));
+                flat.push(false);
             }
-        } else {
-            match c {
-                b'"' => in_str = true,
-                b'[' => stack.push((i, false)),
-                b'{' => {
-                    if let Some(top) = stack.last_mut() {
+            b'{' => {
+                if let Some(top) = stack.last_mut() {
+                    top.1 = true;
+                }
+            }
+            b']' => {
+                if let Some((open, has_object)) = stack.pop() {
+                    flat[open] = !has_object;
+                    if let (true, Some(top)) = (has_object, stack.last_mut()) {
                         top.1 = true;
                     }
                 }
-                b']' => {
-                    if let Some((open, has_object)) = stack.pop() {
-                        flat[open] = !has_object;
-                        if let (true, Some(top)) = (has_object, stack.last_mut()) {
-                            top.1 = true;
-                        }
-                    }
-                }
-                _ => {}
             }
+            _ => {}
         }
         i += 1;
     }
     // Pass 2: inside a flat array, drop whitespace outside strings; a comma gets one space.
-    let mut out = String::with_capacity(pretty.len());
-    let (mut depth, mut in_str, mut escaped) = (0usize, false, false);
-    for (i, ch) in pretty.char_indices() {
-        if in_str {
-            out.push(ch);
-            if escaped {
-                escaped = false;
-            } else if ch == '\\' {
-                escaped = true;
-            } else if ch == '"' {
-                in_str = false;
+    let mut out: Vec<u8> = Vec::with_capacity(pretty.len());
+    let (mut depth, mut opened, mut i, mut copied) = (0usize, 0usize, 0usize, 0usize);
+    while i < b.len() {
+        let c = b[i];
+        if depth == 0 {
+            // Copied as is up to the next string or array.
+            match c {
+                b'"' => i = string_end(b, i),
+                b'[' => {
+                    if flat[opened] {
+                        depth = 1;
+                        out.extend_from_slice(&b[copied..=i]);
+                        copied = i + 1;
+                    }
+                    opened += 1;
+                }
+                _ => {}
             }
+            i += 1;
             continue;
         }
-        match ch {
-            '"' => {
-                in_str = true;
-                out.push(ch);
+        match c {
+            b'"' => {
+                let end = string_end(b, i);
+                out.extend_from_slice(&b[i..=end.min(b.len() - 1)]);
+                i = end;
             }
-            '[' if depth > 0 || flat[i] => {
+            b'[' => {
                 depth += 1;
-                out.push(ch);
+                opened += 1;
+                out.push(c);
             }
-            ']' if depth > 0 => {
+            b']' => {
                 depth -= 1;
-                out.push(ch);
+                out.push(c);
             }
-            ',' if depth > 0 => out.push_str(", "),
-            c if depth > 0 && c.is_whitespace() => {}
+            b',' => out.extend_from_slice(b", "),
+            c if c.is_ascii_whitespace() => {}
             c => out.push(c),
         }
+        i += 1;
+        if depth == 0 {
+            copied = i;
+        }
     }
-    out
+    out.extend_from_slice(&b[copied.min(b.len())..]);
+    // Only ASCII bytes outside strings were dropped or added, and strings were copied whole.
+    String::from_utf8(out).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
+}
+
+/// The index of the `"` that closes the string opening at `b[open]` (`b.len()` if none).
+fn string_end(b: &[u8], open: usize) -> usize {
+    let mut i = open + 1;
+    while i < b.len() {
+        match b[i] {
+            b'\\' => i += 2,
+            b'"' => return i,
+            _ => i += 1,
+        }
+    }
+    b.len()
 }
 
 /// The positions the verifier checks, taken from a run: exactly those that [`trajectories_csv`]
@@ -506,14 +533,30 @@ pub const CSV_HEADER: &str = "step,agent,kind,x,y,mode";
 ///     "step,agent,kind,x,y,mode\n0,R1,robot,4,12.5,start\n1,R1,robot,4.5,13,path\n");
 /// ```
 pub fn trajectories_csv(sc: &Scenario, run: &Run) -> String {
-    use std::fmt::Write;
+    use decimal::{push_f64, push_usize};
     let names: Vec<String> = sc.robots.iter().map(|r| csv_field(&r.name)).collect();
     let blocks: Vec<String> = sc.moving.iter().map(|m| csv_field(&m.name)).collect();
     let rows = (run.steps + 1) * (names.len() + blocks.len());
-    let mut s = String::with_capacity(32 + rows * 32);
+    let mut s = String::with_capacity(32 + rows * 48);
     s.push_str(CSV_HEADER);
     s.push('\n');
+    // Each row as `{t},{name},robot,{x},{y},{mode}` would write it, without `write!`.
+    let row = |s: &mut String, t: &str, name: &str, kind: &str, p: Point, mode: &str| {
+        s.push_str(t);
+        s.push(',');
+        s.push_str(name);
+        s.push_str(kind);
+        push_f64(s, p.x);
+        s.push(',');
+        push_f64(s, p.y);
+        s.push(',');
+        s.push_str(mode);
+        s.push('\n');
+    };
+    let mut t_text = String::new();
     for t in 0..=run.steps {
+        t_text.clear();
+        push_usize(&mut t_text, t);
         for (i, name) in names.iter().enumerate() {
             let track = run.robots.get(i);
             let p = track
@@ -522,7 +565,7 @@ pub fn trajectories_csv(sc: &Scenario, run: &Run) -> String {
             let mode = track
                 .and_then(|k| at(&k.modes, t))
                 .map_or("wait", |m| m.as_str());
-            let _ = writeln!(s, "{t},{name},robot,{},{},{mode}", p.x, p.y);
+            row(&mut s, &t_text, name, ",robot,", p, mode);
         }
         for (i, name) in blocks.iter().enumerate() {
             let p = run
@@ -530,7 +573,7 @@ pub fn trajectories_csv(sc: &Scenario, run: &Run) -> String {
                 .get(i)
                 .and_then(|b| at(b, t))
                 .unwrap_or(sc.moving[i].center);
-            let _ = writeln!(s, "{t},{name},obstacle,{},{},moving", p.x, p.y);
+            row(&mut s, &t_text, name, ",obstacle,", p, "moving");
         }
     }
     s
@@ -655,6 +698,121 @@ mod tests {
         assert!(s.contains("\"a\": [[1.0, 2.5], [3.0, 4.0]]"), "{s}");
         assert!(s.contains("\"c\": [\"x, ]y\", \"z\\\\\\\"[\"]"), "{s}");
         assert_eq!(serde_json::from_str::<serde_json::Value>(&s).unwrap(), v);
+    }
+
+    /// The byte-wise [`inline_flat_arrays`] against the char-wise one it replaced (kept here as
+    /// the oracle): strings holding brackets, braces, escapes and wide characters, nested
+    /// arrays with and without objects, and a whole report.
+    #[test]
+    fn inline_flat_arrays_matches_the_char_wise_version() {
+        let cases = [
+            r#"{"a": [1, [2, 3]], "b": [{"c": [4]}], "d": "x[\"]{y", "e": ["ü]", "[{"]}"#,
+            r#"[[], [[]], [{}], [[{"k": "\\"}]], "tail"]"#,
+            "[\"unterminated",
+            "",
+        ];
+        for c in cases {
+            let v: serde_json::Value = serde_json::from_str(c).unwrap_or(serde_json::Value::Null);
+            let pretty = serde_json::to_string_pretty(&v).expect("a value serializes");
+            for text in [c.to_string(), pretty] {
+                assert_eq!(
+                    inline_flat_arrays(&text),
+                    inline_flat_arrays_by_chars(&text)
+                );
+            }
+        }
+        let sc = two_robots();
+        let run = Run {
+            steps: 1,
+            robots: vec![
+                track(&[(1.0, 2.0), (1.5, 2.5)], &[Mode::Start, Mode::Path]),
+                track(&[(3.0, 4.0), (3.0, 4.0)], &[Mode::Start, Mode::Wait]),
+            ],
+            ..Default::default()
+        };
+        let verdict = Verdict {
+            reached: vec![true, false],
+            ..Default::default()
+        };
+        let report = RunReport::new(&sc, &[], &run, &verdict, Timings::default());
+        let pretty = serde_json::to_string_pretty(&report).expect("a report serializes");
+        assert_eq!(
+            inline_flat_arrays(&pretty),
+            inline_flat_arrays_by_chars(&pretty)
+        );
+    }
+
+    fn inline_flat_arrays_by_chars(pretty: &str) -> String {
+        let b = pretty.as_bytes();
+        // Pass 1: for each `[`, whether an object opens before its `]`.
+        let mut flat = vec![false; b.len()];
+        let mut stack: Vec<(usize, bool)> = Vec::new();
+        let mut in_str = false;
+        let mut i = 0;
+        while i < b.len() {
+            let c = b[i];
+            if in_str {
+                match c {
+                    b'\\' => i += 1,
+                    b'"' => in_str = false,
+                    _ => {}
+                }
+            } else {
+                match c {
+                    b'"' => in_str = true,
+                    b'[' => stack.push((i, false)),
+                    b'{' => {
+                        if let Some(top) = stack.last_mut() {
+                            top.1 = true;
+                        }
+                    }
+                    b']' => {
+                        if let Some((open, has_object)) = stack.pop() {
+                            flat[open] = !has_object;
+                            if let (true, Some(top)) = (has_object, stack.last_mut()) {
+                                top.1 = true;
+                            }
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            i += 1;
+        }
+        // Pass 2: inside a flat array, drop whitespace outside strings; a comma gets one space.
+        let mut out = String::with_capacity(pretty.len());
+        let (mut depth, mut in_str, mut escaped) = (0usize, false, false);
+        for (i, ch) in pretty.char_indices() {
+            if in_str {
+                out.push(ch);
+                if escaped {
+                    escaped = false;
+                } else if ch == '\\' {
+                    escaped = true;
+                } else if ch == '"' {
+                    in_str = false;
+                }
+                continue;
+            }
+            match ch {
+                '"' => {
+                    in_str = true;
+                    out.push(ch);
+                }
+                '[' if depth > 0 || flat[i] => {
+                    depth += 1;
+                    out.push(ch);
+                }
+                ']' if depth > 0 => {
+                    depth -= 1;
+                    out.push(ch);
+                }
+                ',' if depth > 0 => out.push_str(", "),
+                c if depth > 0 && c.is_whitespace() => {}
+                c => out.push(c),
+            }
+        }
+        out
     }
 
     #[test]
