@@ -261,7 +261,7 @@ fn refuge(
     let hop = ws.resolution * std::f64::consts::SQRT_2;
     let mut avoid: Vec<Point> = vec![s.pos];
     avoid.extend_from_slice(s.ahead(PATH_HORIZON));
-    let on_path = |q: Point| avoid.iter().any(|p| p.distance(q) < sep + hop * 0.5);
+    let on_path = |q: Point| near_any(&avoid, q, sep + hop * 0.5);
     let blocked_by_served = |q: Point| q.distance(s.pos) < sep + 1e-6;
     // No robot has moved yet this step: the hash's points are where the robots stand.
     let taken = |q: Point| {
@@ -308,4 +308,51 @@ fn refuge(
         }
     }
     None
+}
+
+/// Whether some point of `pts` lies closer than `r` to `q`: `pts.iter().any(|p| p.distance(q) <
+/// r)`, the same answer, with the square root skipped for points farther than `r` on one axis.
+/// The refuge search asks it of every node it visits against the served robot's next 48 points
+/// (most of a ring's deadlock handling). Exact: a computed distance is never below either axis
+/// gap (rounding costs a relative 1e-16 at most, far under the 1e-12 of slack).
+fn near_any(pts: &[Point], q: Point, r: f64) -> bool {
+    let gap = r * (1.0 + 1e-12);
+    pts.iter().any(|p| {
+        let d = *p - q;
+        d.x.abs() <= gap && d.y.abs() <= gap && p.distance(q) < r
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::near_any;
+    use crate::geometry::Point;
+    use rand::{Rng, SeedableRng};
+
+    /// The refuge search's shortcut gives the plain test's answer, on points at every distance
+    /// from well inside to just outside the radius.
+    #[test]
+    fn near_any_agrees_with_the_plain_distance_test() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
+        for _ in 0..20_000 {
+            let r = rng.gen_range(0.1..3.0);
+            let q = Point::new(rng.gen_range(-50.0..50.0), rng.gen_range(-50.0..50.0));
+            let pts: Vec<Point> = (0..rng.gen_range(0..6))
+                .map(|_| {
+                    let a = rng.gen_range(0.0..std::f64::consts::TAU);
+                    // Mostly right at the radius, where rounding decides.
+                    let d = r
+                        * (1.0 + rng.gen_range(-1e-15..1e-15) * rng.gen_range(0.0..2.0f64))
+                        * if rng.gen_bool(0.2) {
+                            rng.gen_range(0.0..3.0)
+                        } else {
+                            1.0
+                        };
+                    q + Point::new(a.cos(), a.sin()) * d
+                })
+                .collect();
+            let plain = pts.iter().any(|p| p.distance(q) < r);
+            assert_eq!(near_any(&pts, q, r), plain);
+        }
+    }
 }

@@ -58,6 +58,14 @@ impl Detection {
     }
 }
 
+/// `c.floor().max(0.0) as usize` without the call to `floor` (a library call on the baseline
+/// x86-64 target, ~3% of a ring's run): `as` truncates toward zero and saturates, so a `c` at
+/// or above 0 truncates to its floor, one in (-1, 0) to 0, lower ones and NaN to 0, as before.
+#[inline]
+pub(crate) fn cell_index(c: f64) -> usize {
+    c as usize
+}
+
 /// Points bucketed into square cells over the workspace, rebuilt every step: a counting sort into
 /// one flat array (no hashing, no allocation per cell).
 #[derive(Debug, Clone)]
@@ -92,8 +100,8 @@ impl SpatialHash {
     fn key(&self, p: Point) -> (usize, usize) {
         let c = (p - self.origin) / self.cell;
         (
-            (c.x.floor().max(0.0) as usize).min(self.nx - 1),
-            (c.y.floor().max(0.0) as usize).min(self.ny - 1),
+            cell_index(c.x).min(self.nx - 1),
+            cell_index(c.y).min(self.ny - 1),
         )
     }
 

@@ -319,11 +319,14 @@ impl Step<'_> {
             }
             let mut blockers = Vec::new();
             let mut fixed = false;
+            // `hits` is `too_close` with exact bounds first (no robot it leaves out could come
+            // too close): the same blockers, fewer closest-approach tests.
+            let len = here.distance(q) + 1e-6;
             for &j in &near {
                 if j == i {
                     continue;
                 }
-                if view!(self).too_close(j, here, q) {
+                if view!(self).hits(j, here, q, len) {
                     let bj = &self.bots[j];
                     if self.busy[j]
                         || bj.priority() >= priority

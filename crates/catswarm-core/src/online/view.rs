@@ -1,7 +1,7 @@
 //! What a robot knows when it decides: the safety test and the blocks' threat.
 
 use crate::geometry::{closest_approach, segment_point_distance, Point, MARGIN};
-use crate::online::detect::SpatialHash;
+use crate::online::detect::{cell_index, SpatialHash};
 use crate::online::obstacles::robot_block_distance;
 use crate::workspace::Workspace;
 
@@ -84,7 +84,7 @@ impl StepView<'_> {
     /// (it stands still) not when farther than the separation and `len`. Exact bounds, so only
     /// robots that cannot pass are left out before [`Self::too_close`].
     #[inline]
-    fn hits(&self, j: usize, from: Point, to: Point, len: f64) -> bool {
+    pub(crate) fn hits(&self, j: usize, from: Point, to: Point, len: f64) -> bool {
         let still = (self.sep + len) * (self.sep + len);
         (self.committed[j].is_some() || self.pos[j].distance_squared(from) <= still)
             && self.too_close(j, from, to)
@@ -235,8 +235,8 @@ impl BlockIndex {
     fn key(&self, p: Point) -> (usize, usize) {
         let c = (p - self.origin) / self.cell;
         (
-            (c.x.floor().max(0.0) as usize).min(self.nx - 1),
-            (c.y.floor().max(0.0) as usize).min(self.ny - 1),
+            cell_index(c.x).min(self.nx - 1),
+            cell_index(c.y).min(self.ny - 1),
         )
     }
 
@@ -258,5 +258,91 @@ impl BlockIndex {
     pub(crate) fn at(&self, p: Point) -> &[u16] {
         let (x, y) = self.key(p);
         &self.lists[y * self.nx + x]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::online::detect::cell_index;
+    use rand::{Rng, SeedableRng};
+
+    /// The hash's and the block index's cell, without `floor`, is the one `floor` gave.
+    #[test]
+    fn cell_index_is_the_floor_clamped_at_zero() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            -0.5,
+            -1.0,
+            -1.5,
+            0.999_999_999,
+            1.0,
+            7.0,
+            1e300,
+            -1e300,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+        ];
+        xs.extend((0..100_000).map(|_| rng.gen_range(-600.0..600.0)));
+        xs.extend((0..1_000).map(|_| f64::from_bits(rng.gen())));
+        for x in xs {
+            assert_eq!(cell_index(x), x.floor().max(0.0) as usize, "x = {x:?}");
+        }
+    }
+
+    /// `hits`, the safety test's bound before `too_close`, leaves out no robot that
+    /// `too_close` finds: the pushes ask it instead of `too_close`, with the same blockers.
+    #[test]
+    fn hits_agrees_with_too_close_on_random_crowds() {
+        let sc = crate::Scenario::paper();
+        let ws = Workspace::new(&sc.world);
+        let (sep, reach) = (1.0, ws.max_step());
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
+        for _ in 0..200 {
+            let n = 40;
+            let pos: Vec<Point> = (0..n)
+                .map(|_| Point::new(rng.gen_range(0.0..8.0), rng.gen_range(0.0..8.0)))
+                .collect();
+            let committed: Vec<Option<Point>> = pos
+                .iter()
+                .map(|&p| {
+                    rng.gen_bool(0.5).then(|| {
+                        let a = rng.gen_range(0.0..std::f64::consts::TAU);
+                        p + Point::new(a.cos(), a.sin()) * rng.gen_range(0.0..reach)
+                    })
+                })
+                .collect();
+            let mut hash = SpatialHash::new(sep + 2.0 * reach, Point::ZERO, Point::splat(8.0));
+            hash.rebuild(&pos);
+            let index = BlockIndex::new(Point::ZERO, Point::splat(8.0));
+            let future = vec![Vec::new(), Vec::new()];
+            let view = StepView {
+                ws: &ws,
+                sep,
+                clear: 0.0,
+                pos: &pos,
+                committed: &committed,
+                hash: &hash,
+                future: &future,
+                half: &[],
+                near_blocks: &index,
+                reach,
+                dodges: &[],
+            };
+            let from = Point::new(rng.gen_range(2.0..6.0), rng.gen_range(2.0..6.0));
+            for _ in 0..16 {
+                let a = rng.gen_range(0.0..std::f64::consts::TAU);
+                let to = from + Point::new(a.cos(), a.sin()) * rng.gen_range(0.0..reach);
+                let len = from.distance(to) + 1e-6;
+                for j in 0..n {
+                    assert_eq!(view.hits(j, from, to, len), view.too_close(j, from, to));
+                }
+            }
+        }
     }
 }
