@@ -383,19 +383,24 @@ impl RobotPlan {
 /// round-trip); only whitespace outside strings changes.
 fn to_json<T: Serialize>(v: &T) -> String {
     // Serializing plain structs of numbers, strings and vectors cannot fail.
-    let pretty = serde_json::to_string_pretty(v).expect("a report serializes");
-    let mut s = inline_flat_arrays(&pretty);
+    let compact = serde_json::to_string(v).expect("a report serializes");
+    let mut s = pretty_flat(&compact);
     s.push('\n');
     s
 }
 
-/// Joins onto one line each array of `pretty` that contains no object.
+/// `compact` JSON (no whitespace outside strings, as serde_json writes it) laid out as
+/// serde_json's pretty printer does (two spaces a level, `"key": value`, `{}` and `[]` when
+/// empty), but each array that contains no object on one line, its items joined by `, `.
+/// What `to_string_pretty` and then joining the flat arrays gave (a test checks it on the
+/// reports), without the pretty text in between: at the ring of 1,000 that text was four times
+/// the report, nearly all of it indentation inside the offline paths.
 ///
-/// Byte by byte: outside strings JSON is ASCII (structure, numbers, `true`, whitespace), so
-/// nothing outside a string can be part of a wider character; strings are copied whole.
-fn inline_flat_arrays(pretty: &str) -> String {
-    let b = pretty.as_bytes();
-    // Pass 1: for the k-th `[` outside strings, whether an object opens before its `]`.
+/// Byte by byte: outside strings JSON is ASCII, so nothing outside a string can be part of a
+/// wider character; strings are copied whole.
+fn pretty_flat(compact: &str) -> String {
+    let b = compact.as_bytes();
+    // Pass 1: for the k-th `[` outside strings, whether no object opens before its `]`.
     let mut flat: Vec<bool> = Vec::new();
     let mut stack: Vec<(usize, bool)> = Vec::new();
     let mut i = 0;
@@ -423,54 +428,59 @@ fn inline_flat_arrays(pretty: &str) -> String {
         }
         i += 1;
     }
-    // Pass 2: inside a flat array, drop whitespace outside strings; a comma gets one space.
-    let mut out: Vec<u8> = Vec::with_capacity(pretty.len());
-    let (mut depth, mut opened, mut i, mut copied) = (0usize, 0usize, 0usize, 0usize);
+    // Pass 2: lay out; inside a flat array (`inline` deep) only `,` changes, to `, `.
+    let mut out: Vec<u8> = Vec::with_capacity(b.len() + b.len() / 4);
+    let (mut level, mut inline, mut opened, mut i) = (0usize, 0usize, 0usize, 0usize);
+    let newline = |out: &mut Vec<u8>, level: usize| {
+        out.push(b'\n');
+        out.extend(std::iter::repeat_n(b' ', 2 * level));
+    };
     while i < b.len() {
         let c = b[i];
-        if depth == 0 {
-            // Copied as is up to the next string or array.
-            match c {
-                b'"' => i = string_end(b, i),
-                b'[' => {
-                    if flat[opened] {
-                        depth = 1;
-                        out.extend_from_slice(&b[copied..=i]);
-                        copied = i + 1;
-                    }
-                    opened += 1;
-                }
-                _ => {}
-            }
-            i += 1;
-            continue;
-        }
         match c {
             b'"' => {
-                let end = string_end(b, i);
-                out.extend_from_slice(&b[i..=end.min(b.len() - 1)]);
+                let end = string_end(b, i).min(b.len() - 1);
+                out.extend_from_slice(&b[i..=end]);
                 i = end;
             }
-            b'[' => {
-                depth += 1;
+            b'[' if inline > 0 || flat.get(opened).copied().unwrap_or(true) => {
                 opened += 1;
+                inline += 1;
                 out.push(c);
             }
-            b']' => {
-                depth -= 1;
+            b']' if inline > 0 => {
+                inline -= 1;
                 out.push(c);
             }
-            b',' => out.extend_from_slice(b", "),
-            c if c.is_ascii_whitespace() => {}
-            c => out.push(c),
+            b',' if inline > 0 => out.extend_from_slice(b", "),
+            _ if inline > 0 => out.push(c),
+            b'[' | b'{' => {
+                opened += usize::from(c == b'[');
+                out.push(c);
+                let close = if c == b'[' { b']' } else { b'}' };
+                if b.get(i + 1) == Some(&close) {
+                    out.push(close);
+                    i += 1;
+                } else {
+                    level += 1;
+                    newline(&mut out, level);
+                }
+            }
+            b']' | b'}' => {
+                level = level.saturating_sub(1);
+                newline(&mut out, level);
+                out.push(c);
+            }
+            b',' => {
+                out.push(c);
+                newline(&mut out, level);
+            }
+            b':' => out.extend_from_slice(b": "),
+            _ => out.push(c),
         }
         i += 1;
-        if depth == 0 {
-            copied = i;
-        }
     }
-    out.extend_from_slice(&b[copied.min(b.len())..]);
-    // Only ASCII bytes outside strings were dropped or added, and strings were copied whole.
+    // Only ASCII bytes outside strings were added, and strings were copied whole.
     String::from_utf8(out).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
 }
 
@@ -693,33 +703,33 @@ mod tests {
     #[test]
     fn json_arrays_without_objects_sit_on_one_line() {
         let v = serde_json::json!({"a": [[1.0, 2.5], [3.0, 4.0]], "b": [{"c": ["x, ]y", "z\\\"["]}], "d": []});
-        let pretty = serde_json::to_string_pretty(&v).unwrap();
-        let s = inline_flat_arrays(&pretty);
+        let s = pretty_flat(&serde_json::to_string(&v).unwrap());
         assert!(s.contains("\"a\": [[1.0, 2.5], [3.0, 4.0]]"), "{s}");
         assert!(s.contains("\"c\": [\"x, ]y\", \"z\\\\\\\"[\"]"), "{s}");
         assert_eq!(serde_json::from_str::<serde_json::Value>(&s).unwrap(), v);
     }
 
-    /// The byte-wise [`inline_flat_arrays`] against the char-wise one it replaced (kept here as
-    /// the oracle): strings holding brackets, braces, escapes and wide characters, nested
-    /// arrays with and without objects, and a whole report.
+    /// [`pretty_flat`] of the compact text against what it replaced (serde_json's pretty text,
+    /// then each array without an object joined onto one line, char by char; kept here as the
+    /// oracle): strings holding brackets, braces, escapes and wide characters, empty and nested
+    /// arrays and objects, and a whole report.
     #[test]
-    fn inline_flat_arrays_matches_the_char_wise_version() {
+    fn pretty_flat_matches_pretty_then_joined() {
+        let same = |v: &serde_json::Value| {
+            let pretty = serde_json::to_string_pretty(v).expect("a value serializes");
+            let compact = serde_json::to_string(v).expect("a value serializes");
+            assert_eq!(pretty_flat(&compact), inline_flat_arrays_by_chars(&pretty));
+        };
         let cases = [
-            r#"{"a": [1, [2, 3]], "b": [{"c": [4]}], "d": "x[\"]{y", "e": ["ü]", "[{"]}"#,
-            r#"[[], [[]], [{}], [[{"k": "\\"}]], "tail"]"#,
-            "[\"unterminated",
-            "",
+            r#"{"a": [1, [2, 3]], "b": [{"c": [4]}], "d": "x[\"]{y:,", "e": ["ü]", "[{"]}"#,
+            r#"[[], [[]], [{}], [[{"k": "\\\\"}]], "tail", {}, {"x": {}, "y": []}]"#,
+            r#"{"n": null, "t": true, "f": -1.5e-7, "s": "", "o": {"p": {"q": [{"r": 1}]}}}"#,
+            "[]",
+            "{}",
+            "3",
         ];
         for c in cases {
-            let v: serde_json::Value = serde_json::from_str(c).unwrap_or(serde_json::Value::Null);
-            let pretty = serde_json::to_string_pretty(&v).expect("a value serializes");
-            for text in [c.to_string(), pretty] {
-                assert_eq!(
-                    inline_flat_arrays(&text),
-                    inline_flat_arrays_by_chars(&text)
-                );
-            }
+            same(&serde_json::from_str(c).expect("a valid case"));
         }
         let sc = two_robots();
         let run = Run {
@@ -735,11 +745,15 @@ mod tests {
             ..Default::default()
         };
         let report = RunReport::new(&sc, &[], &run, &verdict, Timings::default());
+        same(&serde_json::to_value(&report).expect("a report serializes"));
+        // And on the structs themselves, whose field order a `Value` would sort.
         let pretty = serde_json::to_string_pretty(&report).expect("a report serializes");
         assert_eq!(
-            inline_flat_arrays(&pretty),
-            inline_flat_arrays_by_chars(&pretty)
+            report.to_json(),
+            inline_flat_arrays_by_chars(&pretty) + "\n"
         );
+        let plan = PlanReport::new(&sc, &[], 0.0);
+        same(&serde_json::to_value(&plan).expect("a plan serializes"));
     }
 
     fn inline_flat_arrays_by_chars(pretty: &str) -> String {

@@ -22,51 +22,48 @@ pub(crate) fn push_f64(out: &mut String, x: f64) {
     }
     let mut buf = zmij::Buffer::new();
     let s = buf.format_finite(x);
-    // One scan of the short string: where the exponent starts, and how many significant
-    // digits come before it.
-    let (mut e, mut first, mut last, mut n) = (s.len(), None, 0, 0);
-    for (k, c) in s.bytes().enumerate() {
-        match c {
-            b'e' => {
-                e = k;
-                break;
-            }
-            b'1'..=b'9' => {
-                first.get_or_insert(n);
-                n += 1;
-                last = n;
-            }
-            b'0' => n += 1,
-            _ => {}
-        }
-    }
-    let digits = first.map_or(1, |f| last - f);
-    if may_tie(x, digits) {
+    // Ties need 16 digits or more, so a longer string; then the bits decide, and only the
+    // few they leave open are counted.
+    if s.len() > 15 && may_tie(x) && significant_digits(s) >= 16 {
         let _ = write!(out, "{x}");
         return;
     }
-    if e == s.len() {
-        out.push_str(s.strip_suffix(".0").unwrap_or(s));
-    } else {
-        push_expanded(out, &s[..e], &s[e + 1..]);
+    // An exponent, if any, is among the last five bytes (`e-324`).
+    let tail = s.len().saturating_sub(5);
+    match s.as_bytes()[tail..].iter().position(|&c| c == b'e') {
+        None => out.push_str(s.strip_suffix(".0").unwrap_or(s)),
+        Some(k) => push_expanded(out, &s[..tail + k], &s[tail + k + 1..]),
     }
 }
 
-/// Whether finite `x`, whose shortest round-trip string has `digits` significant digits,
-/// could lie exactly halfway between two such strings (where zmij and `{}` part ways).
+/// The significant digits of zmij's string: from the first nonzero digit to the last, before
+/// any exponent.
+fn significant_digits(s: &str) -> usize {
+    let mantissa = s.split('e').next().unwrap_or(s);
+    let digits = mantissa.bytes().filter(u8::is_ascii_digit);
+    let (mut first, mut last, mut n) = (None, 0, 0);
+    for c in digits {
+        n += 1;
+        if c != b'0' {
+            first.get_or_insert(n - 1);
+            last = n;
+        }
+    }
+    first.map_or(1, |f| last - f)
+}
+
+/// Whether finite `x` could lie exactly halfway between its two closest shortest round-trip
+/// strings, when that string has 16 digits or more (where zmij and `{}` part ways).
 /// Conservative: `true` for every tie, and for a few values that are none.
 ///
-/// Two strings of `digits` digits both within `x`'s rounding interval (an ulp wide, at most
-/// 2^-52 of `x`) are at most that far apart, 10^-digits of `x` at least: so 16 digits or
-/// more. And `x` halfway between them has an exact expansion of `digits + 1` significant
-/// digits. `x = m · 2^-q` (`m` odd) has exactly as many as `m · 5^q`, at least
-/// `(bits(m) - 1) · log10 2 + q · log10 5` (+1): 19 or more, no tie, when that bound reaches
-/// 18 (taken at 18.5, far above the estimate's rounding). Integers of 16 digits or more
-/// (2^53 and up) are left to `{}` whole.
-fn may_tie(x: f64, digits: usize) -> bool {
-    if digits <= 15 {
-        return false;
-    }
+/// Two strings of `d` digits both within `x`'s rounding interval (an ulp wide, at most 2^-52
+/// of `x`) are at most that far apart, 10^-d of `x` at least: so `d` is 16 or more. And `x`
+/// halfway between them has an exact expansion of `d + 1` significant digits, at most 18.
+/// `x = m · 2^-q` (`m` odd) has exactly as many as `m · 5^q`, at least `(bits(m) - 1) · log10 2
+/// + q · log10 5` (+1): 19 or more, no tie, when that bound reaches 18 (taken at 18.5, far
+/// above the estimate's rounding). Integers of 16 digits or more (2^53 and up) are left to
+/// `{}` whole.
+fn may_tie(x: f64) -> bool {
     let bits = x.to_bits();
     let (biased, frac) = ((bits >> 52) & 0x7ff, bits & ((1 << 52) - 1));
     let (m, e) = if biased == 0 {
