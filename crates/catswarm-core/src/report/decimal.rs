@@ -168,13 +168,15 @@ mod tests {
             let p = 10f64.powi(e);
             edge.extend([p, -p, p * 1.5, p * 0.999_999_999, p * 1.000_000_001]);
         }
-        for e in -1074..1024 {
-            let p = 2f64.powi(e);
-            edge.extend([
-                p,
-                f64::from_bits(p.to_bits() + 1),
-                f64::from_bits(p.to_bits() - 1),
-            ]);
+        // Every power of two, built from its bits (`powi` rounds the smallest to zero), and
+        // its neighbours.
+        for e in -1074i64..1024 {
+            let bits = if e < -1022 {
+                1u64 << (e + 1074)
+            } else {
+                ((e + 1023) as u64) << 52
+            };
+            edge.extend([bits - 1, bits, bits + 1].map(f64::from_bits));
         }
         edge.into_iter().for_each(same);
     }
