@@ -2,10 +2,13 @@
 //! `trajectories.csv` ([`trajectories_csv`]). No I/O: the CLI writes the strings.
 //!
 //! Numbers are written so that they re-read bit-identical: JSON through `serde_json` (shortest
-//! round-trip), CSV through Rust's `{}` for `f64` (also shortest round-trip, never an exponent).
+//! round-trip), CSV as Rust's `{}` writes `f64` (also shortest round-trip, never an exponent; `decimal`
+//! writes the same text faster).
 //! So `catswarm verify` on the files finds exactly what the in-process verifier found.
 
 use serde::Serialize;
+
+mod decimal;
 
 use crate::geometry::Point;
 use crate::offline::OfflinePath;
@@ -380,84 +383,118 @@ impl RobotPlan {
 /// round-trip); only whitespace outside strings changes.
 fn to_json<T: Serialize>(v: &T) -> String {
     // Serializing plain structs of numbers, strings and vectors cannot fail.
-    let pretty = serde_json::to_string_pretty(v).expect("a report serializes");
-    let mut s = inline_flat_arrays(&pretty);
+    let compact = serde_json::to_string(v).expect("a report serializes");
+    let mut s = pretty_flat(&compact);
     s.push('\n');
     s
 }
 
-/// Joins onto one line each array of `pretty` that contains no object.
-fn inline_flat_arrays(pretty: &str) -> String {
-    let b = pretty.as_bytes();
-    // Pass 1: for each `[`, whether an object opens before its `]`.
-    let mut flat = vec![false; b.len()];
+/// `compact` JSON (no whitespace outside strings, as serde_json writes it) laid out as
+/// serde_json's pretty printer does (two spaces a level, `"key": value`, `{}` and `[]` when
+/// empty), but each array that contains no object on one line, its items joined by `, `.
+/// What `to_string_pretty` and then joining the flat arrays gave (a test checks it on the
+/// reports), without the pretty text in between: at the ring of 1,000 that text was four times
+/// the report, nearly all of it indentation inside the offline paths.
+///
+/// Byte by byte: outside strings JSON is ASCII, so nothing outside a string can be part of a
+/// wider character; strings are copied whole.
+fn pretty_flat(compact: &str) -> String {
+    let b = compact.as_bytes();
+    // Pass 1: for the k-th `[` outside strings, whether no object opens before its `]`.
+    let mut flat: Vec<bool> = Vec::new();
     let mut stack: Vec<(usize, bool)> = Vec::new();
-    let mut in_str = false;
     let mut i = 0;
     while i < b.len() {
-        let c = b[i];
-        if in_str {
-            match c {
-                b'\\' => i += 1,
-                b'"' => in_str = false,
-                _ => {}
+        match b[i] {
+            b'"' => i = string_end(b, i),
+            b'[' => {
+                stack.push((flat.len(), false));
+                flat.push(false);
             }
-        } else {
-            match c {
-                b'"' => in_str = true,
-                b'[' => stack.push((i, false)),
-                b'{' => {
-                    if let Some(top) = stack.last_mut() {
+            b'{' => {
+                if let Some(top) = stack.last_mut() {
+                    top.1 = true;
+                }
+            }
+            b']' => {
+                if let Some((open, has_object)) = stack.pop() {
+                    flat[open] = !has_object;
+                    if let (true, Some(top)) = (has_object, stack.last_mut()) {
                         top.1 = true;
                     }
                 }
-                b']' => {
-                    if let Some((open, has_object)) = stack.pop() {
-                        flat[open] = !has_object;
-                        if let (true, Some(top)) = (has_object, stack.last_mut()) {
-                            top.1 = true;
-                        }
-                    }
-                }
-                _ => {}
             }
+            _ => {}
         }
         i += 1;
     }
-    // Pass 2: inside a flat array, drop whitespace outside strings; a comma gets one space.
-    let mut out = String::with_capacity(pretty.len());
-    let (mut depth, mut in_str, mut escaped) = (0usize, false, false);
-    for (i, ch) in pretty.char_indices() {
-        if in_str {
-            out.push(ch);
-            if escaped {
-                escaped = false;
-            } else if ch == '\\' {
-                escaped = true;
-            } else if ch == '"' {
-                in_str = false;
+    // Pass 2: lay out; inside a flat array (`inline` deep) only `,` changes, to `, `.
+    let mut out: Vec<u8> = Vec::with_capacity(b.len() + b.len() / 4);
+    let (mut level, mut inline, mut opened, mut i) = (0usize, 0usize, 0usize, 0usize);
+    let newline = |out: &mut Vec<u8>, level: usize| {
+        out.push(b'\n');
+        out.extend(std::iter::repeat_n(b' ', 2 * level));
+    };
+    while i < b.len() {
+        let c = b[i];
+        match c {
+            b'"' => {
+                let end = string_end(b, i).min(b.len() - 1);
+                out.extend_from_slice(&b[i..=end]);
+                i = end;
             }
-            continue;
+            b'[' if inline > 0 || flat.get(opened).copied().unwrap_or(true) => {
+                opened += 1;
+                inline += 1;
+                out.push(c);
+            }
+            b']' if inline > 0 => {
+                inline -= 1;
+                out.push(c);
+            }
+            b',' if inline > 0 => out.extend_from_slice(b", "),
+            _ if inline > 0 => out.push(c),
+            b'[' | b'{' => {
+                opened += usize::from(c == b'[');
+                out.push(c);
+                let close = if c == b'[' { b']' } else { b'}' };
+                if b.get(i + 1) == Some(&close) {
+                    out.push(close);
+                    i += 1;
+                } else {
+                    level += 1;
+                    newline(&mut out, level);
+                }
+            }
+            b']' | b'}' => {
+                level = level.saturating_sub(1);
+                newline(&mut out, level);
+                out.push(c);
+            }
+            b',' => {
+                out.push(c);
+                newline(&mut out, level);
+            }
+            b':' => out.extend_from_slice(b": "),
+            _ => out.push(c),
         }
-        match ch {
-            '"' => {
-                in_str = true;
-                out.push(ch);
-            }
-            '[' if depth > 0 || flat[i] => {
-                depth += 1;
-                out.push(ch);
-            }
-            ']' if depth > 0 => {
-                depth -= 1;
-                out.push(ch);
-            }
-            ',' if depth > 0 => out.push_str(", "),
-            c if depth > 0 && c.is_whitespace() => {}
-            c => out.push(c),
+        i += 1;
+    }
+    // Only ASCII bytes outside strings were added, and strings were copied whole.
+    String::from_utf8(out).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
+}
+
+/// The index of the `"` that closes the string opening at `b[open]` (`b.len()` if none).
+fn string_end(b: &[u8], open: usize) -> usize {
+    let mut i = open + 1;
+    while i < b.len() {
+        match b[i] {
+            b'\\' => i += 2,
+            b'"' => return i,
+            _ => i += 1,
         }
     }
-    out
+    b.len()
 }
 
 /// The positions the verifier checks, taken from a run: exactly those that [`trajectories_csv`]
@@ -506,14 +543,30 @@ pub const CSV_HEADER: &str = "step,agent,kind,x,y,mode";
 ///     "step,agent,kind,x,y,mode\n0,R1,robot,4,12.5,start\n1,R1,robot,4.5,13,path\n");
 /// ```
 pub fn trajectories_csv(sc: &Scenario, run: &Run) -> String {
-    use std::fmt::Write;
+    use decimal::{push_f64, push_usize};
     let names: Vec<String> = sc.robots.iter().map(|r| csv_field(&r.name)).collect();
     let blocks: Vec<String> = sc.moving.iter().map(|m| csv_field(&m.name)).collect();
     let rows = (run.steps + 1) * (names.len() + blocks.len());
-    let mut s = String::with_capacity(32 + rows * 32);
+    let mut s = String::with_capacity(32 + rows * 48);
     s.push_str(CSV_HEADER);
     s.push('\n');
+    // Each row as `{t},{name},robot,{x},{y},{mode}` would write it, without `write!`.
+    let row = |s: &mut String, t: &str, name: &str, kind: &str, p: Point, mode: &str| {
+        s.push_str(t);
+        s.push(',');
+        s.push_str(name);
+        s.push_str(kind);
+        push_f64(s, p.x);
+        s.push(',');
+        push_f64(s, p.y);
+        s.push(',');
+        s.push_str(mode);
+        s.push('\n');
+    };
+    let mut t_text = String::new();
     for t in 0..=run.steps {
+        t_text.clear();
+        push_usize(&mut t_text, t);
         for (i, name) in names.iter().enumerate() {
             let track = run.robots.get(i);
             let p = track
@@ -522,7 +575,7 @@ pub fn trajectories_csv(sc: &Scenario, run: &Run) -> String {
             let mode = track
                 .and_then(|k| at(&k.modes, t))
                 .map_or("wait", |m| m.as_str());
-            let _ = writeln!(s, "{t},{name},robot,{},{},{mode}", p.x, p.y);
+            row(&mut s, &t_text, name, ",robot,", p, mode);
         }
         for (i, name) in blocks.iter().enumerate() {
             let p = run
@@ -530,7 +583,7 @@ pub fn trajectories_csv(sc: &Scenario, run: &Run) -> String {
                 .get(i)
                 .and_then(|b| at(b, t))
                 .unwrap_or(sc.moving[i].center);
-            let _ = writeln!(s, "{t},{name},obstacle,{},{},moving", p.x, p.y);
+            row(&mut s, &t_text, name, ",obstacle,", p, "moving");
         }
     }
     s
@@ -650,11 +703,130 @@ mod tests {
     #[test]
     fn json_arrays_without_objects_sit_on_one_line() {
         let v = serde_json::json!({"a": [[1.0, 2.5], [3.0, 4.0]], "b": [{"c": ["x, ]y", "z\\\"["]}], "d": []});
-        let pretty = serde_json::to_string_pretty(&v).unwrap();
-        let s = inline_flat_arrays(&pretty);
+        let s = pretty_flat(&serde_json::to_string(&v).unwrap());
         assert!(s.contains("\"a\": [[1.0, 2.5], [3.0, 4.0]]"), "{s}");
         assert!(s.contains("\"c\": [\"x, ]y\", \"z\\\\\\\"[\"]"), "{s}");
         assert_eq!(serde_json::from_str::<serde_json::Value>(&s).unwrap(), v);
+    }
+
+    /// [`pretty_flat`] of the compact text against what it replaced (serde_json's pretty text,
+    /// then each array without an object joined onto one line, char by char; kept here as the
+    /// oracle): strings holding brackets, braces, escapes and wide characters, empty and nested
+    /// arrays and objects, and a whole report.
+    #[test]
+    fn pretty_flat_matches_pretty_then_joined() {
+        let same = |v: &serde_json::Value| {
+            let pretty = serde_json::to_string_pretty(v).expect("a value serializes");
+            let compact = serde_json::to_string(v).expect("a value serializes");
+            assert_eq!(pretty_flat(&compact), inline_flat_arrays_by_chars(&pretty));
+        };
+        let cases = [
+            r#"{"a": [1, [2, 3]], "b": [{"c": [4]}], "d": "x[\"]{y:,", "e": ["ü]", "[{"]}"#,
+            r#"[[], [[]], [{}], [[{"k": "\\\\"}]], "tail", {}, {"x": {}, "y": []}]"#,
+            r#"{"n": null, "t": true, "f": -1.5e-7, "s": "", "o": {"p": {"q": [{"r": 1}]}}}"#,
+            "[]",
+            "{}",
+            "3",
+        ];
+        for c in cases {
+            same(&serde_json::from_str(c).expect("a valid case"));
+        }
+        let sc = two_robots();
+        let run = Run {
+            steps: 1,
+            robots: vec![
+                track(&[(1.0, 2.0), (1.5, 2.5)], &[Mode::Start, Mode::Path]),
+                track(&[(3.0, 4.0), (3.0, 4.0)], &[Mode::Start, Mode::Wait]),
+            ],
+            ..Default::default()
+        };
+        let verdict = Verdict {
+            reached: vec![true, false],
+            ..Default::default()
+        };
+        let report = RunReport::new(&sc, &[], &run, &verdict, Timings::default());
+        same(&serde_json::to_value(&report).expect("a report serializes"));
+        // And on the structs themselves, whose field order a `Value` would sort.
+        let pretty = serde_json::to_string_pretty(&report).expect("a report serializes");
+        assert_eq!(
+            report.to_json(),
+            inline_flat_arrays_by_chars(&pretty) + "\n"
+        );
+        let plan = PlanReport::new(&sc, &[], 0.0);
+        same(&serde_json::to_value(&plan).expect("a plan serializes"));
+    }
+
+    fn inline_flat_arrays_by_chars(pretty: &str) -> String {
+        let b = pretty.as_bytes();
+        // Pass 1: for each `[`, whether an object opens before its `]`.
+        let mut flat = vec![false; b.len()];
+        let mut stack: Vec<(usize, bool)> = Vec::new();
+        let mut in_str = false;
+        let mut i = 0;
+        while i < b.len() {
+            let c = b[i];
+            if in_str {
+                match c {
+                    b'\\' => i += 1,
+                    b'"' => in_str = false,
+                    _ => {}
+                }
+            } else {
+                match c {
+                    b'"' => in_str = true,
+                    b'[' => stack.push((i, false)),
+                    b'{' => {
+                        if let Some(top) = stack.last_mut() {
+                            top.1 = true;
+                        }
+                    }
+                    b']' => {
+                        if let Some((open, has_object)) = stack.pop() {
+                            flat[open] = !has_object;
+                            if let (true, Some(top)) = (has_object, stack.last_mut()) {
+                                top.1 = true;
+                            }
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            i += 1;
+        }
+        // Pass 2: inside a flat array, drop whitespace outside strings; a comma gets one space.
+        let mut out = String::with_capacity(pretty.len());
+        let (mut depth, mut in_str, mut escaped) = (0usize, false, false);
+        for (i, ch) in pretty.char_indices() {
+            if in_str {
+                out.push(ch);
+                if escaped {
+                    escaped = false;
+                } else if ch == '\\' {
+                    escaped = true;
+                } else if ch == '"' {
+                    in_str = false;
+                }
+                continue;
+            }
+            match ch {
+                '"' => {
+                    in_str = true;
+                    out.push(ch);
+                }
+                '[' if depth > 0 || flat[i] => {
+                    depth += 1;
+                    out.push(ch);
+                }
+                ']' if depth > 0 => {
+                    depth -= 1;
+                    out.push(ch);
+                }
+                ',' if depth > 0 => out.push_str(", "),
+                c if depth > 0 && c.is_whitespace() => {}
+                c => out.push(c),
+            }
+        }
+        out
     }
 
     #[test]
