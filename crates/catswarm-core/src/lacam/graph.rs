@@ -17,6 +17,11 @@ pub(crate) struct Graph<'w> {
     /// Robots whose nodes are further apart than this (in cells, on either axis) cannot come
     /// closer than the separation within one step.
     pub reach: i64,
+    /// Robots whose nodes are further apart than this (cells, on either axis) conflict over a
+    /// step only by both ending on one node: at separation 0.7 or 1.0 with axis moves, 1 (a swap,
+    /// following a robot that turns), where [`Self::reach`] is 2. A check of a move may then ask
+    /// the one robot bound for its end node, and only the robots this near for the rest.
+    pub near: i64,
     /// Whether a robot may enter a node only behind one that leaves it straight on: true when
     /// following one that turns at right angles comes closer than the separation (on a unit
     /// grid, from `sep > 1/sqrt(2)`: robots as wide as a cell). PIBT then plans its pushes by
@@ -65,6 +70,7 @@ impl<'w> Graph<'w> {
             adj,
             sep,
             reach,
+            near: near_reach(ws, sep, reach),
             straight_only: turn < sep + crate::geometry::MARGIN,
             cell,
             near_conflict: conflict_table(h, sep),
@@ -110,10 +116,16 @@ impl<'w> Graph<'w> {
 
     /// Calls `f` for every node within [`Self::reach`] cells of `n` on both axes.
     #[inline]
-    pub fn around(&self, n: u32, mut f: impl FnMut(u32) -> bool) -> bool {
+    pub fn around(&self, n: u32, f: impl FnMut(u32) -> bool) -> bool {
+        self.around_within(n, self.reach, f)
+    }
+
+    /// Calls `f` for every node within `r` cells of `n` on both axes, while it returns true;
+    /// whether it always did.
+    #[inline]
+    pub fn around_within(&self, n: u32, r: i64, mut f: impl FnMut(u32) -> bool) -> bool {
         let (nx, ny) = (self.ws.nx as i64, self.ws.ny as i64);
         let (x, y) = (n as i64 % nx, n as i64 / nx);
-        let r = self.reach;
         for j in (y - r).max(0)..=(y + r).min(ny - 1) {
             for i in (x - r).max(0)..=(x + r).min(nx - 1) {
                 if !f((j * nx + i) as u32) {
@@ -145,6 +157,37 @@ impl<'w> Graph<'w> {
         }
         d
     }
+}
+
+/// [`Graph::near`]: the largest offset (cells, on either axis) between two robots' nodes at
+/// which a pair of one-cell moves (or waits) not ending on one node comes closer than `sep`,
+/// tried on the unit pattern within `reach` (a swap counts whatever the separation).
+fn near_reach(ws: &Workspace, sep: f64, reach: i64) -> i64 {
+    let r = ws.resolution;
+    let dirs: Vec<(i64, i64)> = crate::workspace::unit_moves(ws.moves())
+        .map(|p| (p.x.round() as i64, p.y.round() as i64))
+        .chain([(0, 0)])
+        .collect();
+    let pt = |x: i64, y: i64| Point::new(x as f64 * r, y as f64 * r);
+    let mut near = 0;
+    for ox in -reach..=reach {
+        for oy in -reach..=reach {
+            for &(ax, ay) in &dirs {
+                for &(bx, by) in &dirs {
+                    let (a1, b1) = ((ax, ay), (ox + bx, oy + by));
+                    if a1 == b1 {
+                        continue;
+                    }
+                    let swap = a1 == (ox, oy) && b1 == (0, 0);
+                    let d = closest_approach(pt(0, 0), pt(ax, ay), pt(ox, oy), pt(b1.0, b1.1));
+                    if swap || d < sep + crate::geometry::MARGIN {
+                        near = near.max(ox.abs().max(oy.abs()));
+                    }
+                }
+            }
+        }
+    }
+    near
 }
 
 /// Where the continuous test of robots `o` cells apart, moving by `ma` and `mb` cells, sits in the
@@ -191,6 +234,40 @@ fn conflict_table(h: f64, sep: f64) -> Option<Vec<bool>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The move checks that ask only the robot bound for a move's end node and the robots
+    /// within [`Graph::near`] are exact: beyond `near` (within reach) no pair of moves conflicts
+    /// unless both end on one node; and at the benchmark's widths `near` is 1 with axis moves.
+    #[test]
+    fn beyond_near_only_a_shared_end_node_conflicts() {
+        let sc = crate::Scenario::paper();
+        for moves in [4, 8] {
+            let ws = Workspace::with_moves(&sc.world, moves);
+            for sep in [0.0, 0.5, 0.7, 1.0, 1.5] {
+                let g = Graph::new(&ws, sep);
+                if moves == 4 && (sep == 0.7 || sep == 1.0) && ws.resolution == 1.0 {
+                    assert_eq!((g.near, g.reach), (1, 2));
+                }
+                let (x, y) = (ws.nx as u32 / 2, ws.ny as u32 / 2);
+                let a0 = y * ws.nx as u32 + x;
+                let far = |b: u32| {
+                    let dx = (b % ws.nx as u32).abs_diff(x) as i64;
+                    let dy = (b / ws.nx as u32).abs_diff(y) as i64;
+                    dx.max(dy) > g.near && dx.max(dy) <= g.reach
+                };
+                for b0 in (0..ws.len() as u32).filter(|&b| ws.free.data[b as usize] && far(b)) {
+                    for &a1 in g.neighbors(a0).iter().chain([&a0]) {
+                        for &b1 in g.neighbors(b0).iter().chain([&b0]) {
+                            assert!(
+                                a1 == b1 || !g.conflict(a0, a1, b0, b1),
+                                "sep {sep}: {a0}->{a1}, {b0}->{b1}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
 
     /// The table is a shortcut: for every pair of moves it covers, on a grid whose resolution is
     /// a power of two, it must answer what the continuous test answers.

@@ -22,6 +22,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::graph::Graph;
 use super::reserve::{FxMap, Reservations};
+use super::seen::Seen;
 use super::table::BlockTable;
 use crate::workspace::Node;
 
@@ -109,6 +110,7 @@ pub(crate) fn refine(
         spent: 0,
         cost: first_cost,
         blocks,
+        seen: Seen::new(g.ws.len()),
     };
     s.rng.set_stream(7);
     let mut rounds = 0;
@@ -213,6 +215,8 @@ struct Search<'a, 'g> {
     spent: u64,
     cost: u64,
     blocks: Option<AmongBlocks<'a>>,
+    /// The A*'s reached pairs, kept from one search to the next.
+    seen: Seen,
 }
 
 impl Search<'_, '_> {
@@ -351,12 +355,11 @@ impl Search<'_, '_> {
             let (path, spent) = space_time_astar(
                 &self.table,
                 self.dist,
-                i,
-                start(k),
-                self.goals[i as usize],
+                (i, start(k), self.goals[i as usize]),
                 limit,
                 left,
                 self.blocks,
+                &mut self.seen,
             );
             self.spent += spent;
             let Some(path) = path else {
@@ -384,16 +387,14 @@ impl Search<'_, '_> {
 /// against every robot in the table (space-time A*, the distance to the goal as heuristic, ties
 /// to the later step); `None` when there is none within `expansions`; with the nodes expanded.
 /// Among blocks only moves the table allows, and rest where it allows staying.
-#[allow(clippy::too_many_arguments)]
 fn space_time_astar(
     table: &Reservations<'_>,
     dist: &[Vec<u32>],
-    i: u32,
-    start: u32,
-    goal: u32,
+    (i, start, goal): (u32, u32, u32),
     limit: u64,
     expansions: u64,
     blocks: Option<AmongBlocks<'_>>,
+    seen: &mut Seen,
 ) -> (Option<Vec<u32>>, u64) {
     let d = &dist[i as usize];
     let free = table.free_from(i, goal);
@@ -405,16 +406,15 @@ fn space_time_astar(
     let f = |v: u32, t: u32| (t + d[v as usize]).max(free);
     // (f, later step first, node); parent of (t, v) is the node at t - 1.
     let mut open = BinaryHeap::new();
-    let mut parent: FxMap<u64, u32> = FxMap::default();
-    let key = |t: u32, v: u32| ((t as u64) << 32) | v as u64;
+    seen.begin(limit);
     open.push(Reverse((f(start, 0), Reverse(0u32), start)));
-    parent.insert(key(0, start), NONE);
+    seen.reach(0, start, NONE);
     let mut spent = 0;
     // Every way to (t, v) costs t: the first found is as good as any, and each is queued once.
     while let Some(Reverse((_, Reverse(t), v))) = open.pop() {
         spent += 1;
         if v == goal && t >= free {
-            return (Some(unwind(&parent, t, v)), spent);
+            return (Some(seen.unwind(t, v)), spent);
         }
         if spent >= expansions {
             break;
@@ -428,22 +428,10 @@ fn space_time_astar(
             {
                 continue;
             }
-            if let std::collections::hash_map::Entry::Vacant(e) = parent.entry(key(t + 1, w)) {
-                e.insert(v);
+            if seen.reach(t + 1, w, v) {
                 open.push(Reverse((fw, Reverse(t + 1), w)));
             }
         }
     }
     (None, spent)
-}
-
-fn unwind(parent: &FxMap<u64, u32>, mut t: u32, mut v: u32) -> Vec<u32> {
-    let mut path = vec![v];
-    while t > 0 {
-        v = parent[&(((t as u64) << 32) | v as u64)];
-        t -= 1;
-        path.push(v);
-    }
-    path.reverse();
-    path
 }

@@ -16,6 +16,7 @@ mod online;
 mod pibt;
 mod reserve;
 mod scatter;
+mod seen;
 mod table;
 
 pub use lns::{Refine, Refined, NEIGHBOURHOOD};

@@ -471,7 +471,18 @@ impl<'g> Pibt<'g> {
     /// the moves already chosen, and from where the others still to choose stand (so each of
     /// them can always stay), except the one on `to`, which is asked to move.
     fn compatible(&self, i: u32, from: u32, to: u32) -> bool {
-        self.g.around(from, |w| {
+        let mut r = self.g.reach;
+        if self.g.near < r {
+            // The robot bound for `to` (the one that has taken it), then only the robots near
+            // enough to conflict otherwise ([`Graph::near`]): the same answer as asking every
+            // robot within reach, in a third of the look-ups.
+            let k = self.occ_next[to as usize];
+            if k != NONE && k != i {
+                return false;
+            }
+            r = self.g.near;
+        }
+        self.g.around_within(from, r, |w| {
             let j = self.occ_now[w as usize];
             if j == NONE || j == i {
                 return true;

@@ -166,6 +166,19 @@ impl<'g> Reservations<'g> {
             let k = self.who(v, t);
             return u == v || k == NONE || k == i || self.node(k, t + 1) != u;
         }
+        if self.g.near < self.g.reach {
+            // The robot ending on `v` (the one robot there at `t + 1`, wherever it came from),
+            // then the few near enough to conflict otherwise ([`Graph::near`]): the same answer
+            // as asking every robot within reach, in a third of the look-ups at separation 1.0.
+            let j = self.who(v, t + 1);
+            if j != NONE && j != i {
+                return false;
+            }
+            return self.g.around_within(u, self.g.near, |w| {
+                let j = self.who(w, t);
+                j == NONE || j == i || !self.g.conflict(u, v, w, self.node(j, t + 1))
+            });
+        }
         self.g.around(u, |w| {
             let j = self.who(w, t);
             j == NONE || j == i || !self.g.conflict(u, v, w, self.node(j, t + 1))
