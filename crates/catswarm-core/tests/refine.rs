@@ -123,3 +123,28 @@ fn a_run_follows_the_refined_plan_and_verifies() {
         .sum();
     assert_eq!(soc, j.sum_of_costs);
 }
+
+/// Robots as wide as a cell: the refinement replans four robots at a time
+/// (`lacam::NEIGHBOURHOOD_WIDE`), and with the same A* expansions lowers the sum of costs
+/// further than with eight (issue 10, session 6).
+#[test]
+fn at_separation_one_the_refinement_lowers_random_32_32_10_with_200_robots_by_a_fifth() {
+    let sc = on_map("random-32-32-10", 200, 4, 1.0);
+    let ws = Workspace::for_scenario(&sc);
+    let (starts, goals) = nodes(&ws, &sc);
+    let fleet = Fleet::new(&ws, &goals, 1.0);
+    let plan = first_plan(&fleet, &starts, 1);
+    let before = cost(&plan, &goals);
+    let budget = Refine {
+        expansions: 1_000_000,
+        stop: None,
+    };
+    let (better, info) = fleet.refine(plan, 1, budget);
+    assert_safe(&ws, &better, 1.0);
+    let after = cost(&better, &goals);
+    eprintln!(
+        "first {before}, refined {after}, rounds {}, kept {}",
+        info.rounds, info.kept
+    );
+    assert!(after * 100 <= before * 80, "{before} -> {after}");
+}

@@ -29,6 +29,14 @@ use crate::workspace::Node;
 const NONE: u32 = u32::MAX;
 /// Robots replanned together.
 pub const NEIGHBOURHOOD: usize = 8;
+/// Robots replanned together without blocks when robots are as wide as a cell
+/// ([`Graph::straight_only`]; issue 10, session 6). There a round keeps far more often than at
+/// 0.7 (60% against 8% on random-32-32-10 × 200) and costs about eight times the expansions: with
+/// the same expansions four robots lowered the sum of costs further than eight on each instance
+/// tried (random-32-32-10, empty-32-32, warehouse-10-20-10-2-1 × 200: 4–8%), and on
+/// bench/reference.toml at 1.0 the median ratio to LaCAM3 too (docs/benchmarks.md, "Session 6,
+/// wide"); at 0.7 eight did as well or better on the 32 × 32 maps, so it stays.
+pub const NEIGHBOURHOOD_WIDE: usize = 4;
 /// Nodes one A* may expand before it gives up (the neighbourhood is then left as it was).
 const SEARCH_EXPANSIONS: u64 = 20_000;
 /// Expansions a round among blocks counts at least (see [`refine`]).
@@ -111,6 +119,11 @@ pub(crate) fn refine(
         cost: first_cost,
         blocks,
         seen: Seen::new(g.ws.len()),
+        size: if blocks.is_none() && g.straight_only {
+            NEIGHBOURHOOD_WIDE
+        } else {
+            NEIGHBOURHOOD
+        },
     };
     s.rng.set_stream(7);
     let mut rounds = 0;
@@ -217,6 +230,8 @@ struct Search<'a, 'g> {
     blocks: Option<AmongBlocks<'a>>,
     /// The A*'s reached pairs, kept from one search to the next.
     seen: Seen,
+    /// Robots per neighbourhood.
+    size: usize,
 }
 
 impl Search<'_, '_> {
@@ -261,7 +276,7 @@ impl Search<'_, '_> {
         let d = &self.dist[a as usize];
         let mut v = self.table.paths[a as usize][0];
         let mut t = 0;
-        while d[v as usize] > 0 && set.len() < NEIGHBOURHOOD {
+        while d[v as usize] > 0 && set.len() < self.size {
             let nb = self.table.g.neighbors(v);
             let best = nb.iter().map(|&w| d[w as usize]).min().unwrap_or(u32::MAX);
             let ways: Vec<u32> = nb
@@ -272,7 +287,7 @@ impl Search<'_, '_> {
             v = ways[self.rng.gen_range(0..ways.len())];
             t += 1;
             for j in [self.table.who(v, t), self.table.who(v, t - 1)] {
-                if j != NONE && !set.contains(&j) && set.len() < NEIGHBOURHOOD {
+                if j != NONE && !set.contains(&j) && set.len() < self.size {
                     set.push(j);
                 }
             }
@@ -293,13 +308,13 @@ impl Search<'_, '_> {
         let mut looked = 0;
         while let Some(v) = queue.pop_front() {
             looked += 1;
-            if set.len() >= NEIGHBOURHOOD || looked > 64 {
+            if set.len() >= self.size || looked > 64 {
                 break;
             }
             let mut here = self.table.robots_through(v);
             here.shuffle(&mut self.rng);
             for j in here {
-                if !set.contains(&j) && set.len() < NEIGHBOURHOOD {
+                if !set.contains(&j) && set.len() < self.size {
                     set.push(j);
                 }
             }
@@ -314,7 +329,7 @@ impl Search<'_, '_> {
 
     fn at_random(&mut self) -> Vec<u32> {
         let n = self.goals.len() as u32;
-        let k = NEIGHBOURHOOD.min(n as usize);
+        let k = self.size.min(n as usize);
         rand::seq::index::sample(&mut self.rng, n as usize, k)
             .iter()
             .map(|i| i as u32)
@@ -324,7 +339,7 @@ impl Search<'_, '_> {
     /// Tops the neighbourhood up with robots drawn at random.
     fn fill(&mut self, set: &mut Vec<u32>) {
         let n = self.goals.len() as u32;
-        let k = NEIGHBOURHOOD.min(n as usize);
+        let k = self.size.min(n as usize);
         while set.len() < k {
             let j = self.rng.gen_range(0..n);
             if !set.contains(&j) {

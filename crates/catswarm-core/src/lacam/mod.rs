@@ -19,7 +19,7 @@ mod scatter;
 mod seen;
 mod table;
 
-pub use lns::{Refine, Refined, NEIGHBOURHOOD};
+pub use lns::{Refine, Refined, NEIGHBOURHOOD, NEIGHBOURHOOD_WIDE};
 pub use monte_carlo::DRAWS;
 pub use online::{Cornered, Reason};
 pub use table::{BlockTable, MAX_HORIZON};

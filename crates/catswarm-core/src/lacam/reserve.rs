@@ -251,3 +251,62 @@ fn grid_rule(g: &Graph<'_>) -> bool {
     }
     true
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lacam::{Budget, Outcome};
+    use crate::workspace::Workspace;
+
+    /// The move check that asks the robot bound for the end node and then only the robots
+    /// within [`Graph::near`] answers what asking every robot within reach does, for every move
+    /// of every robot at every step of a joint plan at separation 1.0 (each robot taken out).
+    #[test]
+    fn the_near_move_check_answers_what_asking_every_robot_within_reach_does() {
+        let sc = crate::Scenario::paper();
+        let ws = Workspace::with_moves(&sc.world, 4);
+        let free: Vec<usize> = (0..ws.len()).filter(|&n| ws.free.data[n]).collect();
+        let k = 40.min(free.len() / 3);
+        let starts: Vec<usize> = (0..k).map(|i| free[i * free.len() / k]).collect();
+        let goals: Vec<usize> = (0..k)
+            .map(|i| free[(i * free.len() / k + 7) % free.len()])
+            .collect();
+        let budget = Budget {
+            robot_moves: 4_000_000,
+            retries: 0,
+            deadline: None,
+        };
+        let (Outcome::Solved(plan), _) = crate::lacam::solve(&ws, &starts, &goals, 1.0, 1, budget)
+        else {
+            panic!("no plan");
+        };
+        let g = Graph::new(&ws, 1.0);
+        assert!(g.near < g.reach && g.straight_only);
+        let full = |t: &Reservations<'_>, i: u32, s: u32, u: u32, v: u32| {
+            g.around(u, |w| {
+                let j = t.who(w, s);
+                j == NONE || j == i || !g.conflict(u, v, w, t.node(j, s + 1))
+            })
+        };
+        let mut checked = 0;
+        let mut refused = 0;
+        for i in (0..k as u32).step_by(3) {
+            let mut t = Reservations::new(&g, k);
+            for j in (0..k as u32).filter(|&j| j != i) {
+                t.insert(j, plan.iter().map(|c| c[j as usize] as u32).collect());
+            }
+            for s in 0..plan.len() as u32 {
+                for &u in &free {
+                    let u = u as u32;
+                    for &v in g.neighbors(u).iter().chain([&u]) {
+                        let ok = t.move_ok(i, s, u, v);
+                        assert_eq!(ok, full(&t, i, s, u, v), "robot {i} step {s}: {u}->{v}");
+                        checked += 1;
+                        refused += !ok as usize;
+                    }
+                }
+            }
+        }
+        assert!(checked > 10_000 && refused > 1_000, "{checked} {refused}");
+    }
+}
