@@ -115,6 +115,11 @@ impl Watch {
         }
         t - self.changed_at >= SETTLE_STEPS
     }
+
+    /// Counts step `t` as a change: the run is not settled while something is bound to change.
+    pub(super) fn hold(&mut self, t: usize) {
+        self.changed_at = t;
+    }
 }
 
 /// A point as messages write it: `[4, 2.5]`.

@@ -170,7 +170,17 @@ impl<'a> Online<'a> {
     pub(super) fn settled(&mut self, t: usize) -> bool {
         let pos: Vec<Point> = self.bots.iter().map(|b| b.pos).collect();
         let goals: Vec<Point> = self.bots.iter().map(|b| b.goal).collect();
-        self.watch.observe(t, &pos, &goals, &self.future[0])
+        let settled = self.watch.observe(t, &pos, &goals, &self.future[0]);
+        // A joint plan followed without blocks ends by itself (every robot home, or a partial
+        // plan's end, where the next search starts), but a robot may wait or shuttle over nodes
+        // it has stood on for more than `SETTLE_STEPS` of it while the others are home: the run
+        // must not end there (issue 10: warehouse-10-20-10-2-1 × 250 at separation 1.0 ended so
+        // at step 539 of a longer plan, one robot short).
+        if self.fleet.is_some() && !self.among && self.future[0].is_empty() {
+            self.watch.hold(t);
+            return false;
+        }
+        settled
     }
 
     /// Robots whose plan is a replanned route's first points get its next points (Step 6.6).
