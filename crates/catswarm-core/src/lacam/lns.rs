@@ -22,12 +22,21 @@ use rand_chacha::ChaCha8Rng;
 
 use super::graph::Graph;
 use super::reserve::{FxMap, Reservations};
+use super::seen::Seen;
 use super::table::BlockTable;
 use crate::workspace::Node;
 
 const NONE: u32 = u32::MAX;
 /// Robots replanned together.
 pub const NEIGHBOURHOOD: usize = 8;
+/// Robots replanned together without blocks when robots are as wide as a cell
+/// ([`Graph::straight_only`]; issue 10, session 6). There a round keeps far more often than at
+/// 0.7 (60% against 8% on random-32-32-10 × 200) and costs about eight times the expansions: with
+/// the same expansions four robots lowered the sum of costs further than eight on each instance
+/// tried (random-32-32-10, empty-32-32, warehouse-10-20-10-2-1 × 200: 4–8%), and on
+/// bench/reference.toml at 1.0 the median ratio to LaCAM3 too (docs/benchmarks.md, "Session 6,
+/// wide"); at 0.7 eight did as well or better on the 32 × 32 maps, so it stays.
+pub const NEIGHBOURHOOD_WIDE: usize = 4;
 /// Nodes one A* may expand before it gives up (the neighbourhood is then left as it was).
 const SEARCH_EXPANSIONS: u64 = 20_000;
 /// Expansions a round among blocks counts at least (see [`refine`]).
@@ -109,6 +118,12 @@ pub(crate) fn refine(
         spent: 0,
         cost: first_cost,
         blocks,
+        seen: Seen::new(g.ws.len()),
+        size: if blocks.is_none() && g.straight_only {
+            NEIGHBOURHOOD_WIDE
+        } else {
+            NEIGHBOURHOOD
+        },
     };
     s.rng.set_stream(7);
     let mut rounds = 0;
@@ -206,6 +221,10 @@ struct Search<'a, 'g> {
     spent: u64,
     cost: u64,
     blocks: Option<AmongBlocks<'a>>,
+    /// The A*'s reached pairs, kept from one search to the next.
+    seen: Seen,
+    /// Robots per neighbourhood.
+    size: usize,
 }
 
 impl Search<'_, '_> {
@@ -250,7 +269,7 @@ impl Search<'_, '_> {
         let d = &self.dist[a as usize];
         let mut v = self.table.paths[a as usize][0];
         let mut t = 0;
-        while d[v as usize] > 0 && set.len() < NEIGHBOURHOOD {
+        while d[v as usize] > 0 && set.len() < self.size {
             let nb = self.table.g.neighbors(v);
             let best = nb.iter().map(|&w| d[w as usize]).min().unwrap_or(u32::MAX);
             let ways: Vec<u32> = nb
@@ -261,7 +280,7 @@ impl Search<'_, '_> {
             v = ways[self.rng.gen_range(0..ways.len())];
             t += 1;
             for j in [self.table.who(v, t), self.table.who(v, t - 1)] {
-                if j != NONE && !set.contains(&j) && set.len() < NEIGHBOURHOOD {
+                if j != NONE && !set.contains(&j) && set.len() < self.size {
                     set.push(j);
                 }
             }
@@ -282,13 +301,13 @@ impl Search<'_, '_> {
         let mut looked = 0;
         while let Some(v) = queue.pop_front() {
             looked += 1;
-            if set.len() >= NEIGHBOURHOOD || looked > 64 {
+            if set.len() >= self.size || looked > 64 {
                 break;
             }
             let mut here = self.table.robots_through(v);
             here.shuffle(&mut self.rng);
             for j in here {
-                if !set.contains(&j) && set.len() < NEIGHBOURHOOD {
+                if !set.contains(&j) && set.len() < self.size {
                     set.push(j);
                 }
             }
@@ -303,7 +322,7 @@ impl Search<'_, '_> {
 
     fn at_random(&mut self) -> Vec<u32> {
         let n = self.goals.len() as u32;
-        let k = NEIGHBOURHOOD.min(n as usize);
+        let k = self.size.min(n as usize);
         rand::seq::index::sample(&mut self.rng, n as usize, k)
             .iter()
             .map(|i| i as u32)
@@ -313,7 +332,7 @@ impl Search<'_, '_> {
     /// Tops the neighbourhood up with robots drawn at random.
     fn fill(&mut self, set: &mut Vec<u32>) {
         let n = self.goals.len() as u32;
-        let k = NEIGHBOURHOOD.min(n as usize);
+        let k = self.size.min(n as usize);
         while set.len() < k {
             let j = self.rng.gen_range(0..n);
             if !set.contains(&j) {
@@ -344,12 +363,11 @@ impl Search<'_, '_> {
             let (path, spent) = space_time_astar(
                 &self.table,
                 self.dist,
-                i,
-                start(k),
-                self.goals[i as usize],
+                (i, start(k), self.goals[i as usize]),
                 limit,
                 left,
                 self.blocks,
+                &mut self.seen,
             );
             self.spent += spent;
             let Some(path) = path else {
@@ -377,16 +395,14 @@ impl Search<'_, '_> {
 /// against every robot in the table (space-time A*, the distance to the goal as heuristic, ties
 /// to the later step); `None` when there is none within `expansions`; with the nodes expanded.
 /// Among blocks only moves the table allows, and rest where it allows staying.
-#[allow(clippy::too_many_arguments)]
 fn space_time_astar(
     table: &Reservations<'_>,
     dist: &[Vec<u32>],
-    i: u32,
-    start: u32,
-    goal: u32,
+    (i, start, goal): (u32, u32, u32),
     limit: u64,
     expansions: u64,
     blocks: Option<AmongBlocks<'_>>,
+    seen: &mut Seen,
 ) -> (Option<Vec<u32>>, u64) {
     let d = &dist[i as usize];
     let free = table.free_from(i, goal);
@@ -402,16 +418,15 @@ fn space_time_astar(
     let f = |v: u32, t: u32| (t + d[v as usize]).max(free);
     // (f, later step first, node); parent of (t, v) is the node at t - 1.
     let mut open = BinaryHeap::new();
-    let mut parent: FxMap<u64, u32> = FxMap::default();
-    let key = |t: u32, v: u32| ((t as u64) << 32) | v as u64;
+    seen.begin(limit);
     open.push(Reverse((f(start, 0), Reverse(0u32), start)));
-    parent.insert(key(0, start), NONE);
+    seen.reach(0, start, NONE);
     let mut spent = 0;
     // Every way to (t, v) costs t: the first found is as good as any, and each is queued once.
     while let Some(Reverse((_, Reverse(t), v))) = open.pop() {
         spent += 1;
         if v == goal && t >= free {
-            return (Some(unwind(&parent, t, v)), spent);
+            return (Some(seen.unwind(t, v)), spent);
         }
         if spent >= expansions {
             break;
@@ -425,22 +440,10 @@ fn space_time_astar(
             {
                 continue;
             }
-            if let std::collections::hash_map::Entry::Vacant(e) = parent.entry(key(t + 1, w)) {
-                e.insert(v);
+            if seen.reach(t + 1, w, v) {
                 open.push(Reverse((fw, Reverse(t + 1), w)));
             }
         }
     }
     (None, spent)
-}
-
-fn unwind(parent: &FxMap<u64, u32>, mut t: u32, mut v: u32) -> Vec<u32> {
-    let mut path = vec![v];
-    while t > 0 {
-        v = parent[&(((t as u64) << 32) | v as u64)];
-        t -= 1;
-        path.push(v);
-    }
-    path.reverse();
-    path
 }

@@ -16,9 +16,10 @@ mod online;
 mod pibt;
 mod reserve;
 mod scatter;
+mod seen;
 mod table;
 
-pub use lns::{Refine, Refined, NEIGHBOURHOOD};
+pub use lns::{Refine, Refined, NEIGHBOURHOOD, NEIGHBOURHOOD_WIDE};
 pub use monte_carlo::DRAWS;
 pub use online::{Cornered, Reason};
 pub use table::{BlockTable, MAX_HORIZON};
