@@ -65,6 +65,11 @@ fn random_map_with_blocks(robots: usize, blocks: usize) -> Scenario {
 
 /// The bench's instance of `map` (tests/data), scen 1, 8 moves, separation 0.7, seed 1.
 fn map_with_blocks(map: &str, robots: usize, blocks: usize) -> Scenario {
+    map_with_blocks_at(map, robots, blocks, 0.7)
+}
+
+/// [`map_with_blocks`] at separation `sep`.
+fn map_with_blocks_at(map: &str, robots: usize, blocks: usize, sep: f64) -> Scenario {
     let inst = catswarm_core::bench::Instance {
         map: map.into(),
         scen_kind: "random".into(),
@@ -74,7 +79,7 @@ fn map_with_blocks(map: &str, robots: usize, blocks: usize) -> Scenario {
         seed: 1,
         moves: 8,
         method: catswarm_core::scenario::Method::Catswarm,
-        separation: catswarm_core::bench::Separation::new(0.7).unwrap(),
+        separation: catswarm_core::bench::Separation::new(sep).unwrap(),
         max_steps: None,
     };
     let read = |n: String| {
@@ -213,6 +218,46 @@ fn a_knot_at_a_rooms_doors_that_a_block_keeps_closing_is_undone_and_every_robot_
     assert!(verdict.violations.is_empty(), "{:?}", verdict.violations);
     assert!(rep.success(), "{:?}", rep.summary);
     assert!(rep.cornered.is_empty());
+}
+
+#[test]
+fn a_fleet_among_blocks_is_timed_to_be_home_together_at_a_step_the_table_sees() {
+    // random-32-32-10 × 100 with 10 blocks (the SoC / LB row, scen 1, separation 0.7):
+    // 35 goals lie in a block's lane, and every whole plan ended past the table's 62-step
+    // horizon, where it sees no block; it was cut when the table came to see that far, twelve
+    // times, and the run ended at step 697 (SoC / LB 13.2). The plan's end is now chosen within
+    // the horizon, at a step every goal is free, and the robots away then are planned again to
+    // be home by it (lacam/arrive.rs).
+    let sc = random_map_with_blocks(100, 10);
+    let ws = Workspace::for_scenario(&sc);
+    let lb = catswarm_core::bench::lower_bound(&ws, &sc.robots).unwrap();
+    let (_, verdict, rep) = run(&sc);
+    assert!(verdict.violations.is_empty(), "{:?}", verdict.violations);
+    assert!(rep.success(), "{:?}", rep.summary);
+    assert!(
+        rep.summary.steps <= 62,
+        "home at step {}",
+        rep.summary.steps
+    );
+    let ratio = rep.summary.sum_of_costs as f64 / lb as f64;
+    assert!(ratio <= 1.6, "SoC / LB {ratio:.2}");
+}
+
+#[test]
+fn a_followed_plan_whose_end_comes_into_the_tables_view_is_timed_again() {
+    // random-32-32-10 × 100 with 20 blocks, scen 1, separation 1.0: 89 of 100 home after
+    // 2,000 steps before, 139 robot-block violations. The first whole plan cannot be timed
+    // (at separation 1.0 the robots away at every end the table saw found no way home); the
+    // second can once the table sees its end, some steps after it was made.
+    let sc = map_with_blocks_at("random-32-32-10", 100, 20, 1.0);
+    let (_, verdict, rep) = run(&sc);
+    assert!(verdict.violations.is_empty(), "{:?}", verdict.violations);
+    assert!(rep.success(), "{:?}", rep.summary);
+    assert!(
+        rep.summary.steps <= 200,
+        "home at step {}",
+        rep.summary.steps
+    );
 }
 
 /// An empty 9 × 5 map.

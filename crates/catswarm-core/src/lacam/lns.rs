@@ -29,7 +29,7 @@ const NONE: u32 = u32::MAX;
 /// Robots replanned together.
 pub const NEIGHBOURHOOD: usize = 8;
 /// Nodes one A* may expand before it gives up (the neighbourhood is then left as it was).
-const SEARCH_EXPANSIONS: u64 = 20_000;
+pub(super) const SEARCH_EXPANSIONS: u64 = 20_000;
 /// Expansions a round among blocks counts at least (see [`refine`]).
 const ROUND_AMONG_BLOCKS: u64 = 1_000;
 /// How fast a way of drawing neighbourhoods forgets what it paid.
@@ -55,13 +55,13 @@ pub(crate) struct AmongBlocks<'t> {
 impl AmongBlocks<'_> {
     /// Whether the table allows the move `u`→`v` over the plan's step `t` → `t + 1`.
     #[inline]
-    fn allows(&self, t: u32, u: u32, v: u32) -> bool {
+    pub(super) fn allows(&self, t: u32, u: u32, v: u32) -> bool {
         self.table.allowed(t as usize + 1, u, v)
     }
 
     /// The first step from which a robot may rest on `goal` up to [`Self::rest_until`]: after
     /// the last step over which staying there is not allowed.
-    fn rest_from(&self, goal: u32) -> u32 {
+    pub(super) fn rest_from(&self, goal: u32) -> u32 {
         (1..=self.rest_until.min(self.table.horizon()))
             .rev()
             .find(|&s| !self.table.allowed(s, goal, goal))
@@ -158,7 +158,7 @@ pub(crate) fn refine(
 }
 
 /// Robot `i`'s path in `plan`, up to the step from which it rests on its goal.
-fn robot_path(plan: &[Vec<Node>], i: usize, goal: u32) -> Vec<u32> {
+pub(super) fn robot_path(plan: &[Vec<Node>], i: usize, goal: u32) -> Vec<u32> {
     let end = plan
         .iter()
         .rposition(|c| c[i] as u32 != goal)
@@ -171,7 +171,7 @@ fn total(table: &Reservations<'_>) -> u64 {
 }
 
 /// The table's paths as configurations, one per step, to the last arrival.
-fn configs(table: &Reservations<'_>) -> Vec<Vec<Node>> {
+pub(super) fn configs(table: &Reservations<'_>) -> Vec<Vec<Node>> {
     let len = table.paths.iter().map(Vec::len).max().unwrap_or(1);
     (0..len as u32)
         .map(|t| {
@@ -184,7 +184,7 @@ fn configs(table: &Reservations<'_>) -> Vec<Vec<Node>> {
 
 /// Every move an edge (or a wait) and every pair of moves keeping the rule, at every step; among
 /// blocks, every move one the table allows.
-fn valid(table: &Reservations<'_>, blocks: Option<AmongBlocks<'_>>) -> bool {
+pub(super) fn valid(table: &Reservations<'_>, blocks: Option<AmongBlocks<'_>>) -> bool {
     let g = table.g;
     let len = table.paths.iter().map(Vec::len).max().unwrap_or(1) as u32;
     (0..len.saturating_sub(1)).all(|t| {

@@ -9,6 +9,7 @@
 //! constraints, in the end over every successor, makes the method complete: on a finite grid it
 //! finds a plan whenever one exists, given the budget. Seeded: the same input, the same plan.
 
+mod arrive;
 mod graph;
 mod lns;
 mod monte_carlo;
@@ -208,6 +209,19 @@ impl<'w> Fleet<'w> {
             budget,
             Some(blocks),
         )
+    }
+
+    /// `plan` (a whole plan of [`Self::solve_among`] with `table`) ending instead at a step
+    /// the table sees, with every robot home then ([`arrive`]); `None` when it ends there
+    /// already or no such end was found within `budget`.
+    pub fn arrive_among(
+        &self,
+        plan: &[Vec<Node>],
+        table: &BlockTable,
+        budget: Refine,
+    ) -> Option<Vec<Vec<Node>>> {
+        let goals: Vec<u32> = self.goals.iter().map(|&v| v as u32).collect();
+        arrive::arrive(&self.g, &self.dist, &goals, plan, table, budget).0
     }
 
     /// What the step from configuration `cur` to `next` costs plus what is left (the

@@ -10,6 +10,8 @@
 //! when a block would cut it the fleet is planned again from where it stands, with the table;
 //! the reactive layer is not needed.
 
+use std::time::Instant;
+
 use crate::geometry::Point;
 use crate::lacam::{self, Among, BlockTable, Budget, Fleet, Outcome, Until};
 use crate::online::bot::Bot;
@@ -96,6 +98,12 @@ pub(crate) const SEARCH_CONFIGS: u64 = 4_000;
 /// made a run that never ends, empty-32-32 × 100 with 20 blocks at 1.0, 3 times slower).
 pub(crate) const REFINE_AMONG_PER_AWAY: u64 = 5_000;
 pub(crate) const REFINE_AMONG_PER_ROBOT: u64 = 1_000;
+/// A* expansions per robot of the fleet that timing a whole plan's end among blocks may make
+/// ([`Fleet::arrive_among`]; deterministic).
+pub(crate) const ARRIVE_PER_ROBOT: u64 = 1_000;
+/// Steps between two tries at timing the end of a followed whole plan that ends past the
+/// table's horizon ([`Planner::arrive_again`]).
+pub(crate) const ARRIVE_EVERY: usize = 8;
 /// Configurations a safe search may generate.
 pub(crate) const SAFE_CONFIGS: u64 = 64;
 /// The share of the time left before the deadline one whole search among blocks may take.
@@ -326,6 +334,8 @@ impl<'w> Planner<'w> {
         }
         if self.among.is_none() {
             self.among = self.plan_among(t, sc, &cur, table, deadline);
+        } else if t % ARRIVE_EVERY == 0 {
+            self.arrive_again(&cur, table, deadline);
         }
         // A plan of the start alone (every robot home already) has no step: PIBT's step below
         // keeps them there, or takes them out of a block's way.
@@ -376,6 +386,26 @@ impl<'w> Planner<'w> {
             };
         }
         Some((next.iter().map(|&v| ws.node_point(v)).collect(), cornered))
+    }
+
+    /// The whole plan being followed, when it ends past the table's horizon, ending instead
+    /// at a step the table now sees with every robot home ([`Fleet::arrive_among`]): the table
+    /// sees further each step, and the end it sees may be one the plan can be timed to.
+    fn arrive_again(&mut self, cur: &[Node], table: &BlockTable, deadline: Option<Instant>) {
+        let (Some(fleet), Some((plan, at, true))) = (self.fleet.as_ref(), self.among.as_ref())
+        else {
+            return;
+        };
+        if plan[*at] != cur {
+            return;
+        }
+        let budget = lacam::Refine {
+            expansions: ARRIVE_PER_ROBOT * cur.len() as u64,
+            stop: deadline,
+        };
+        if let Some(c) = fleet.arrive_among(&plan[*at..], table, budget) {
+            self.among = Some((c, 0, true));
+        }
     }
 
     /// A plan from `cur` among the blocks: a whole one when the budget allows (at most every
@@ -431,6 +461,13 @@ impl<'w> Planner<'w> {
                             .min(REFINE_AMONG_PER_ROBOT * n),
                         stop: deadline,
                     };
+                    // First the end: every robot home at a step the table sees, if the plan
+                    // ends past it (lacam/arrive.rs); then the refinement, up to that end.
+                    let arrive = lacam::Refine {
+                        expansions: ARRIVE_PER_ROBOT * n,
+                        stop: deadline,
+                    };
+                    let c = fleet.arrive_among(&c, table, arrive).unwrap_or(c);
                     let (c, _) = fleet.refine_among(c, table, seed, refine);
                     return Some((c, 0, true));
                 }
