@@ -8,13 +8,14 @@
 //! chance; its search ends past the horizon, where it sees no block, and the plan is cut when the
 //! table comes to see that far (random-32-32-10, 100 robots, 10 blocks: every whole plan was 65
 //! steps long with the 62-step table, cut at its 56th, twelve times, the run ended at step 697).
-//! Here a step `s` within the horizon is chosen at which most robots of the plan are home
-//! already; the plan is kept up to `s`, and each robot away from its goal at `s` is planned again
-//! from a few steps before `s` by space-time A* against the others ([`astar_from`], `lns`'s A*
-//! from a later start) to arrive by `s` and rest on its goal up to `s` where the table lets it
-//! stay. The plan then ends at `s` with every robot home, every step of it checked against the
-//! blocks (and once more whole, as the refinement checks its plans). A plan being followed is
-//! timed again now and then (`fleet::ARRIVE_EVERY`): the table sees further each step.
+//! Here a step `s` within the horizon is chosen, the earliest at which no robot away from its
+//! goal in the plan has that goal cut by a block; the plan is kept up to `s`, and each robot away
+//! from its goal at `s` is planned again from a few steps before `s` by space-time A* against the
+//! others ([`astar_from`], `lns`'s A* from a later start) to arrive by `s` and rest on its goal
+//! up to `s` where the table lets it stay. The plan then ends at `s` with every robot home, every
+//! step of it checked against the blocks (and once more whole, as the refinement checks its
+//! plans). A plan being followed is timed again now and then (`fleet::ARRIVE_EVERY`): the table
+//! sees further each step.
 
 use std::cmp::Reverse;
 use std::collections::hash_map::Entry;
@@ -27,7 +28,7 @@ use super::reserve::{FxMap, Reservations};
 use super::table::BlockTable;
 use crate::workspace::Node;
 
-/// End steps tried, fewest robots away first.
+/// End steps tried, earliest first.
 const TRIES: usize = 6;
 
 /// `plan` (from the fleet's configuration now to every robot home, ending past `table`'s horizon)
@@ -76,13 +77,14 @@ pub(crate) fn arrive(
             .iter()
             .all(|&i| table.allowed(s, goals[i as usize], goals[i as usize]))
     };
-    let mut ends: Vec<(usize, usize)> = (soonest..=checked.min(last - 1))
+    // Earliest first: an earlier end is a shorter run and a lower sum of costs (ordered by the
+    // fewest robots away instead, the SoC row at 0.7, random-32-32-10 × 100 with 10
+    // blocks, scen 1-5, had a median SoC / LB of 1.61, 1.36 this way).
+    let ends: Vec<usize> = (soonest..=checked.min(last - 1))
         .filter(|&s| open_at(s))
-        .map(|s| (away(s).len(), s))
         .collect();
-    ends.sort_unstable();
     let mut spent = 0;
-    for &(_, s) in ends.iter().take(TRIES) {
+    for &s in ends.iter().take(TRIES) {
         if spent >= budget.expansions || budget.stop.is_some_and(|d| Instant::now() >= d) {
             break;
         }
