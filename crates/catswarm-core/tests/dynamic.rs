@@ -70,10 +70,15 @@ fn map_with_blocks(map: &str, robots: usize, blocks: usize) -> Scenario {
 
 /// [`map_with_blocks`] at separation `sep`.
 fn map_with_blocks_at(map: &str, robots: usize, blocks: usize, sep: f64) -> Scenario {
+    map_scen_with_blocks(map, 1, robots, blocks, sep)
+}
+
+/// [`map_with_blocks_at`] with the .scen file `scen`.
+fn map_scen_with_blocks(map: &str, scen: u32, robots: usize, blocks: usize, sep: f64) -> Scenario {
     let inst = catswarm_core::bench::Instance {
         map: map.into(),
         scen_kind: "random".into(),
-        scen: 1,
+        scen,
         robots,
         blocks,
         seed: 1,
@@ -244,17 +249,34 @@ fn a_fleet_among_blocks_is_timed_to_be_home_together_at_a_step_the_table_sees() 
 }
 
 #[test]
-fn a_followed_plan_whose_end_comes_into_the_tables_view_is_timed_again() {
+fn a_fleet_at_separation_1_among_20_blocks_gets_every_robot_home() {
     // random-32-32-10 × 100 with 20 blocks, scen 1, separation 1.0: 89 of 100 home after
-    // 2,000 steps before, 139 robot-block violations. The first whole plan cannot be timed
-    // (at separation 1.0 the robots away at every end the table saw found no way home); the
-    // second can once the table sees its end, some steps after it was made.
+    // 2,000 steps before, 139 robot-block violations. The first whole plan's end cannot be
+    // timed (at separation 1.0 the robots away at each end tried found no way home beside the
+    // others); the second plan's can, and every robot is home at step 88.
     let sc = map_with_blocks_at("random-32-32-10", 100, 20, 1.0);
     let (_, verdict, rep) = run(&sc);
     assert!(verdict.violations.is_empty(), "{:?}", verdict.violations);
     assert!(rep.success(), "{:?}", rep.summary);
     assert!(
         rep.summary.steps <= 200,
+        "home at step {}",
+        rep.summary.steps
+    );
+}
+
+#[test]
+fn a_followed_plan_whose_end_comes_into_the_tables_view_is_timed_again() {
+    // random-32-32-10 × 100 with 10 blocks, scen 2, separation 1.0: the first whole plan's end
+    // cannot be timed when it is made; tried again as the plan is followed and the table sees
+    // further (every 8 steps), it is, and every robot is home at step 50 (at step 94 without
+    // the second try, as before this branch).
+    let sc = map_scen_with_blocks("random-32-32-10", 2, 100, 10, 1.0);
+    let (_, verdict, rep) = run(&sc);
+    assert!(verdict.violations.is_empty(), "{:?}", verdict.violations);
+    assert!(rep.success(), "{:?}", rep.summary);
+    assert!(
+        rep.summary.steps <= 70,
         "home at step {}",
         rep.summary.steps
     );
