@@ -65,16 +65,26 @@ fn random_map_with_blocks(robots: usize, blocks: usize) -> Scenario {
 
 /// The bench's instance of `map` (tests/data), scen 1, 8 moves, separation 0.7, seed 1.
 fn map_with_blocks(map: &str, robots: usize, blocks: usize) -> Scenario {
+    map_with_blocks_at(map, robots, blocks, 0.7)
+}
+
+/// [`map_with_blocks`] at separation `sep`.
+fn map_with_blocks_at(map: &str, robots: usize, blocks: usize, sep: f64) -> Scenario {
+    map_scen_with_blocks(map, 1, robots, blocks, sep)
+}
+
+/// [`map_with_blocks_at`] with the .scen file `scen`.
+fn map_scen_with_blocks(map: &str, scen: u32, robots: usize, blocks: usize, sep: f64) -> Scenario {
     let inst = catswarm_core::bench::Instance {
         map: map.into(),
         scen_kind: "random".into(),
-        scen: 1,
+        scen,
         robots,
         blocks,
         seed: 1,
         moves: 8,
         method: catswarm_core::scenario::Method::Catswarm,
-        separation: catswarm_core::bench::Separation::new(0.7).unwrap(),
+        separation: catswarm_core::bench::Separation::new(sep).unwrap(),
         max_steps: None,
     };
     let read = |n: String| {
@@ -213,6 +223,63 @@ fn a_knot_at_a_rooms_doors_that_a_block_keeps_closing_is_undone_and_every_robot_
     assert!(verdict.violations.is_empty(), "{:?}", verdict.violations);
     assert!(rep.success(), "{:?}", rep.summary);
     assert!(rep.cornered.is_empty());
+}
+
+#[test]
+fn a_fleet_among_blocks_is_timed_to_be_home_together_at_a_step_the_table_sees() {
+    // random-32-32-10 × 100 with 10 blocks (the SoC / LB row, scen 1, separation 0.7):
+    // 35 goals lie in a block's lane, and every whole plan ended past the table's 62-step
+    // horizon, where it sees no block; it was cut when the table came to see that far, twelve
+    // times, and the run ended at step 697 (SoC / LB 13.2). The plan's end is now chosen within
+    // the horizon, at a step every goal is free, and the robots away then are planned again to
+    // be home by it (lacam/arrive.rs).
+    let sc = random_map_with_blocks(100, 10);
+    let ws = Workspace::for_scenario(&sc);
+    let lb = catswarm_core::bench::lower_bound(&ws, &sc.robots).unwrap();
+    let (_, verdict, rep) = run(&sc);
+    assert!(verdict.violations.is_empty(), "{:?}", verdict.violations);
+    assert!(rep.success(), "{:?}", rep.summary);
+    assert!(
+        rep.summary.steps <= 62,
+        "home at step {}",
+        rep.summary.steps
+    );
+    let ratio = rep.summary.sum_of_costs as f64 / lb as f64;
+    assert!(ratio <= 1.6, "SoC / LB {ratio:.2}");
+}
+
+#[test]
+fn a_fleet_at_separation_1_among_20_blocks_gets_every_robot_home() {
+    // random-32-32-10 × 100 with 20 blocks, scen 1, separation 1.0: 89 of 100 home after
+    // 2,000 steps before, 139 robot-block violations. The first whole plan's end cannot be
+    // timed (at separation 1.0 the robots away at each end tried found no way home beside the
+    // others); the second plan's can, and every robot is home at step 88.
+    let sc = map_with_blocks_at("random-32-32-10", 100, 20, 1.0);
+    let (_, verdict, rep) = run(&sc);
+    assert!(verdict.violations.is_empty(), "{:?}", verdict.violations);
+    assert!(rep.success(), "{:?}", rep.summary);
+    assert!(
+        rep.summary.steps <= 200,
+        "home at step {}",
+        rep.summary.steps
+    );
+}
+
+#[test]
+fn a_followed_plan_whose_end_comes_into_the_tables_view_is_timed_again() {
+    // random-32-32-10 × 100 with 10 blocks, scen 2, separation 1.0: the first whole plan's end
+    // cannot be timed when it is made; tried again as the plan is followed and the table sees
+    // further (every 8 steps), it is, and every robot is home at step 50 (at step 94 without
+    // the second try, as before this branch).
+    let sc = map_scen_with_blocks("random-32-32-10", 2, 100, 10, 1.0);
+    let (_, verdict, rep) = run(&sc);
+    assert!(verdict.violations.is_empty(), "{:?}", verdict.violations);
+    assert!(rep.success(), "{:?}", rep.summary);
+    assert!(
+        rep.summary.steps <= 70,
+        "home at step {}",
+        rep.summary.steps
+    );
 }
 
 /// An empty 9 × 5 map.
