@@ -197,6 +197,8 @@ fn bench_row(robots: usize, blocks: usize, moves: u8, seconds: f64) -> catswarm_
         peak_rss_mb: None,
         first_sum_of_costs: None,
         first_seconds: None,
+        surrounded: 0,
+        crowded: 0,
     }
 }
 

@@ -215,6 +215,11 @@ pub struct Row {
     /// the search's start (beyond the contract; `None` without a static joint plan).
     pub first_sum_of_costs: Option<u64>,
     pub first_seconds: Option<f64>,
+    /// Robot–block hits the grid planner named (report.json's `cornered`), by reason:
+    /// `surrounded` (no move open to the robot was clear) and `crowded` (clear moves were held
+    /// by other robots: a defect of the plan).
+    pub surrounded: usize,
+    pub crowded: usize,
 }
 
 impl Row {
@@ -283,6 +288,8 @@ fn run_timed(inst: &Instance, sc: &Scenario, time_limit: Option<Duration>) -> (R
         peak_rss_mb: None,
         first_sum_of_costs: None,
         first_seconds: None,
+        surrounded: 0,
+        crowded: 0,
     };
     let Ok(paths) = planned else {
         return (row, ws);
@@ -309,6 +316,12 @@ fn run_timed(inst: &Instance, sc: &Scenario, time_limit: Option<Duration>) -> (R
     row.first_sum_of_costs = run.joint_plan.map(|j| j.first_sum_of_costs);
     row.first_seconds = run.joint_plan.map(|j| j.first_seconds);
     row.makespan = s.makespan;
+    let named = |r: crate::lacam::Reason| {
+        let r = r.as_str();
+        run.cornered.iter().filter(|c| c.reason == r).count()
+    };
+    row.surrounded = named(crate::lacam::Reason::Surrounded);
+    row.crowded = named(crate::lacam::Reason::Crowded);
     row.steps = s.steps;
     row.status = if timed_out {
         Status::Timeout

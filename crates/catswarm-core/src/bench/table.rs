@@ -5,7 +5,7 @@ use std::fmt::Write;
 use super::Row;
 
 /// The header of `results.csv`.
-pub const RESULTS_HEADER: &str = "map,scen,robots,blocks,seed,moves,method,separation,status,reached,violations,deadlocks_resolved,sum_of_costs,makespan,lower_bound,soc_ratio,offline_seconds,online_seconds,peak_rss_mb,first_sum_of_costs,first_seconds";
+pub const RESULTS_HEADER: &str = "map,scen,robots,blocks,seed,moves,method,separation,status,reached,violations,deadlocks_resolved,sum_of_costs,makespan,lower_bound,soc_ratio,offline_seconds,online_seconds,peak_rss_mb,first_sum_of_costs,first_seconds,surrounded,crowded";
 
 /// A CSV field, quoted when it holds a comma, a quote or a line break.
 fn field(s: &str) -> String {
@@ -23,7 +23,8 @@ fn opt<T: std::fmt::Display>(v: Option<T>) -> String {
 /// `results.csv`: the header, then one row per instance in the order given. Empty cells:
 /// `makespan` when some robot did not arrive, `soc_ratio` likewise, `lower_bound` when a goal is
 /// unreachable, `peak_rss_mb` when it was not measured, `first_sum_of_costs` and `first_seconds`
-/// (the grid planner's first solution, before its refinement) without a static joint plan.
+/// (the grid planner's first solution, before its refinement) without a static joint plan;
+/// `surrounded` and `crowded` count the robot–block hits the grid planner named, by reason.
 pub fn results_csv(rows: &[Row]) -> String {
     let mut s = String::with_capacity(64 * (rows.len() + 1));
     s.push_str(RESULTS_HEADER);
@@ -32,7 +33,7 @@ pub fn results_csv(rows: &[Row]) -> String {
         let i = &r.instance;
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.6},{:.6},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.6},{:.6},{},{},{},{},{}",
             field(&i.map),
             field(&i.scen_label()),
             i.robots,
@@ -54,6 +55,8 @@ pub fn results_csv(rows: &[Row]) -> String {
             opt(r.peak_rss_mb.map(|x| format!("{x:.1}"))),
             opt(r.first_sum_of_costs),
             opt(r.first_seconds.map(|x| format!("{x:.6}"))),
+            r.surrounded,
+            r.crowded,
         );
     }
     s
