@@ -284,3 +284,58 @@ fn a_robot_no_plan_could_save_is_named_with_the_reason() {
     let json = rep.to_json();
     assert!(json.contains("\"cornered\"") && json.contains("surrounded"));
 }
+
+#[test]
+fn the_last_resort_does_not_push_a_robot_out_of_a_clear_stay_into_a_blocks_way() {
+    // R2 stands on its goal (3, 2); its one other move, on to (4, 2), meets M1 coming down
+    // into (4, 2). R1, behind it at (2, 2), must leave: M2 drives into its node from (1, 1).
+    // R1's clear moves are onto R2's node (towards R1's goal, (4, 2)) and down to (2, 3). The
+    // last resort's PIBT step, R1 first (it must leave), took R2's node and pushed R2 into M1
+    // (`crowded`: R2's stay was clear). The robots a pass leaves in a block's way now decide
+    // first in another pass: R2 stays, R1 steps down, neither is hit.
+    let map = "type octile\nheight 5\nwidth 6\nmap\n@@@@@@\n@.@@.@\n@....@\n@@.@.@\n@@@@@@\n";
+    let text = "seed = 1\n[workspace]\nmap = \"map.map\"\n[sim]\nrobot_separation = 0.7\n\
+        [[robots]]\nname = \"R1\"\nstart = [2.0, 2.0]\ngoal = [4.0, 2.0]\n\
+        [[robots]]\nname = \"R2\"\nstart = [3.0, 2.0]\ngoal = [3.0, 2.0]\n";
+    let sc = load(text, Some(map));
+    let ws = Workspace::for_scenario(&sc);
+    let (cur, goals) = crate::common::nodes(&ws, &sc);
+    let p = |x: f64, y: f64| Point::new(x, y);
+    // The blocks over the coming step, as the table would foresee them.
+    let future = vec![
+        vec![p(4.0, 1.0), p(1.0, 1.0)],
+        vec![p(4.0, 2.0), p(2.0, 2.0)],
+    ];
+    let half = vec![p(0.5, 0.5); 2];
+    let table = BlockTable::new(&ws, &future, &half, sc.sim.obstacle_clearance);
+    let at = |x: f64, y: f64| ws.node_at(p(x, y)).unwrap() as u32;
+    let (c32, g32) = (cur[0] as u32, cur[1] as u32);
+    assert!(!table.clear(1, c32, c32), "R1 must leave");
+    assert!(table.clear(1, c32, g32) && table.clear(1, c32, at(2.0, 3.0)));
+    assert!(table.clear(1, g32, g32) && !table.clear(1, g32, at(4.0, 2.0)));
+    let fleet = Fleet::new(&ws, &goals, sc.sim.robot_separation);
+    let priority = fleet.first_priority(&cur);
+    for seed in 1..=5 {
+        let next = fleet.cornered_step(&cur, &table, &priority, seed);
+        let as32 = |c: &[Node]| c.iter().map(|&v| v as u32).collect::<Vec<u32>>();
+        let hit = fleet.uncleared(&as32(&cur), &as32(&next), &table);
+        assert!(
+            hit.is_empty(),
+            "seed {seed}: {next:?} leaves {hit:?} in a block's way"
+        );
+        assert_eq!(next[1], goals[1], "seed {seed}: R2 stays on its goal");
+        let sep = brute_sep(&ws, &cur, &next);
+        assert!(sep >= sc.sim.robot_separation, "seed {seed}: {sep}");
+    }
+}
+
+/// The least distance between the two robots over the step `cur` → `next` (linear motion).
+fn brute_sep(ws: &Workspace, cur: &[Node], next: &[Node]) -> f64 {
+    (0..=100)
+        .map(|k| {
+            let t = k as f64 / 100.0;
+            let at = |i: usize| ws.node_point(cur[i]) * (1.0 - t) + ws.node_point(next[i]) * t;
+            at(0).distance(at(1))
+        })
+        .fold(f64::INFINITY, f64::min)
+}

@@ -238,6 +238,25 @@ impl<'w> Fleet<'w> {
         (outcome, spent, nearest)
     }
 
+    /// [`Self::solve_among`], and when the search does not reach its end (a safe plan's steps:
+    /// [`Until::Steps`]), the deepest partial plan it found: the steps from `starts` to the
+    /// deepest configuration it visited (of equals, the nearest the goals; `None` when none was
+    /// deeper than the start). Every move of it is one the table allows, so its first step
+    /// keeps every robot that could be kept clear (and out of the blocks' traps) so, where the
+    /// last resort ([`Self::cornered_step`]) would not.
+    pub fn solve_among_or_deepest(
+        &self,
+        starts: &[Node],
+        seed: u64,
+        budget: Budget,
+        among: Among<'_>,
+    ) -> (Outcome, u64, Option<Vec<Vec<Node>>>) {
+        let mut deepest = None;
+        let (outcome, spent) =
+            self.solve_with(starts, seed, budget, Some(among), Some(&mut deepest));
+        (outcome, spent, deepest)
+    }
+
     /// [`Self::solve`], among the moving blocks when `among` is given.
     pub fn solve_among(
         &self,
@@ -399,7 +418,7 @@ fn search(
     let mut open: Vec<u32> = vec![0];
     let mut fixed: Vec<(u32, u32)> = Vec::new();
     let mut rounds: u64 = 0;
-    let mut near = nearest.map(|out| Nearest::new(out, dist, &visits[0].config));
+    let mut near = nearest.map(|out| Nearest::new(out, dist, &visits[0].config, table.is_some()));
 
     while let Some(&top) = open.last() {
         rounds += 1;
@@ -465,39 +484,61 @@ fn search(
         let priority = child_priority(&visits[top as usize].priority, &next, &goal);
         let id = visits.len() as u32;
         if let Some(near) = near.as_mut() {
-            near.offer(&next, id, dist);
+            near.offer(&next, id, depth + 1, dist);
         }
         visits.push(visit(next, top, depth + 1, priority, table));
         seen.insert(next_key, id);
         open.push(id);
     }
-    Outcome::NoPlan
+    near.map_or(Outcome::NoPlan, |n| n.exhausted(&visits))
 }
 
-/// The visit nearest the goals so far, by the sum of the robots' distances, for a caller that
-/// asked for the best partial plan of a search that stops short.
+/// The visit nearest the goals so far, by the sum of the robots' distances (or, `deepest`, the
+/// deepest, then the nearest: among the blocks, where every step of it is clear), for a caller
+/// that asked for the best partial plan of a search that stops short.
 struct Nearest<'a> {
     out: &'a mut Option<Vec<Vec<Node>>>,
     h: u64,
+    depth: u32,
     id: u32,
+    deepest: bool,
 }
 
 impl<'a> Nearest<'a> {
-    fn new(out: &'a mut Option<Vec<Vec<Node>>>, dist: &[Vec<u32>], start: &[u32]) -> Nearest<'a> {
+    fn new(
+        out: &'a mut Option<Vec<Vec<Node>>>,
+        dist: &[Vec<u32>],
+        start: &[u32],
+        deepest: bool,
+    ) -> Nearest<'a> {
         Nearest {
             out,
             h: sum_of_distances(dist, start),
+            depth: 0,
             id: 0,
+            deepest,
         }
     }
 
-    /// Keeps visit `id` (its configuration `c`) when it is nearer than any before (the first
-    /// of equals: the shallowest).
-    fn offer(&mut self, c: &[u32], id: u32, dist: &[Vec<u32>]) {
-        let h = sum_of_distances(dist, c);
-        if h < self.h {
-            (self.h, self.id) = (h, id);
+    /// Keeps visit `id` (its configuration `c`, `depth` steps from the start) when it is better
+    /// than any before (the first of equals: the shallowest, or the first found).
+    fn offer(&mut self, c: &[u32], id: u32, depth: u32, dist: &[Vec<u32>]) {
+        if self.deepest && depth < self.depth {
+            return;
         }
+        let h = sum_of_distances(dist, c);
+        if h < self.h || (self.deepest && depth > self.depth) {
+            (self.h, self.depth, self.id) = (h, depth, id);
+        }
+    }
+
+    /// A search that ran out of configurations to try: no plan, but among the blocks (`deepest`)
+    /// its deepest steps are still worth taking.
+    fn exhausted(self, visits: &[Visit]) -> Outcome {
+        if self.deepest {
+            self.write(visits);
+        }
+        Outcome::NoPlan
     }
 
     /// The steps to the nearest visit, unless that is the start.

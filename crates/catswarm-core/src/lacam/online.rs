@@ -38,6 +38,20 @@ pub struct Cornered {
     pub reason: Reason,
 }
 
+/// Further PIBT passes the last resort makes, the robots it left in a block's way first.
+const CORNERED_TRIES: usize = 3;
+
+/// The robots whose move `cur` → `next` a block cuts, and those it leaves doomed (or cut).
+fn hits(cur: &[u32], next: &[u32], table: &BlockTable) -> (usize, usize) {
+    let cut = (0..cur.len())
+        .filter(|&i| !table.clear(1, cur[i], next[i]))
+        .count();
+    let trapped = (0..cur.len())
+        .filter(|&i| !table.safe(1, cur[i], next[i]))
+        .count();
+    (cut, trapped)
+}
+
 impl Fleet<'_> {
     /// One step from `cur` by PIBT alone, in `priority` order (robots a block is about to reach
     /// first), preferring moves clear of `table` but taking the best other when a robot has
@@ -60,10 +74,34 @@ impl Fleet<'_> {
         rng.set_stream(2);
         // PIBT's configuration keeps the separation by construction; should it fail its own
         // last check, everyone staying does too.
-        let next = pibt
+        let mut best = pibt
             .generate(&cur, &order, &[], &mut rng)
             .unwrap_or_else(|| cur.clone());
-        next.iter().map(|&v| v as Node).collect()
+        // A robot that decided late found its clear moves taken, or was pushed out of a clear
+        // stay into a block's way: the robots so left decide first, a few times, and the step
+        // that leaves the fewest robots in a block's way (then in a trap) is taken.
+        let mut score = hits(&cur, &best, table);
+        for _ in 0..CORNERED_TRIES {
+            let late: Vec<u32> = (0..cur.len() as u32)
+                .filter(|&i| !table.safe(1, cur[i as usize], best[i as usize]))
+                .collect();
+            if score == (0, 0) || late.is_empty() {
+                break;
+            }
+            order = late
+                .iter()
+                .copied()
+                .chain(order.iter().copied().filter(|i| !late.contains(i)))
+                .collect();
+            let Some(next) = pibt.generate(&cur, &order, &[], &mut rng) else {
+                continue;
+            };
+            let s = hits(&cur, &next, table);
+            if s < score {
+                (best, score) = (next, s);
+            }
+        }
+        best.iter().map(|&v| v as Node).collect()
     }
 
     /// The robots whose move `cur` → `next` (this step) a block's sweep cuts, each with the

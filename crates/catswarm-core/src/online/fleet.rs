@@ -148,6 +148,10 @@ pub(super) struct Planner<'w> {
     /// Among blocks: the plan being followed (nodes, one configuration per step), its step, and
     /// whether it is whole (to the goals) or only safe (a few steps, replaced every step).
     among: Option<(Vec<Vec<Node>>, usize, bool)>,
+    /// Among blocks: the plan the fleet followed last, kept while another is searched (a safe
+    /// plan is searched again every step; a whole one the table now cuts is dropped): its steps
+    /// the table still allows are the fallback when the new search comes short.
+    spare: Option<(Vec<Vec<Node>>, usize)>,
     /// Among blocks: PIBT's priorities, carried from step to step.
     priority: Vec<f32>,
     /// The first static plan: its first solution and its refinement.
@@ -164,6 +168,7 @@ impl<'w> Planner<'w> {
             next_try: 0,
             searches: 0,
             among: None,
+            spare: None,
             priority: Vec::new(),
             refined: None,
         }
@@ -321,11 +326,13 @@ impl<'w> Planner<'w> {
         }
         if let Some((plan, at, _)) = &self.among {
             if !followable(plan, *at, table) {
-                self.among = None;
+                self.spare = self.among.take().map(|(p, at, _)| (p, at));
             }
         }
+        let spare = self.spare.take();
         if self.among.is_none() {
-            self.among = self.plan_among(t, sc, &cur, table, deadline);
+            let spare = spare.and_then(|(p, at)| allowed_steps(&p, at, &cur, table));
+            self.among = self.plan_among(t, sc, &cur, table, deadline, spare);
         }
         // A plan of the start alone (every robot home already) has no step: PIBT's step below
         // keeps them there, or takes them out of a block's way.
@@ -342,8 +349,10 @@ impl<'w> Planner<'w> {
                 let next = plan[*at].clone();
                 // A safe plan is searched again from each step, so that its end (where the
                 // blocks beyond it are unknown to it) stays SAFE_STEPS ahead.
-                if *at + 1 >= plan.len() || !*whole {
+                if *at + 1 >= plan.len() {
                     self.among = None;
+                } else if !*whole {
+                    self.spare = self.among.take().map(|(p, at, _)| (p, at));
                 }
                 next
             }
@@ -379,7 +388,9 @@ impl<'w> Planner<'w> {
     }
 
     /// A plan from `cur` among the blocks: a whole one when the budget allows (at most every
-    /// [`REPLAN_EVERY`] steps after one failed), else [`SAFE_STEPS`] safe steps.
+    /// [`REPLAN_EVERY`] steps after one failed), else [`SAFE_STEPS`] safe steps, else the
+    /// longer of the search's deepest partial plan and `spare` (the steps of the plan followed
+    /// so far that the table still allows, from `cur`).
     fn plan_among(
         &mut self,
         t: usize,
@@ -387,6 +398,7 @@ impl<'w> Planner<'w> {
         cur: &[Node],
         table: &BlockTable,
         deadline: Option<std::time::Instant>,
+        spare: Option<Vec<Vec<Node>>>,
     ) -> Option<(Vec<Vec<Node>>, usize, bool)> {
         let fleet = self.fleet.as_ref()?;
         let n = cur.len() as u64;
@@ -444,11 +456,45 @@ impl<'w> Planner<'w> {
             deadline,
         };
         let until = Until::Steps(SAFE_STEPS.min(table.horizon()));
-        match fleet.solve_among(cur, seed, budget, Some(among(until))).0 {
-            Outcome::Solved(c) => Some((c, 0, false)),
-            _ => None,
+        match fleet.solve_among_or_deepest(cur, seed, budget, among(until)) {
+            (Outcome::Solved(c), _, _) => Some((c, 0, false)),
+            // Short of its steps, the deepest the search went, or the rest of the plan followed
+            // so far where that goes further: their first step keeps every robot that can be
+            // kept clear and out of the blocks' traps (the last resort, one PIBT step with the
+            // blocks as a mere preference, led robots into dead ends a block was about to drive
+            // into, and they were hit there a few steps later).
+            (_, _, deepest) => {
+                let longer = match (deepest, spare) {
+                    (Some(d), Some(k)) => Some(if k.len() >= d.len() { k } else { d }),
+                    (d, k) => d.or(k),
+                };
+                longer.map(|c| (c, 0, false))
+            }
         }
     }
+}
+
+/// The steps of `plan` from `at` (where the fleet stands: `cur`) that the table allows, as a plan
+/// from `cur`; `None` when not even the first is.
+fn allowed_steps(
+    plan: &[Vec<Node>],
+    at: usize,
+    cur: &[Node],
+    table: &BlockTable,
+) -> Option<Vec<Vec<Node>>> {
+    if plan.get(at).is_none_or(|c| c[..] != cur[..]) {
+        return None;
+    }
+    let h = (plan.len() - 1 - at).min(table.horizon());
+    let k = (1..=h)
+        .take_while(|&s| {
+            plan[at + s - 1]
+                .iter()
+                .zip(&plan[at + s])
+                .all(|(&a, &b)| table.allowed(s, a as u32, b as u32))
+        })
+        .last()?;
+    Some(plan[at..=at + k].to_vec())
 }
 
 /// Whether the plan's next [`FOLLOW_CHECK`] steps from `at` keep every robot clear of the table
