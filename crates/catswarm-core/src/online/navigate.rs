@@ -483,16 +483,6 @@ impl GoalFields {
     pub(crate) fn made(&self, i: usize) -> Option<&GoalField> {
         self.0[i].as_ref().and_then(|f| f.as_ref())
     }
-
-    /// How many nodes each made field has settled (for `CATSWARM_DEBUG_FIELDS`).
-    pub(crate) fn settled(&self) -> Vec<usize> {
-        self.0
-            .iter()
-            .flatten()
-            .flatten()
-            .map(|f| f.settled())
-            .collect()
-    }
 }
 
 #[cfg(test)]

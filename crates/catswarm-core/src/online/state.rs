@@ -439,15 +439,6 @@ impl<'a> Online<'a> {
         );
         self.run.end = end;
         self.run.joint_plan = self.planner.refined;
-        if std::env::var_os("CATSWARM_DEBUG_FIELDS").is_some() {
-            let made = self.fields.settled();
-            eprintln!(
-                "fields made {} settled total {} free nodes {}",
-                made.len(),
-                made.iter().sum::<usize>(),
-                self.ws.free.data.iter().filter(|&&f| f).count()
-            );
-        }
         self.run.robots = self.tracks;
         self.run.blocks = self.block_tracks;
         self.run
