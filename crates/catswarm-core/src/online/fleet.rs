@@ -98,6 +98,11 @@ pub(crate) const SEARCH_CONFIGS: u64 = 4_000;
 /// made a run that never ends, empty-32-32 × 100 with 20 blocks at 1.0, 3 times slower).
 pub(crate) const REFINE_AMONG_PER_AWAY: u64 = 5_000;
 pub(crate) const REFINE_AMONG_PER_ROBOT: u64 = 1_000;
+/// And at most this many in all: a round replans 8 robots, so in a large fleet the expansions
+/// buy little (Berlin_1_256 × 1,000 with 100 blocks: 1,000,000 expansions, 1.3 s, cut SoC by
+/// 1.2%, and six such refinements were 5.9 of the run's 7.5 online seconds), and the plan is
+/// searched again at the next cut by a block anyway. Fleets up to 250 robots are not touched.
+pub(crate) const REFINE_AMONG_MAX: u64 = 250_000;
 /// A* expansions per robot of the fleet that timing a whole plan's end among blocks may make
 /// ([`Fleet::arrive_among`]; deterministic).
 pub(crate) const ARRIVE_PER_ROBOT: u64 = 1_000;
@@ -470,7 +475,8 @@ impl<'w> Planner<'w> {
                         .count();
                     let refine = lacam::Refine {
                         expansions: (REFINE_AMONG_PER_AWAY * away as u64)
-                            .min(REFINE_AMONG_PER_ROBOT * n),
+                            .min(REFINE_AMONG_PER_ROBOT * n)
+                            .min(REFINE_AMONG_MAX),
                         stop: deadline,
                     };
                     // First the end: every robot home at a step the table sees, if the plan
