@@ -84,7 +84,7 @@ pub struct BenchOpts {
     /// scen_kind, seeds, max_steps, time_limit); or leave it out and give --map and the axes
     #[arg(value_name = "SUITE.toml", required_unless_present = "map")]
     pub suite: Option<PathBuf>,
-    /// The MovingAI folder holding {map}.map and {map}-{kind}-{k}.scen [default: ../shared/data/mapf, when it exists]
+    /// The MovingAI folder holding {map}.map and {map}-{kind}-{k}.scen [default: $CATSWARM_DATA, else ../shared/data/mapf when it exists]
     #[arg(long, value_name = "DIR")]
     pub data: Option<PathBuf>,
     /// Where to write results.csv, summary.md, scaling.svg and blocks.svg

@@ -192,19 +192,29 @@ fn progress_line(k: usize, total: usize, r: &Row) -> String {
     )
 }
 
-/// `--data`, or `../shared/data/mapf` when it exists.
+/// `--data`, else `$CATSWARM_DATA` (as the kernel benches read it), else
+/// `../shared/data/mapf` when it exists: a clone elsewhere, or a bench started outside the
+/// repository's folder, names the MovingAI folder once in the environment.
 fn data_dir(given: Option<&Path>) -> Result<PathBuf, Fatal> {
-    match given {
-        Some(d) if d.is_dir() => Ok(d.to_path_buf()),
-        Some(d) => Err(Fatal(format!(
-            "{}: --data: not a folder; pass --data DIR with the MovingAI .map and .scen files",
-            d.display()
-        ))),
-        None if Path::new(DEFAULT_DATA).is_dir() => Ok(PathBuf::from(DEFAULT_DATA)),
-        None => Err(Fatal(format!(
-            "--data: no MovingAI data folder: {DEFAULT_DATA} does not exist here; pass --data DIR \
-             with the .map and .scen files"
-        ))),
+    let from_env = std::env::var_os("CATSWARM_DATA").map(PathBuf::from);
+    let (dir, what) = match (given, from_env) {
+        (Some(d), _) => (d.to_path_buf(), "--data"),
+        (None, Some(d)) => (d, "CATSWARM_DATA"),
+        (None, None) if Path::new(DEFAULT_DATA).is_dir() => return Ok(PathBuf::from(DEFAULT_DATA)),
+        (None, None) => {
+            return Err(Fatal(format!(
+                "--data: no MovingAI data folder: {DEFAULT_DATA} does not exist here; pass --data \
+                 DIR (or set CATSWARM_DATA) with the .map and .scen files"
+            )))
+        }
+    };
+    if dir.is_dir() {
+        Ok(dir)
+    } else {
+        Err(Fatal(format!(
+            "{}: {what}: not a folder; pass --data DIR with the MovingAI .map and .scen files",
+            dir.display()
+        )))
     }
 }
 

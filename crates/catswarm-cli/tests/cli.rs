@@ -22,11 +22,19 @@ fn paper_toml() -> PathBuf {
 
 /// Runs `catswarm ARGS` in `cwd`.
 fn catswarm(cwd: &Path, args: &[&str]) -> Output {
-    let out = Command::new(BIN)
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("the binary runs");
+    catswarm_with(cwd, args, None)
+}
+
+/// [`catswarm`] with `CATSWARM_DATA` set to `data`, or unset (whatever the tests' own
+/// environment holds).
+fn catswarm_with(cwd: &Path, args: &[&str], data: Option<&Path>) -> Output {
+    let mut cmd = Command::new(BIN);
+    cmd.args(args).current_dir(cwd);
+    match data {
+        Some(d) => cmd.env("CATSWARM_DATA", d),
+        None => cmd.env_remove("CATSWARM_DATA"),
+    };
+    let out = cmd.output().expect("the binary runs");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
         !stderr.contains("panicked"),
@@ -1142,6 +1150,40 @@ fn bench_over_the_time_limit_records_timeouts() {
         assert_eq!(r[column("soc_ratio")], "");
     }
     assert!(stdout(&out).contains("2 timeout"));
+}
+
+#[test]
+fn bench_finds_the_movingai_folder_through_catswarm_data_without_data() {
+    let case = Case::new();
+    let args = ["bench", "--map", "empty-8-8", "--robots", "2", "--out", "b"];
+    let out = catswarm_with(case.path(), &args, Some(&core_data()));
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(results(&case.path().join("b"))[0][0], "empty-8-8");
+    // --data wins over the environment, and a CATSWARM_DATA that is no folder is named.
+    let data = core_data();
+    let with_data = [
+        "bench",
+        "--map",
+        "empty-8-8",
+        "--robots",
+        "2",
+        "--out",
+        "c",
+        "--data",
+    ];
+    let mut args = with_data.to_vec();
+    args.push(data.to_str().expect("a UTF-8 path"));
+    let out = catswarm_with(case.path(), &args, Some(Path::new("nowhere")));
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let args = ["bench", "--map", "empty-8-8", "--robots", "2", "--out", "d"];
+    let out = catswarm_with(case.path(), &args, Some(Path::new("nowhere")));
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("nowhere: CATSWARM_DATA: not a folder"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(!case.path().join("d").exists());
 }
 
 #[test]
