@@ -11,20 +11,18 @@
 //! Here a step `s` within the horizon is chosen, the earliest at which no robot away from its
 //! goal in the plan has that goal cut by a block; the plan is kept up to `s`, and each robot away
 //! from its goal at `s` is planned again from a few steps before `s` by space-time A* against the
-//! others ([`astar_from`], `lns`'s A* from a later start) to arrive by `s` and rest on its goal
+//! others (`lns`'s space-time A*, from a later start) to arrive by `s` and rest on its goal
 //! up to `s` where the table lets it stay. The plan then ends at `s` with every robot home, every
 //! step of it checked against the blocks (and once more whole, as the refinement checks its
 //! plans). A plan being followed is timed again now and then (`fleet::ARRIVE_EVERY`): the table
 //! sees further each step.
 
-use std::cmp::Reverse;
-use std::collections::hash_map::Entry;
-use std::collections::BinaryHeap;
 use std::time::Instant;
 
 use super::graph::Graph;
 use super::lns::{self, AmongBlocks, Refine};
-use super::reserve::{FxMap, Reservations};
+use super::reserve::Reservations;
+use super::seen::Seen;
 use super::table::BlockTable;
 use crate::workspace::Node;
 
@@ -136,6 +134,7 @@ fn end_at(
     // Farthest first: the robots with the longest way home have the fewest ways to choose. A
     // robot that finds no path is tried again after the others (one of them may stand on its
     // goal or in its way at the end), as long as a pass brings some robot home.
+    let mut seen = Seen::new(g.ws.len());
     let mut order = away.to_vec();
     order.sort_by_key(|&i| std::cmp::Reverse(dist[i as usize][plan[0][i as usize]]));
     while !order.is_empty() {
@@ -143,11 +142,10 @@ fn end_at(
         for &i in &order {
             let old = res.remove(i);
             let path = home_by(
-                &res,
+                (&res, &mut seen),
                 dist,
-                i,
+                (i, goals[i as usize]),
                 &old,
-                goals[i as usize],
                 blocks,
                 spent,
                 budget,
@@ -181,24 +179,17 @@ const WINDOWS: [usize; 3] = [6, 16, 32];
 /// Robot `i`'s path `old` (to the end of the plan, where it is away) kept up to a step and
 /// planned again from there to rest on `goal` by the end, against every robot in `res`; the
 /// shortest window of [`WINDOWS`] that finds one.
-#[allow(clippy::too_many_arguments)]
 fn home_by(
-    res: &Reservations<'_>,
+    (res, seen): (&Reservations<'_>, &mut Seen),
     dist: &[Vec<u32>],
-    i: u32,
+    (i, goal): (u32, u32),
     old: &[u32],
-    goal: u32,
     blocks: AmongBlocks<'_>,
     spent: &mut u64,
     budget: Refine,
 ) -> Option<Vec<u32>> {
     let end = old.len() - 1;
     let d = &dist[i as usize];
-    // Resting on the goal from the step after the last that a robot's move or a block's cuts.
-    let free = res.free_from(i, goal).max(blocks.rest_from(goal));
-    if free as usize > end {
-        return None;
-    }
     for w in WINDOWS {
         let from = end.saturating_sub(w);
         if *spent >= budget.expansions {
@@ -206,15 +197,14 @@ fn home_by(
         }
         if d[old[from] as usize] as usize <= end - from {
             let left = (budget.expansions - *spent).min(lns::SEARCH_EXPANSIONS);
-            let (tail, n) = astar_from(
+            let (tail, n) = lns::space_time_astar(
                 res,
-                d,
-                i,
-                (from as u32, old[from]),
-                (goal, free),
-                end,
+                dist,
+                (i, (from as u32, old[from]), goal),
+                end as u64,
                 left,
-                blocks,
+                Some(blocks),
+                seen,
             );
             *spent += n;
             if let Some(tail) = tail {
@@ -226,60 +216,4 @@ fn home_by(
         }
     }
     None
-}
-
-/// Space-time A* for robot `i` from node `at.1` at step `at.0` to rest on `home.0` from a step
-/// no earlier than `home.1` and no later than `end`, every move keeping the rule with the robots
-/// in `res` and allowed by the blocks; the path from `at` on, and the nodes expanded. As
-/// `lns`'s A* (the distance to the goal as heuristic, ties to the later step), from a later
-/// start.
-#[allow(clippy::too_many_arguments)]
-fn astar_from(
-    res: &Reservations<'_>,
-    d: &[u32],
-    i: u32,
-    at: (u32, u32),
-    home: (u32, u32),
-    end: usize,
-    expansions: u64,
-    blocks: AmongBlocks<'_>,
-) -> (Option<Vec<u32>>, u64) {
-    let ((t0, start), (goal, free)) = (at, home);
-    let limit = end as u32;
-    let f = |v: u32, t: u32| (t + d[v as usize]).max(free);
-    let key = |t: u32, v: u32| ((t as u64) << 32) | v as u64;
-    let mut open = BinaryHeap::new();
-    let mut parent: FxMap<u64, u32> = FxMap::default();
-    open.push(Reverse((f(start, t0), Reverse(t0), start)));
-    parent.insert(key(t0, start), u32::MAX);
-    let mut spent = 0;
-    while let Some(Reverse((_, Reverse(t), v))) = open.pop() {
-        spent += 1;
-        if v == goal && t >= free {
-            let mut path = vec![v];
-            let (mut t, mut v) = (t, v);
-            while t > t0 {
-                v = parent[&key(t, v)];
-                t -= 1;
-                path.push(v);
-            }
-            path.reverse();
-            return (Some(path), spent);
-        }
-        if spent >= expansions {
-            break;
-        }
-        let g = res.g;
-        for &w in g.neighbors(v).iter().chain([v].iter()) {
-            let fw = f(w, t + 1);
-            if fw > limit || !res.move_ok(i, t, v, w) || !blocks.allows(t, v, w) {
-                continue;
-            }
-            if let Entry::Vacant(e) = parent.entry(key(t + 1, w)) {
-                e.insert(v);
-                open.push(Reverse((fw, Reverse(t + 1), w)));
-            }
-        }
-    }
-    (None, spent)
 }

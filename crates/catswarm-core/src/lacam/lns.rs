@@ -363,7 +363,7 @@ impl Search<'_, '_> {
             let (path, spent) = space_time_astar(
                 &self.table,
                 self.dist,
-                (i, start(k), self.goals[i as usize]),
+                (i, (0, start(k)), self.goals[i as usize]),
                 limit,
                 left,
                 self.blocks,
@@ -391,14 +391,16 @@ impl Search<'_, '_> {
     }
 }
 
-/// Robot `i`'s cheapest path from `start` to rest on `goal` for good, arriving by step `limit`,
-/// against every robot in the table (space-time A*, the distance to the goal as heuristic, ties
-/// to the later step); `None` when there is none within `expansions`; with the nodes expanded.
-/// Among blocks only moves the table allows, and rest where it allows staying.
-fn space_time_astar(
+/// Robot `i`'s cheapest path from `start` at step `t0` to rest on `goal` for good, arriving by
+/// step `limit`, against every robot in the table (space-time A*, the distance to the goal as
+/// heuristic, ties to the later step); the path from `t0` on, or `None` when there is none
+/// within `expansions`; with the nodes expanded. Among blocks only moves the table allows, and
+/// rest where it allows staying. The refinement starts at step 0; timing an arrival
+/// (`arrive.rs`) keeps a robot's path up to a later step and searches on from there.
+pub(super) fn space_time_astar(
     table: &Reservations<'_>,
     dist: &[Vec<u32>],
-    (i, start, goal): (u32, u32, u32),
+    (i, (t0, start), goal): (u32, (u32, u32), u32),
     limit: u64,
     expansions: u64,
     blocks: Option<AmongBlocks<'_>>,
@@ -412,21 +414,21 @@ fn space_time_astar(
     // would rest robots on goals a block may cross (proptest found one: sim-rules.txt's case).
     let limit = blocks.map_or(limit, |b| limit.min(b.rest_until as u64));
     let limit = limit.min(u32::MAX as u64 - 1) as u32;
-    if free > limit || d[start as usize] > limit {
+    if free > limit || t0 + d[start as usize] > limit {
         return (None, 0);
     }
     let f = |v: u32, t: u32| (t + d[v as usize]).max(free);
     // (f, later step first, node); parent of (t, v) is the node at t - 1.
     let mut open = BinaryHeap::new();
     seen.begin(limit);
-    open.push(Reverse((f(start, 0), Reverse(0u32), start)));
-    seen.reach(0, start, NONE);
+    open.push(Reverse((f(start, t0), Reverse(t0), start)));
+    seen.reach(t0, start, NONE);
     let mut spent = 0;
     // Every way to (t, v) costs t: the first found is as good as any, and each is queued once.
     while let Some(Reverse((_, Reverse(t), v))) = open.pop() {
         spent += 1;
         if v == goal && t >= free {
-            return (Some(seen.unwind(t, v)), spent);
+            return (Some(seen.unwind(t0, t, v)), spent);
         }
         if spent >= expansions {
             break;

@@ -89,10 +89,10 @@ impl Seen {
         }
     }
 
-    /// The path that reached `(t, v)`, from step 0.
-    pub fn unwind(&self, mut t: u32, mut v: u32) -> Vec<u32> {
+    /// The path that reached `(t, v)`, from step `t0` (where its search started).
+    pub fn unwind(&self, t0: u32, mut t: u32, mut v: u32) -> Vec<u32> {
         let mut path = vec![v];
-        while t > 0 {
+        while t > t0 {
             v = self.parent(t, v);
             t -= 1;
             path.push(v);
@@ -117,7 +117,8 @@ mod tests {
             assert!(s.reach(1, 4, 3));
             assert!(!s.reach(1, 4, 7));
             assert!(s.reach(2, 5, 4));
-            assert_eq!(s.unwind(2, 5), vec![3, 4, 5]);
+            assert_eq!(s.unwind(0, 2, 5), vec![3, 4, 5]);
+            assert_eq!(s.unwind(1, 2, 5), vec![4, 5]);
             s.begin(5);
             assert!(s.reach(1, 4, 9));
         }
