@@ -32,6 +32,20 @@ fn run(sc: &Scenario) -> (Run, Verdict, RunReport) {
     (run, verdict, rep)
 }
 
+/// Runs `sc` and asserts what a solved run among blocks is: no violation, every robot home, by
+/// step `by`; its report.
+fn home_clean_by(sc: &Scenario, by: usize) -> RunReport {
+    let (_, verdict, rep) = run(sc);
+    assert!(verdict.violations.is_empty(), "{:?}", verdict.violations);
+    assert!(rep.success(), "{:?}", rep.summary);
+    assert!(
+        rep.summary.steps <= by,
+        "home at step {}",
+        rep.summary.steps
+    );
+    rep
+}
+
 /// The blocks' centres at steps `0..=steps`, by their own rule.
 fn foresee(sc: &Scenario, steps: usize) -> (Vec<Vec<Point>>, Vec<Point>) {
     let mut blocks = Blocks::new(&sc.moving);
@@ -65,15 +79,10 @@ fn random_map_with_blocks(robots: usize, blocks: usize) -> Scenario {
 
 /// The bench's instance of `map` (tests/data), scen 1, 8 moves, separation 0.7, seed 1.
 fn map_with_blocks(map: &str, robots: usize, blocks: usize) -> Scenario {
-    map_with_blocks_at(map, robots, blocks, 0.7)
+    map_scen_with_blocks(map, 1, robots, blocks, 0.7)
 }
 
-/// [`map_with_blocks`] at separation `sep`.
-fn map_with_blocks_at(map: &str, robots: usize, blocks: usize, sep: f64) -> Scenario {
-    map_scen_with_blocks(map, 1, robots, blocks, sep)
-}
-
-/// [`map_with_blocks_at`] with the .scen file `scen`.
+/// [`map_with_blocks`] with the .scen file `scen`, at separation `sep`.
 fn map_scen_with_blocks(map: &str, scen: u32, robots: usize, blocks: usize, sep: f64) -> Scenario {
     let inst = catswarm_core::bench::Instance {
         map: map.into(),
@@ -236,14 +245,7 @@ fn a_fleet_among_blocks_is_timed_to_be_home_together_at_a_step_the_table_sees() 
     let sc = random_map_with_blocks(100, 10);
     let ws = Workspace::for_scenario(&sc);
     let lb = catswarm_core::bench::lower_bound(&ws, &sc.robots).unwrap();
-    let (_, verdict, rep) = run(&sc);
-    assert!(verdict.violations.is_empty(), "{:?}", verdict.violations);
-    assert!(rep.success(), "{:?}", rep.summary);
-    assert!(
-        rep.summary.steps <= 62,
-        "home at step {}",
-        rep.summary.steps
-    );
+    let rep = home_clean_by(&sc, 62);
     let ratio = rep.summary.sum_of_costs as f64 / lb as f64;
     assert!(ratio <= 1.6, "SoC / LB {ratio:.2}");
 }
@@ -254,15 +256,8 @@ fn a_fleet_at_separation_1_among_20_blocks_gets_every_robot_home() {
     // 2,000 steps before, 139 robot-block violations. The first whole plan's end cannot be
     // timed (at separation 1.0 the robots away at each end tried found no way home beside the
     // others); the second plan's can, and every robot is home at step 88.
-    let sc = map_with_blocks_at("random-32-32-10", 100, 20, 1.0);
-    let (_, verdict, rep) = run(&sc);
-    assert!(verdict.violations.is_empty(), "{:?}", verdict.violations);
-    assert!(rep.success(), "{:?}", rep.summary);
-    assert!(
-        rep.summary.steps <= 200,
-        "home at step {}",
-        rep.summary.steps
-    );
+    let sc = map_scen_with_blocks("random-32-32-10", 1, 100, 20, 1.0);
+    home_clean_by(&sc, 200);
 }
 
 #[test]
@@ -272,14 +267,7 @@ fn a_followed_plan_whose_end_comes_into_the_tables_view_is_timed_again() {
     // further (every 8 steps), it is, and every robot is home at step 50 (at step 94 without
     // the second try, as before this branch).
     let sc = map_scen_with_blocks("random-32-32-10", 2, 100, 10, 1.0);
-    let (_, verdict, rep) = run(&sc);
-    assert!(verdict.violations.is_empty(), "{:?}", verdict.violations);
-    assert!(rep.success(), "{:?}", rep.summary);
-    assert!(
-        rep.summary.steps <= 70,
-        "home at step {}",
-        rep.summary.steps
-    );
+    home_clean_by(&sc, 70);
 }
 
 /// An empty 9 × 5 map.
