@@ -419,13 +419,13 @@ pub(super) fn space_time_astar(
     }
     let f = |v: u32, t: u32| (t + d[v as usize]).max(free);
     // (f, later step first, node); parent of (t, v) is the node at t - 1.
-    let mut open = BinaryHeap::new();
+    let mut open = Open::new(table.g.ws.len(), limit);
     seen.begin(limit);
-    open.push(Reverse((f(start, t0), Reverse(t0), start)));
+    open.push(f(start, t0), t0, start);
     seen.reach(t0, start, NONE);
     let mut spent = 0;
     // Every way to (t, v) costs t: the first found is as good as any, and each is queued once.
-    while let Some(Reverse((_, Reverse(t), v))) = open.pop() {
+    while let Some((t, v)) = open.pop() {
         spent += 1;
         if v == goal && t >= free {
             return (Some(seen.unwind(t0, t, v)), spent);
@@ -443,9 +443,92 @@ pub(super) fn space_time_astar(
                 continue;
             }
             if seen.reach(t + 1, w, v) {
-                open.push(Reverse((fw, Reverse(t + 1), w)));
+                open.push(fw, t + 1, w);
             }
         }
     }
     (None, spent)
+}
+
+/// Bits of a packed open-list entry for the node and for the step (the rest is `f`).
+const PACK: u32 = 21;
+const PACK_MAX: u64 = (1 << PACK) - 1;
+
+/// The space-time A*'s open list: the least `f` first, then the later step, then the lower
+/// node. Packed into one `u64` when nodes and steps fit in [`PACK`] bits (every grid and plan
+/// this project meets), else kept as the tuple: the same order either way, the packed one
+/// compared in one instruction (the tuple's comparisons were a fifth of a refinement's time).
+enum Open {
+    Packed(BinaryHeap<Reverse<u64>>),
+    Tuple(BinaryHeap<Reverse<(u32, Reverse<u32>, u32)>>),
+}
+
+impl Open {
+    /// For a search over `nodes` nodes in which no `f` or step exceeds `limit`.
+    fn new(nodes: usize, limit: u32) -> Open {
+        if nodes as u64 <= PACK_MAX && limit as u64 <= PACK_MAX {
+            Open::Packed(BinaryHeap::new())
+        } else {
+            Open::Tuple(BinaryHeap::new())
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, f: u32, t: u32, v: u32) {
+        match self {
+            Open::Packed(h) => {
+                let key = (f as u64) << (2 * PACK) | (PACK_MAX - t as u64) << PACK | v as u64;
+                h.push(Reverse(key));
+            }
+            Open::Tuple(h) => h.push(Reverse((f, Reverse(t), v))),
+        }
+    }
+
+    /// The next (step, node) to expand.
+    #[inline]
+    fn pop(&mut self) -> Option<(u32, u32)> {
+        match self {
+            Open::Packed(h) => h.pop().map(|Reverse(k)| {
+                let t = PACK_MAX - (k >> PACK & PACK_MAX);
+                (t as u32, (k & PACK_MAX) as u32)
+            }),
+            Open::Tuple(h) => h.pop().map(|Reverse((_, Reverse(t), v))| (t, v)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The packed open list pops what the tuple pops, in the same order (ties of `f` to the
+    /// later step, then to the lower node), for entries up to the packing's bounds.
+    #[test]
+    fn the_packed_open_list_pops_in_the_tuples_order() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let bound = PACK_MAX as u32;
+        let mut packed = Open::new(bound as usize, bound);
+        let mut tuple = Open::new(bound as usize + 1, bound);
+        assert!(matches!(packed, Open::Packed(_)) && matches!(tuple, Open::Tuple(_)));
+        for round in 0..2_000 {
+            let small = round % 2 == 0;
+            let pick = |rng: &mut ChaCha8Rng| {
+                if small {
+                    rng.gen_range(0..4)
+                } else {
+                    rng.gen_range(0..=bound)
+                }
+            };
+            let (f, t, v) = (pick(&mut rng), pick(&mut rng), pick(&mut rng));
+            packed.push(f, t, v);
+            tuple.push(f, t, v);
+            if round % 3 == 0 {
+                assert_eq!(packed.pop(), tuple.pop());
+            }
+        }
+        while let Some(e) = tuple.pop() {
+            assert_eq!(packed.pop(), Some(e));
+        }
+        assert_eq!(packed.pop(), None);
+    }
 }

@@ -48,6 +48,9 @@ pub(crate) struct Reservations<'g> {
     dense: Option<Vec<u32>>,
     /// Per node: the robot whose path ends there (it rests there from then on).
     parked: Vec<u32>,
+    /// Per node: the step from which that robot rests there (beside `parked`, so that
+    /// [`Self::who`] need not read the robot's path).
+    parked_from: Vec<u32>,
     /// Per node: (step, robot) of every visit before a path's end.
     visits: Vec<Vec<(u32, u32)>>,
     /// The rule is the grid's: a move conflicts only by a shared node or a swap.
@@ -68,6 +71,7 @@ impl<'g> Reservations<'g> {
             at: FxMap::default(),
             dense: (g.ws.len() <= DENSE_NODES).then(Vec::new),
             parked: vec![NONE; g.ws.len()],
+            parked_from: vec![NONE; g.ws.len()],
             visits: vec![Vec::new(); g.ws.len()],
             grid_rule: grid_rule(g),
         }
@@ -92,6 +96,7 @@ impl<'g> Reservations<'g> {
             self.visits[v as usize].push((t as u32, i));
         }
         self.parked[path[last] as usize] = i;
+        self.parked_from[path[last] as usize] = last as u32;
         self.paths[i as usize] = path;
     }
 
@@ -113,6 +118,7 @@ impl<'g> Reservations<'g> {
             }
         }
         self.parked[path[last] as usize] = NONE;
+        self.parked_from[path[last] as usize] = NONE;
         path
     }
 
@@ -129,9 +135,8 @@ impl<'g> Reservations<'g> {
         if moving != NONE {
             return moving;
         }
-        let j = self.parked[v as usize];
-        if j != NONE && t as usize + 1 >= self.paths[j as usize].len() {
-            j
+        if t >= self.parked_from[v as usize] {
+            self.parked[v as usize]
         } else {
             NONE
         }
@@ -189,6 +194,34 @@ impl<'g> Reservations<'g> {
     /// step at which another robot's move conflicts with resting there; `u32::MAX` when a robot
     /// rests for good where that conflicts.
     pub fn free_from(&self, i: u32, goal: u32) -> u32 {
+        if self.grid_rule {
+            self.free_from_on_grid(i, goal)
+        } else {
+            self.free_from_within_reach(i, goal)
+        }
+    }
+
+    /// [`Self::free_from`] under the grid's rule, where only the goal's own visits count:
+    /// resting on `goal` over a step conflicts with another robot's move over it only when that
+    /// robot starts or ends the step on `goal` (a shared node; a swap with a resting robot
+    /// shares one too), so the rest may begin after every other robot's last visit. The same
+    /// answer as asking every visit within reach (each calling the rule twice: a tenth of a
+    /// refinement's instructions on random-32-32-10 × 200), from the goal's list alone.
+    fn free_from_on_grid(&self, i: u32, goal: u32) -> u32 {
+        let j = self.parked[goal as usize];
+        if j != NONE && j != i {
+            return u32::MAX;
+        }
+        self.visits[goal as usize]
+            .iter()
+            .filter(|&&(_, j)| j != i)
+            .map(|&(t, _)| t + 1)
+            .max()
+            .unwrap_or(0)
+    }
+
+    /// [`Self::free_from`] by asking the rule about every visit within reach of the goal.
+    fn free_from_within_reach(&self, i: u32, goal: u32) -> u32 {
         let mut from = 0u32;
         let ok = self.g.around(goal, |w| {
             let j = self.parked[w as usize];
@@ -308,5 +341,49 @@ mod tests {
             }
         }
         assert!(checked > 10_000 && refused > 1_000, "{checked} {refused}");
+    }
+
+    /// Under the grid's rule the rest on a goal may begin where asking every visit within reach
+    /// says it may, for every robot (taken out) and every node of a joint plan at separation
+    /// 0.7 with four moves, refused rests (`u32::MAX`) and late ones among them.
+    #[test]
+    fn the_rest_on_a_goal_under_the_grid_rule_begins_where_asking_every_visit_within_reach_says() {
+        let sc = crate::Scenario::paper();
+        let ws = Workspace::with_moves(&sc.world, 4);
+        let free: Vec<usize> = (0..ws.len()).filter(|&n| ws.free.data[n]).collect();
+        let k = 60.min(free.len() / 3);
+        let starts: Vec<usize> = (0..k).map(|i| free[i * free.len() / k]).collect();
+        let goals: Vec<usize> = (0..k)
+            .map(|i| free[(i * free.len() / k + 11) % free.len()])
+            .collect();
+        let budget = Budget {
+            robot_moves: 4_000_000,
+            retries: 0,
+            deadline: None,
+        };
+        let (Outcome::Solved(plan), _) = crate::lacam::solve(&ws, &starts, &goals, 0.7, 1, budget)
+        else {
+            panic!("no plan");
+        };
+        let g = Graph::new(&ws, 0.7);
+        let (mut late, mut refused) = (0, 0);
+        for i in 0..k as u32 {
+            let mut t = Reservations::new(&g, k);
+            assert!(t.grid_rule);
+            for j in (0..k as u32).filter(|&j| j != i) {
+                t.insert(j, plan.iter().map(|c| c[j as usize] as u32).collect());
+            }
+            for &v in &free {
+                let fast = t.free_from(i, v as u32);
+                assert_eq!(
+                    fast,
+                    t.free_from_within_reach(i, v as u32),
+                    "robot {i} node {v}"
+                );
+                late += (fast > 0 && fast != u32::MAX) as usize;
+                refused += (fast == u32::MAX) as usize;
+            }
+        }
+        assert!(late > 1_000 && refused > 1_000, "{late} {refused}");
     }
 }
