@@ -1,7 +1,8 @@
 //! Anytime refinement of a joint plan by large-neighbourhood search (beyond the paper; after
 //! MAPF-LNS, Li et al. 2021, and LaCAM3's refiner): a few robots' paths are taken out and each
 //! is planned again in turn by space-time A* against all the others ([`Reservations`]); the
-//! new paths are kept only when their sum of costs is lower. Neighbourhoods are drawn three ways
+//! new paths are kept when their sum of costs is no higher (equal sums too, unlike MAPF-LNS:
+//! a sideways step off a plateau). Neighbourhoods are drawn three ways
 //! (the robots in a late robot's way, the robots through a crossing of the map, robots at
 //! random), each chosen as often as it has paid lately. The plan is never worse and always keeps
 //! the contract's rule (the table's, checked once more whole at the end). Seeded; a wall-clock
@@ -342,7 +343,7 @@ impl Search<'_, '_> {
     }
 
     /// Takes `set`'s paths out, plans each robot again in a random order, and keeps the new
-    /// paths when their sum is lower; the gain.
+    /// paths when their sum is no higher; the gain.
     fn replan(&mut self, set: &mut [u32], budget: u64) -> u64 {
         set.shuffle(&mut self.rng);
         let old: Vec<Vec<u32>> = set.iter().map(|&i| self.table.remove(i)).collect();
@@ -355,8 +356,11 @@ impl Search<'_, '_> {
         let mut done = 0;
         for (k, &i) in set.iter().enumerate() {
             rest -= self.dist[i as usize][start(k) as usize] as u64;
-            // The new sum must stay below the old one: what this robot may take at most.
-            let Some(limit) = old_cost.checked_sub(1 + new_cost + rest) else {
+            // The new sum may not exceed the old one: what this robot may take at most. An
+            // equal sum is kept too (a sideways step: other paths of the same cost open other
+            // neighbourhoods; kept only when lower, random-32-32-10 x 200 stalled at SoC / LB
+            // 1.059, with ties 1.051, docs/benchmarks.md "Session 7, lead").
+            let Some(limit) = old_cost.checked_sub(new_cost + rest) else {
                 break;
             };
             let left = budget.saturating_sub(self.spent).min(SEARCH_EXPANSIONS);
