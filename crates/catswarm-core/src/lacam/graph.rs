@@ -27,6 +27,10 @@ pub(crate) struct Graph<'w> {
     /// grid, from `sep > 1/sqrt(2)`: robots as wide as a cell). PIBT then plans its pushes by
     /// this rule instead of finding it out by failing (see [`super::pibt`]).
     pub straight_only: bool,
+    /// Whether two moves conflict only by sharing a node (at the start or the end) or by a
+    /// swap: MAPF's rule, which separation 0.7 with axis moves reduces to (checked on the unit
+    /// pattern within reach). [`Self::conflict`] then answers without the continuous test.
+    pub node_rule: bool,
     /// Each node's cell, to read the moves' offsets without dividing.
     cell: Vec<[i32; 2]>,
     /// [`Self::conflict`]'s continuous test for one-cell moves of robots at most
@@ -72,14 +76,10 @@ impl<'w> Graph<'w> {
             reach,
             near: near_reach(ws, sep, reach),
             straight_only: turn < sep + crate::geometry::MARGIN,
+            node_rule: node_rule(ws, sep, reach),
             cell,
             near_conflict: conflict_table(h, sep),
         }
-    }
-
-    /// The separation moves keep.
-    pub fn sep(&self) -> f64 {
-        self.sep
     }
 
     #[inline]
@@ -95,6 +95,11 @@ impl<'w> Graph<'w> {
         // The node and swap rules first: they hold whatever the separation (even 0).
         if a1 == b1 || (a0 == b1 && a1 == b0) {
             return true;
+        }
+        if self.node_rule {
+            // Robots that start on one node are at distance 0 at once; nothing else conflicts.
+            // (A tenth of a search's and a refinement's instructions at 0.7 went to the table.)
+            return a0 == b0;
         }
         if let Some(t) = &self.near_conflict {
             let c = |n: u32| self.cell[n as usize];
@@ -157,6 +162,39 @@ impl<'w> Graph<'w> {
         }
         d
     }
+}
+
+/// [`Graph::node_rule`]: whether every pair of one-cell moves (or waits) from nodes within
+/// `reach` that shares no node and is no swap keeps the separation, tried on the unit pattern.
+fn node_rule(ws: &Workspace, sep: f64, reach: i64) -> bool {
+    // At separation 0 robots starting on one node need not conflict: no rule to shortcut.
+    if sep <= 0.0 {
+        return false;
+    }
+    let r = ws.resolution;
+    let dirs: Vec<(i64, i64)> = crate::workspace::unit_moves(ws.moves())
+        .map(|p| (p.x.round() as i64, p.y.round() as i64))
+        .chain([(0, 0)])
+        .collect();
+    let pt = |x: i64, y: i64| Point::new(x as f64 * r, y as f64 * r);
+    for ox in -reach..=reach {
+        for oy in -reach..=reach {
+            for &(ax, ay) in &dirs {
+                for &(bx, by) in &dirs {
+                    let (a0, a1) = ((0, 0), (ax, ay));
+                    let (b0, b1) = ((ox, oy), (ox + bx, oy + by));
+                    if a0 == b0 || a1 == b1 || (a0 == b1 && a1 == b0) {
+                        continue;
+                    }
+                    let d = closest_approach(pt(0, 0), pt(ax, ay), pt(ox, oy), pt(b1.0, b1.1));
+                    if d < sep + crate::geometry::MARGIN {
+                        return false;
+                    }
+                }
+            }
+        }
+    }
+    true
 }
 
 /// [`Graph::near`]: the largest offset (cells, on either axis) between two robots' nodes at
@@ -272,11 +310,18 @@ mod tests {
     /// The table is a shortcut: for every pair of moves it covers, on a grid whose resolution is
     /// a power of two, it must answer what the continuous test answers.
     #[test]
-    fn the_conflict_table_answers_what_the_continuous_test_does() {
+    fn the_conflict_table_and_the_node_rule_answer_what_the_continuous_test_does() {
         let sc = crate::Scenario::paper();
-        let ws = Workspace::with_moves(&sc.world, 8);
-        for sep in [0.0, 0.5, 0.7, 1.0, 1.5] {
+        let mut node_rule = Vec::new();
+        for (moves, sep) in [4, 8]
+            .into_iter()
+            .flat_map(|m| [0.0, 0.5, 0.7, 1.0, 1.5].map(|s| (m, s)))
+        {
+            let ws = Workspace::with_moves(&sc.world, moves);
             let g = Graph::new(&ws, sep);
+            if g.node_rule {
+                node_rule.push((moves, sep));
+            }
             assert!(g.near_conflict.is_some() == (ws.resolution.to_bits() << 12 == 0));
             let p = |n: u32| ws.node_point(n as Node);
             let (x, y) = (ws.nx as u32 / 2, ws.ny as u32 / 2);
@@ -299,5 +344,7 @@ mod tests {
             }
             assert!(checked > 1000, "{checked}");
         }
+        // MAPF's rule at 0.7 with axis moves (and below); never with diagonals (they cross).
+        assert_eq!(node_rule, [(4, 0.5), (4, 0.7)]);
     }
 }

@@ -9,7 +9,6 @@ use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
 use super::graph::Graph;
-use crate::geometry::{closest_approach, Point, MARGIN};
 
 const NONE: u32 = u32::MAX;
 /// Grids up to this many nodes keep the table dense (32 × 32: 1,024; warehouse-10-20-10-2-1:
@@ -73,7 +72,7 @@ impl<'g> Reservations<'g> {
             parked: vec![NONE; g.ws.len()],
             parked_from: vec![NONE; g.ws.len()],
             visits: vec![Vec::new(); g.ws.len()],
-            grid_rule: grid_rule(g),
+            grid_rule: g.node_rule,
         }
     }
 
@@ -247,42 +246,6 @@ impl<'g> Reservations<'g> {
             u32::MAX
         }
     }
-}
-
-/// Whether two moves of the grid conflict only by a shared node or a swap under the graph's
-/// separation: every pair of moves (axis and, when the grid has them, diagonal) from nodes
-/// within reach, tried on the unit pattern.
-fn grid_rule(g: &Graph<'_>) -> bool {
-    let r = g.ws.resolution;
-    let dirs: Vec<(i64, i64)> = crate::workspace::unit_moves(g.ws.moves())
-        .map(|p| (p.x.round() as i64, p.y.round() as i64))
-        .chain([(0, 0)])
-        .collect();
-    let pt = |x: i64, y: i64| Point::new(x as f64 * r, y as f64 * r);
-    let reach = g.reach;
-    for ox in -reach..=reach {
-        for oy in -reach..=reach {
-            for &(ax, ay) in &dirs {
-                for &(bx, by) in &dirs {
-                    let (a0, a1) = ((0, 0), (ax, ay));
-                    let (b0, b1) = ((ox, oy), (ox + bx, oy + by));
-                    if a0 == b0 || a1 == b1 || (a0 == b1 && a1 == b0) {
-                        continue;
-                    }
-                    let d = closest_approach(
-                        pt(a0.0, a0.1),
-                        pt(a1.0, a1.1),
-                        pt(b0.0, b0.1),
-                        pt(b1.0, b1.1),
-                    );
-                    if d < g.sep() + MARGIN {
-                        return false;
-                    }
-                }
-            }
-        }
-    }
-    true
 }
 
 #[cfg(test)]
