@@ -186,6 +186,31 @@ fn ring_of_60_among_5_blocks_seed_3_brings_every_robot_home_without_a_touch() {
     );
 }
 
+/// A robot a block threatens in a crowd must keep a safe move for the next step too (issue 14,
+/// session 7). The ring of 120 among 5 blocks, seed 1, had 3 robot–block violations on main
+/// (all 120 home at step 351): r44, in M4's lane, took the escape's first move of a way out
+/// through the robots around it, which stepped further into the lane, and was hit at step 51
+/// with no safe move left. The escape now starts a way through the robots with a first move
+/// that keeps clear longest around them, and a pushed robot is never sent where a block will
+/// come.
+#[test]
+fn ring_of_120_among_5_blocks_seed_1_keeps_a_safe_move_for_every_threatened_robot() {
+    let sc = continuous_scenario(&instance(RING, 120, 5)).unwrap();
+    let (run, v) = run(&sc);
+    assert!(
+        v.violations.is_empty(),
+        "{} violations, first {:?}",
+        v.violations.len(),
+        &v.violations[..v.violations.len().min(3)]
+    );
+    assert!(
+        missing(&sc, &v.reached).is_empty(),
+        "not home after {} steps: {:?}",
+        run.steps,
+        missing(&sc, &v.reached)
+    );
+}
+
 /// The issue's world among blocks: 100 robots, 10 blocks roaming a 60 × 60 square. Robots left
 /// their goals whenever a block came into their foresight and came back only once none was
 /// foreseen there, so some were always away: seed 3 had 91 of 100 home after 3,000 steps, seed

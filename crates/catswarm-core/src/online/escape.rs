@@ -15,8 +15,8 @@ use crate::workspace::unit_moves;
 enum Found {
     /// A place where standing stays clear of every foreseen block, reached by this first move.
     Clear(Point),
-    /// No such place, but this first move keeps clear longest.
-    Survive(Point),
+    /// No such place; these first moves (in the order they were tried) keep clear longest.
+    Survive(Vec<Point>),
     Nothing,
 }
 
@@ -78,9 +78,17 @@ fn search(
             return Found::Clear(first);
         }
     }
-    layer
-        .first()
-        .map_or(Found::Nothing, |&(_, first)| Found::Survive(first))
+    let mut alive: Vec<Point> = Vec::new();
+    for &(_, first) in &layer {
+        if !alive.contains(&first) {
+            alive.push(first);
+        }
+    }
+    if alive.is_empty() {
+        Found::Nothing
+    } else {
+        Found::Survive(alive)
+    }
 }
 
 /// The first move of an escape from the blocks for robot `i` standing at `here`: towards the
@@ -97,7 +105,7 @@ pub(crate) fn escape(
     // Near a block in an open world, finer first moves than the grid's (see `view::dodges`).
     let mut around = Vec::new();
     view.around(i, here, &mut around);
-    let first: Vec<(Point, Point)> = std::iter::once(Point::ZERO)
+    let mut first: Vec<(Point, Point)> = std::iter::once(Point::ZERO)
         .chain(view.moves_at(here, moves))
         .map(|d| here + d)
         .filter(|&q| view.safe_among(here, q, &around))
@@ -108,14 +116,22 @@ pub(crate) fn escape(
     }
     // In an open world, first a way out around the other robots where they stand (a crowd does
     // not part by itself: a way out through robots that stay is no way out); then one through
-    // them, as on the grid.
+    // them, as on the grid, but starting with one of the first moves that keep clear longest
+    // around them: a first move that the blocks reach while the robots around stay (a step down
+    // a block's lane, towards the block, into a crowd) leaves no safe move at the next step,
+    // whatever the way through the robots promised (the ring of 250 among 10 blocks: r210 stepped
+    // towards M0 in its lane and was hit while waiting; before, the first move of the way through
+    // was taken whatever it was).
     if !view.dodges.is_empty() {
-        if let Found::Clear(q) = search(view, moves, target, first.clone(), 1, Some(i)) {
-            return Some(q);
+        match search(view, moves, target, first.clone(), 1, Some(i)) {
+            Found::Clear(q) => return Some(q),
+            Found::Survive(alive) => first.retain(|f| alive.contains(&f.0)),
+            Found::Nothing => {}
         }
     }
     match search(view, moves, target, first, 1, None) {
-        Found::Clear(q) | Found::Survive(q) => Some(q),
+        Found::Clear(q) => Some(q),
+        Found::Survive(alive) => alive.first().copied(),
         Found::Nothing => None,
     }
 }

@@ -276,14 +276,23 @@ impl Step<'_> {
     }
 
     /// Robot `i` was asked to leave its place: the best safe move away, else stay. (Moves onto
-    /// the asking robot's place fail the safety test: it has not moved yet.)
+    /// the asking robot's place fail the safety test: it has not moved yet.) In an open world it
+    /// is never pushed where a foreseen block will come (beyond the paper): there it would be
+    /// chased down the block's lane from the next step on, in the crowd that pushed it (the ring
+    /// of 250 among 10 blocks: r243, pushed into M0's lane, was hit two steps later; r182, pushed
+    /// into M1's, eight steps later). It stays instead, and the robot that asked tries its next
+    /// move. (Letting it go where it can still get clear, `escape::can_clear`, as a robot crossing
+    /// a lane may, was worse on the ring sample of docs/benchmarks.md: 117 robot–block violations
+    /// but a run clean before hit twice; never: 140, and none.)
     fn vacate(&mut self, i: usize) -> (Point, Mode, bool) {
         let here = self.bots[i].pos;
         let fine = self.homing(i);
+        let open = !self.dodges.is_empty();
         let mut around = Vec::new();
         view!(self).around(i, here, &mut around);
         for (q, _) in self.moves_by_preference(i, fine) {
-            if view!(self).safe_among(here, q, &around) {
+            let view = view!(self);
+            if view.safe_among(here, q, &around) && !(open && view.danger(q) > 0.0) {
                 return (q, Mode::Seek, self.bots[i].evade.is_none());
             }
         }
