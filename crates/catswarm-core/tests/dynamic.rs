@@ -394,3 +394,53 @@ fn brute_sep(ws: &Workspace, cur: &[Node], next: &[Node]) -> f64 {
         })
         .fold(f64::INFINITY, f64::min)
 }
+
+#[test]
+fn a_rest_on_a_goal_that_a_block_sweeps_is_not_counted_and_the_room_fleet_at_1_is_home_early() {
+    // room-32-32-4 × 50 with 10 blocks, scen 1, separation 1.0 (the bench's row): the table lets
+    // a robot it has trapped make any move, and the rest on a goal counted such a stay (a block
+    // sweeping the goal) as allowed: the rest was put to start too early, and the ends timed
+    // behind a block bouncing across a goal failed. Home at step 1,281 before (SoC / LB 9.9),
+    // at 209 now.
+    let sc = map_scen_with_blocks("room-32-32-4", 1, 50, 10, 1.0);
+    home_clean_by(&sc, 400);
+}
+
+#[test]
+fn a_goal_pair_that_a_bouncing_blocks_cycle_never_frees_together_is_named_out_of_reach() {
+    // M1 bounces along a three-cell pocket (x 1-3, y 1), period 4 from step 1. Each end of the
+    // pocket can be stayed on, or stepped onto, every other pair of steps, but never both at
+    // once: R1's goal at one end, R2's at the other can never be home together. The report says
+    // so (it said "makes no progress"), and the robots keep clear of the block.
+    let map = "type octile\nheight 5\nwidth 9\nmap\n@@@@@@@@@\n@...@@@@@\n@.......@\n@.......@\n@@@@@@@@@\n";
+    let text = "seed = 1\n[workspace]\nmap = \"map.map\"\n[sim]\nrobot_separation = 0.7\nmax_steps = 120\n\
+        [[robots]]\nname = \"R1\"\nstart = [7.0, 3.0]\ngoal = [3.0, 1.0]\n\
+        [[robots]]\nname = \"R2\"\nstart = [6.0, 3.0]\ngoal = [1.0, 1.0]\n\
+        [[moving_obstacles]]\nname = \"M1\"\ncenter = [1.0, 1.0]\nsize = [1.0, 1.0]\nvelocity = [1.0, 0.0]\n";
+    let sc = load(text, Some(map));
+    let (run, verdict, rep) = run(&sc);
+    assert!(verdict.violations.is_empty(), "{:?}", verdict.violations);
+    assert!(!rep.success());
+    let why: Vec<&str> = run.why.iter().flatten().map(String::as_str).collect();
+    assert!(!why.is_empty());
+    for w in why {
+        assert!(
+            w.contains("out of reach") && w.contains("repeats every 4 steps"),
+            "{w}"
+        );
+    }
+}
+
+#[test]
+fn a_goal_that_a_block_bouncing_across_it_leaves_is_reached_behind_it() {
+    // M1 bounces on the diagonal of a 3 × 3 room (x 1-3, y 1-3) through its centre, R1's goal:
+    // no step lets a robot stay there, every other step lets one step on behind the block. The
+    // run ends the step R1 steps on, with R2 home too.
+    let map = "type octile\nheight 5\nwidth 7\nmap\n@@@@@@@\n@...@..\n@......\n@...@..\n@@@@@@@\n";
+    let text = "seed = 1\n[workspace]\nmap = \"map.map\"\n[sim]\nrobot_separation = 0.7\nmax_steps = 300\n\
+        [[robots]]\nname = \"R1\"\nstart = [6.0, 3.0]\ngoal = [2.0, 2.0]\n\
+        [[robots]]\nname = \"R2\"\nstart = [5.0, 1.0]\ngoal = [3.0, 3.0]\n\
+        [[moving_obstacles]]\nname = \"M1\"\ncenter = [1.0, 3.0]\nsize = [1.0, 1.0]\nvelocity = [1.0, -1.0]\n";
+    let sc = load(text, Some(map));
+    home_clean_by(&sc, 40);
+}

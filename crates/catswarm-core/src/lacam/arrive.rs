@@ -73,7 +73,7 @@ pub(crate) fn arrive(
     let open_at = |s: usize| {
         away(s)
             .iter()
-            .all(|&i| table.allowed(s, goals[i as usize], goals[i as usize]))
+            .all(|&i| reachable_at(g, table, s, goals[i as usize]))
     };
     // Earliest first: an earlier end is a shorter run and a lower sum of costs (ordered by the
     // fewest robots away instead, the SoC row at 0.7, random-32-32-10 × 100 with 10
@@ -101,6 +101,17 @@ pub(crate) fn arrive(
         }
     }
     (None, spent)
+}
+
+/// Whether a robot may be on `goal` at step `s`, the last of the run: by staying there over
+/// step `s`, or by stepping onto it then. The run ends at `s`, so a goal that a block bouncing
+/// across it leaves over step `s` can still be reached at `s`, from behind the block, though no
+/// robot can rest there (room-32-32-4, a block bouncing through the centre of a 3 × 3 room: its
+/// centre is covered at every step for a rest, free every 2nd step for an arrival). Clear moves
+/// only: [`BlockTable::allowed`] lets a robot the blocks have trapped make any move.
+pub(super) fn reachable_at(g: &Graph<'_>, table: &BlockTable, s: usize, goal: u32) -> bool {
+    let ok = |u: u32| table.clear(s, u, goal) && table.allowed(s, u, goal);
+    ok(goal) || g.neighbors(goal).iter().any(|&u| ok(u))
 }
 
 /// `plan` (its last configuration the end) with every robot of `away` planned again to be home

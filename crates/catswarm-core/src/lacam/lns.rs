@@ -69,11 +69,14 @@ impl AmongBlocks<'_> {
     }
 
     /// The first step from which a robot may rest on `goal` up to [`Self::rest_until`]: after
-    /// the last step over which staying there is not allowed.
+    /// the last step over which staying there is not allowed, or not clear (the table allows a
+    /// robot it has trapped any move, and a stay on a goal that a block is sweeping then is one:
+    /// counted as a rest, it put the rest's start a step too early and hid every arrival timed
+    /// behind a block that bounces across the goal, issue 9).
     pub(super) fn rest_from(&self, goal: u32) -> u32 {
         (1..=self.rest_until.min(self.table.horizon()))
             .rev()
-            .find(|&s| !self.table.allowed(s, goal, goal))
+            .find(|&s| !(self.table.clear(s, goal, goal) && self.table.allowed(s, goal, goal)))
             .map_or(0, |s| s as u32)
     }
 }

@@ -156,10 +156,22 @@ pub(super) fn reasons(
         End::Interrupted => format!(" (the run was interrupted at step {t})"),
         End::MemoryLimit => format!(" (the run kept as many steps as memory allows: {t})"),
     };
+    let away = (0..pos.len()).any(|i| pos[i].distance(sc.robots[i].goal) > 1e-6);
+    // Out of reach for good: the blocks' cycle keeps a goal (or every goal at once) covered
+    // for a robot that moves on the map's grid (the catswarm method's joint plan does).
+    let on_grid = sc.world.map.is_some() && sc.sim.method == crate::scenario::Method::Catswarm;
+    let out_of_reach = if away && on_grid {
+        super::cycle::unreachable(sc, ws)
+    } else {
+        vec![None; pos.len()]
+    };
     (0..pos.len())
         .map(|i| {
             if pos[i].distance(sc.robots[i].goal) <= 1e-6 {
                 return None;
+            }
+            if let Some(why) = &out_of_reach[i] {
+                return Some(format!("{why}{stopped}"));
             }
             if end != End::Settled && t - new_at[i] < HELD_STEPS {
                 return Some(format!("still on its way at {}{stopped}", at(pos[i])));

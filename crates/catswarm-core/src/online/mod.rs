@@ -15,6 +15,7 @@ pub mod navigate;
 pub mod obstacles;
 
 mod bot;
+mod cycle;
 mod decide;
 mod end;
 mod fleet;
