@@ -79,3 +79,46 @@ fn a_block_driving_into_a_dead_end_hits_robots_the_report_names_surrounded_truly
         }
     }
 }
+
+/// A two-cell dead end (rows 4–5, x = 12..20) off a junction, cut from maze-32-32-2: M1
+/// bounces through the junction and sweeps the dead end to its closed end and back, every few
+/// dozen steps. R1–R3 wait on their goals inside it while R4 crosses the map, so the three must
+/// leave together, before the block comes, and come back after it.
+const TRAP: &str = "type octile\nheight 10\nwidth 22\nmap\n\
+@@@@@@@@@@@@@@@@@@@@@@\n@..@..@..............@\n@..@..@..............@\n@..@..@..@@@@@@@@@@@@@\n\
+@.....@..............@\n@.....@..............@\n@..@@@@@@@..@@@@@@@@@@\n@...........@........@\n\
+@...........@........@\n@@@@@@@@@@@@@@@@@@@@@@\n";
+
+/// Main before session 7 let R1–R3 wait on their goals until each could just get out alone, and
+/// R1 was caught behind the others (6 hits, `surrounded`): a trap that three robots share is
+/// not a lone robot's. Now they get their escapes planned together, early enough.
+#[test]
+fn robots_that_share_a_dead_end_a_block_sweeps_leave_it_together_and_are_never_hit() {
+    let mut text = String::from(
+        "seed = 1\n[workspace]\nmap = \"trap.map\"\n[sim]\nrobot_separation = 0.7\nmax_steps = 300\n",
+    );
+    for (name, x) in [("R1", 16), ("R2", 14), ("R3", 18)] {
+        text +=
+            &format!("[[robots]]\nname = \"{name}\"\nstart = [{x}.0, 4.0]\ngoal = [{x}.0, 4.0]\n");
+    }
+    text += "[[robots]]\nname = \"R4\"\nstart = [1.0, 8.0]\ngoal = [20.0, 1.0]\n\
+             [[moving_obstacles]]\nname = \"M1\"\ncenter = [5.0, 7.0]\nsize = [1.0, 1.0]\n\
+             velocity = [-1.0, -1.0]\n";
+    let sc = crate::common::load(&text, &[("trap.map", TRAP)]);
+    let (run, verdict) = crate::common::run(&sc);
+    assert!(
+        verdict.violations.is_empty(),
+        "{:?}",
+        verdict
+            .violations
+            .iter()
+            .map(|v| (v.step, v.agents.clone()))
+            .collect::<Vec<_>>()
+    );
+    let home = run
+        .robots
+        .iter()
+        .zip(&sc.robots)
+        .all(|(r, b)| r.positions.last() == Some(&b.goal));
+    assert!(home, "every robot home");
+}

@@ -187,6 +187,7 @@ fn a_plan_among_blocks_keeps_every_move_clear_of_them_by_brute_force() {
             table: &table,
             until,
             priority: None,
+            escape: &[],
         };
         let (out, _) = fleet.solve_among(&starts, 1, budget, Some(among));
         let Outcome::Solved(plan) = out else {

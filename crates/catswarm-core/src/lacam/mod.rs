@@ -10,6 +10,7 @@
 //! finds a plan whenever one exists, given the budget. Seeded: the same input, the same plan.
 
 mod arrive;
+mod escape;
 mod graph;
 mod lns;
 mod monte_carlo;
@@ -20,6 +21,7 @@ mod scatter;
 mod seen;
 mod table;
 
+pub use escape::MARGIN as ESCAPE_MARGIN;
 pub use lns::{Refine, Refined, NEIGHBOURHOOD, NEIGHBOURHOOD_WIDE};
 pub use monte_carlo::DRAWS;
 pub use online::{Cornered, Reason};
@@ -70,6 +72,9 @@ pub struct Among<'t> {
     /// PIBT's priorities to start from (carried over from step to step by an online planner),
     /// instead of each robot's distance to its goal.
     pub priority: Option<&'t [f32]>,
+    /// Each threatened robot's escape from the start ([`Fleet::escapes`]; empty for the others,
+    /// or no entry at all): the search takes those robots first and their escapes' moves first.
+    pub escape: &'t [Vec<u32>],
 }
 
 /// Where a search among the blocks may end.
@@ -259,6 +264,13 @@ impl<'w> Fleet<'w> {
     /// deeper than the start). Every move of it is one the table allows, so its first step
     /// keeps every robot that could be kept clear (and out of the blocks' traps) so, where the
     /// last resort ([`Self::cornered_step`]) would not.
+    /// Each robot's escape from `cur` among the blocks of `table`, for the robots a trap
+    /// threatens (empty for the others): see [`escape`].
+    pub fn escapes(&self, cur: &[Node], table: &BlockTable) -> Vec<Vec<u32>> {
+        let cur: Vec<u32> = cur.iter().map(|&v| v as u32).collect();
+        escape::escapes(&self.g, table, &cur)
+    }
+
     pub fn solve_among_or_deepest(
         &self,
         starts: &[Node],
@@ -406,7 +418,7 @@ fn search(
     let table = among.map(|a| a.table);
     let start: Rc<[u32]> = starts.iter().map(|&v| v as u32).collect();
     let mut pibt = match (table, spread) {
-        (Some(t), _) => Pibt::among(g, dist, t),
+        (Some(t), _) => Pibt::among(g, dist, t).with_escapes(among.map_or(&[], |a| a.escape)),
         (None, Some(s)) => Pibt::scattered(g, dist, s),
         (None, None) => Pibt::new(g, dist),
     };
@@ -429,7 +441,7 @@ fn search(
         None => fleet.first_priority(starts),
     };
     seen.insert(key(&start, 0), 0);
-    visits.push(visit(start, ROOT, 0, priority, table));
+    visits.push(visit(start, ROOT, 0, priority, (table, pibt.escape)));
     let mut open: Vec<u32> = vec![0];
     let mut fixed: Vec<(u32, u32)> = Vec::new();
     let mut rounds: u64 = 0;
@@ -501,7 +513,7 @@ fn search(
         if let Some(near) = near.as_mut() {
             near.offer(&next, id, depth + 1, dist);
         }
-        visits.push(visit(next, top, depth + 1, priority, table));
+        visits.push(visit(next, top, depth + 1, priority, (table, pibt.escape)));
         seen.insert(next_key, id);
         open.push(id);
     }
@@ -634,7 +646,7 @@ fn visit(
     parent: u32,
     depth: u32,
     priority: Vec<f32>,
-    table: Option<&BlockTable>,
+    (table, escape): (Option<&BlockTable>, &[Vec<u32>]),
 ) -> Visit {
     let mut order: Vec<u32> = (0..config.len() as u32).collect();
     order.sort_by(|&a, &b| priority[b as usize].total_cmp(&priority[a as usize]));
@@ -644,9 +656,12 @@ fn visit(
         // one robot at a time then reach them first, where a trap among the blocks is undone.
         let s = depth as usize + 1;
         let soon = |v: u32| (s..s + NEAR_STEPS).any(|k| t.near(k, v));
+        // Robots on their escape from a trap next (see [`escape`]).
+        let escaping =
+            |i: usize, v: u32| escape.get(i).is_some_and(|p| p.len() > s && p[s - 1] == v);
         order.sort_by_key(|&i| {
             let v = config[i as usize];
-            (t.safe(s, v, v), !soon(v))
+            (t.safe(s, v, v), !escaping(i as usize, v), !soon(v))
         });
     }
     Visit {

@@ -64,11 +64,28 @@ impl Fleet<'_> {
         priority: &[f32],
         seed: u64,
     ) -> Vec<Node> {
+        self.cornered_step_escaping(cur, table, priority, seed, &[])
+    }
+
+    /// [`Self::cornered_step`] with the threatened robots' escapes ([`Fleet::escapes`]): those
+    /// robots decide right after the ones a block is about to take, their escapes' moves first.
+    pub fn cornered_step_escaping(
+        &self,
+        cur: &[Node],
+        table: &BlockTable,
+        priority: &[f32],
+        seed: u64,
+        escape: &[Vec<u32>],
+    ) -> Vec<Node> {
         let cur: Vec<u32> = cur.iter().map(|&v| v as u32).collect();
         let mut order: Vec<u32> = (0..cur.len() as u32).collect();
         order.sort_by(|&a, &b| priority[b as usize].total_cmp(&priority[a as usize]));
-        order.sort_by_key(|&i| table.safe(1, cur[i as usize], cur[i as usize]));
-        let mut pibt = Pibt::among(&self.g, &self.dist, table);
+        let escaping = |i: usize| escape.get(i).is_some_and(|p| p.len() > 1);
+        order.sort_by_key(|&i| {
+            let v = cur[i as usize];
+            (table.safe(1, v, v), !escaping(i as usize))
+        });
+        let mut pibt = Pibt::among(&self.g, &self.dist, table).with_escapes(escape);
         pibt.soft = true;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(2);

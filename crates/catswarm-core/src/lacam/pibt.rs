@@ -39,6 +39,9 @@ pub(crate) struct Pibt<'g> {
     scatter: Option<&'g Scatter>,
     pub step: usize,
     pub soft: bool,
+    /// Among blocks: each threatened robot's escape from the search's start, node at each step
+    /// (empty for the others; see [`super::escape`]): its next node on it is taken first.
+    pub escape: &'g [Vec<u32>],
 }
 
 impl<'g> Pibt<'g> {
@@ -55,6 +58,7 @@ impl<'g> Pibt<'g> {
             scatter: None,
             step: 1,
             soft: false,
+            escape: &[],
         }
     }
 
@@ -66,12 +70,26 @@ impl<'g> Pibt<'g> {
         }
     }
 
+    /// The same generator, steering the robots with an `escape` (see [`Self::escape`]).
+    pub fn with_escapes(self, escape: &'g [Vec<u32>]) -> Pibt<'g> {
+        Pibt { escape, ..self }
+    }
+
     /// The generator that takes each robot's next node on its scattered path first.
     pub fn scattered(g: &'g Graph<'g>, dist: &'g [Vec<u32>], scatter: &'g Scatter) -> Pibt<'g> {
         Pibt {
             scatter: Some(scatter),
             ..Pibt::new(g, dist)
         }
+    }
+
+    /// Whether robot `i`, on `here`, is on its escape with a step of it still to make.
+    #[inline]
+    fn escaping(&self, i: u32, here: u32) -> bool {
+        let s = self.step;
+        self.escape
+            .get(i as usize)
+            .is_some_and(|p| p.len() > s && p[s - 1] == here)
     }
 
     /// Whether the move `from`→`to` keeps clear of the blocks this step (always, without them).
@@ -207,6 +225,14 @@ impl<'g> Pibt<'g> {
             for (c, &w) in cands.iter_mut().zip(keyed.iter()) {
                 *c = was[(w & 15) as usize];
             }
+            // A threatened robot still on its escape takes the escape's next node first, when
+            // that move is still safe: the robots of one trap leave it together, in time.
+            let on = self.escaping(i, here).then(|| self.escape[i as usize][s]);
+            if let Some(u) = on.filter(|&u| t.safe(s, here, u)) {
+                if let Some(k) = cands.iter().position(|&v| v == u) {
+                    cands[..=k].rotate_right(1);
+                }
+            }
         } else {
             cands.sort_by_key(|&v| {
                 (
@@ -234,7 +260,12 @@ impl<'g> Pibt<'g> {
         // Head-on in a corridor: neither robot can make way where it stands, so `i` backs off
         // (its preferences reversed) and pulls the other after it, until a side way opens.
         let best = cands[0];
-        let swap = self.swap_partner(i, here, best);
+        // A robot on its escape does not back off into the trap it is leaving.
+        let swap = if self.escaping(i, here) {
+            NONE
+        } else {
+            self.swap_partner(i, here, best)
+        };
         if swap != NONE {
             cands.reverse();
         }

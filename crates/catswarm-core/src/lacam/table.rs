@@ -322,6 +322,15 @@ impl BlockTable {
         s > self.horizon() || self.doomed[n as usize] & (1 << s) == 0
     }
 
+    /// Steps (at most `cap`) a robot on `n`, `s` steps ahead, could stay there and still keep
+    /// clear of the blocks afterwards, alone: 0 when it must leave at once (or is doomed).
+    pub fn slack(&self, s: usize, n: u32, cap: usize) -> usize {
+        (1..=cap)
+            .take_while(|&w| self.clear(s + w, n, n) && self.alive(s + w, n))
+            .last()
+            .unwrap_or(0)
+    }
+
     /// Whether the move `from`→`to` over step `s` keeps clear of the blocks and leaves the
     /// robot alive (see [`Self::alive`]): the moves the planner may commit.
     #[inline]

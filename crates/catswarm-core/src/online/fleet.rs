@@ -337,6 +337,11 @@ impl<'w> Planner<'w> {
         if self.priority.is_empty() {
             self.priority = self.fleet.as_ref()?.first_priority(&cur);
         }
+        // The robots a trap threatens get their escapes (lacam/escape.rs), for every search and
+        // the last resort of this step. (A whole plan is still followed while the table allows
+        // it: dropping it for an escape made the run search a whole plan again at every step,
+        // four times slower, since its refinement does not see the escapes.)
+        let escape = self.fleet.as_ref()?.escapes(&cur, table);
         if let Some((plan, at, _)) = &self.among {
             if !followable(plan, *at, table) {
                 self.spare = self.among.take().map(|(p, at, _)| (p, at));
@@ -344,8 +349,12 @@ impl<'w> Planner<'w> {
         }
         let spare = self.spare.take();
         if self.among.is_none() {
-            let spare = spare.and_then(|(p, at)| allowed_steps(&p, at, &cur, table));
-            self.among = self.plan_among(t, sc, &cur, table, deadline, spare);
+            // The plan followed so far was made before the threats of this step were seen: it
+            // is a fallback only while it takes the threatened robots out as early.
+            let spare = spare
+                .and_then(|(p, at)| allowed_steps(&p, at, &cur, table))
+                .filter(|p| keeps_up(p, &escape, table));
+            self.among = self.plan_among(t, sc, &cur, table, deadline, (spare, &escape));
         } else if t % ARRIVE_EVERY == 0 {
             self.arrive_again(&cur, table, deadline);
         }
@@ -374,7 +383,7 @@ impl<'w> Planner<'w> {
             None => {
                 let seed = sc.seed ^ (t as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
                 let fleet = self.fleet.as_ref()?;
-                fleet.cornered_step(&cur, table, &self.priority, seed)
+                fleet.cornered_step_escaping(&cur, table, &self.priority, seed, &escape)
             }
         };
         // A plan may hold a move a block cuts too: a robot no move could keep clear (the
@@ -433,15 +442,18 @@ impl<'w> Planner<'w> {
         cur: &[Node],
         table: &BlockTable,
         deadline: Option<std::time::Instant>,
-        spare: Option<Vec<Vec<Node>>>,
+        (spare, escape): (Option<Vec<Vec<Node>>>, &[Vec<u32>]),
     ) -> Option<(Vec<Vec<Node>>, usize, bool)> {
         let fleet = self.fleet.as_ref()?;
         let n = cur.len() as u64;
         let seed = sc.seed ^ (t as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-        let among = |until| Among {
+        // The escapes steer only the safe search: a whole search that follows them failed more
+        // often and took the run's time (its plan is refined without them anyway).
+        let among = |until, escape| Among {
             table,
             until,
             priority: Some(&self.priority),
+            escape,
         };
         if t >= self.next_try && self.left > 0 {
             self.searches += 1;
@@ -460,7 +472,8 @@ impl<'w> Planner<'w> {
                 },
                 deadline: slice,
             };
-            let (outcome, spent) = fleet.solve_among(cur, seed, budget, Some(among(Until::Home)));
+            let (outcome, spent) =
+                fleet.solve_among(cur, seed, budget, Some(among(Until::Home, &[])));
             self.left = self.left.saturating_sub(spent);
             let past = deadline.is_some_and(|d| std::time::Instant::now() >= d);
             match outcome {
@@ -499,7 +512,15 @@ impl<'w> Planner<'w> {
             deadline,
         };
         let until = Until::Steps(SAFE_STEPS.min(table.horizon()));
-        match fleet.solve_among_or_deepest(cur, seed, budget, among(until)) {
+        let mut found = fleet.solve_among_or_deepest(cur, seed, budget, among(until, &[]));
+        // The escapes steer the safe search only when the plan found without them leaves a
+        // robot of a shared trap less room than its escape would (warehouse × 50, 20 blocks,
+        // separation 1.0 was solved at step 207 and lost when they steered every safe search).
+        let threatened = escape.iter().any(|e| !e.is_empty());
+        if threatened && !matches!(&found.0, Outcome::Solved(c) if keeps_up(c, escape, table)) {
+            found = fleet.solve_among_or_deepest(cur, seed, budget, among(until, escape));
+        }
+        match found {
             (Outcome::Solved(c), _, _) => Some((c, 0, false)),
             // Short of its steps, the deepest the search went, or the rest of the plan followed
             // so far where that goes further: their first step keeps every robot that can be
@@ -538,6 +559,20 @@ fn allowed_steps(
         })
         .last()?;
     Some(plan[at..=at + k].to_vec())
+}
+
+/// Whether `plan` (from where the fleet stands) leaves every robot with an escape (see
+/// [`Fleet::escapes`]) as much room as its escape: where the escape ends (or the plan, if that is
+/// sooner), the robot's node leaves it as many of [`lacam::ESCAPE_MARGIN`] steps to wait there.
+fn keeps_up(plan: &[Vec<Node>], escape: &[Vec<u32>], table: &BlockTable) -> bool {
+    let m = lacam::ESCAPE_MARGIN;
+    escape.iter().enumerate().all(|(i, e)| {
+        let Some(s) = e.len().checked_sub(1).filter(|&s| s > 0) else {
+            return true;
+        };
+        let k = s.min(plan.len() - 1);
+        table.slack(k, plan[k][i] as u32, m) >= table.slack(k, e[k], m)
+    })
 }
 
 /// Whether the plan's next [`FOLLOW_CHECK`] steps from `at` keep every robot clear of the table
