@@ -8,9 +8,11 @@
 //! where it stands and still get away (its *slack*, [`BlockTable::slack`]) is *threatened*: it
 //! gets a path in space and time against the table, every move safe, to the first node and step
 //! from which it could wait [`MARGIN`] steps (out of the trap), planned robot after robot, least
-//! slack first, each clear of the paths planned before it under the separation rule. PIBT then
-//! takes a threatened robot first and its escape's next node first ([`super::pibt`]), so the
-//! robots in one trap leave together, early enough, pushing the ones that are only travelling.
+//! slack first, each clear of the paths planned before it under the separation rule; kept only
+//! where the trap is shared (the escape passes on or beside another robot, or crosses another
+//! escape). PIBT then takes a robot on its escape early in its order and the escape's next node
+//! first ([`super::pibt`]), so the robots in one trap leave together, early enough, pushing the
+//! ones that are only travelling.
 
 use std::collections::HashMap;
 
