@@ -172,6 +172,70 @@ fn warehouse_aisles_with_250_robots_are_solved_within_2000_configurations() {
     assert_solved_within("warehouse-10-20-10-2-1", 250, 0.7, 2_000);
 }
 
+/// Robots as wide as a cell in one-cell aisles (issue 10): the whole search of
+/// warehouse-10-20-10-2-1 × 500 at separation 1.0 leaves some twenty knots apart from each other
+/// (two robots in one aisle, one bound past the other), and no configuration of the whole fleet
+/// comes back, so LaCAM's constraints never reach them (main: 10,843 steps deep, 76 robots
+/// short, in 20,000 configurations). Untied one at a time, the rest of the fleet standing still,
+/// each takes a few hundred. The plan is checked step by step near each robot (the brute force of
+/// [`assert_plan_safe`] is too slow here unoptimised).
+#[test]
+fn warehouse_aisles_at_separation_1_with_500_robots_are_solved_knot_by_knot() {
+    let sc = on_map("warehouse-10-20-10-2-1", 500, 4, 1.0, "catswarm");
+    let ws = Workspace::for_scenario(&sc);
+    let (starts, goals) = nodes(&ws, &sc);
+    let fleet = Fleet::new(&ws, &goals, 1.0);
+    let (outcome, _, _) = fleet.solve_or_nearest(&starts, 1, budget(20_000 * 500));
+    let Outcome::Solved(plan) = outcome else {
+        panic!("{outcome:?}");
+    };
+    assert_eq!(plan.last().map(Vec::as_slice), Some(&goals[..]));
+    assert_steps_safe_near(&ws, &plan, &starts, 1.0);
+}
+
+/// [`assert_steps_safe`] asking only the robots within two cells of each (a robot moves at
+/// most one cell a step, so no pair farther apart can come within one cell).
+fn assert_steps_safe_near(ws: &Workspace, plan: &[Vec<Node>], starts: &[Node], sep: f64) {
+    assert_eq!(plan.first().map(Vec::as_slice), Some(starts));
+    let mut at = vec![usize::MAX; ws.len()];
+    for (t, w) in plan.windows(2).enumerate() {
+        let (a, b) = (&w[0], &w[1]);
+        for (i, &v) in a.iter().enumerate() {
+            at[v] = i;
+        }
+        for i in 0..a.len() {
+            assert!(
+                a[i] == b[i] || ws.neighbors(a[i]).any(|(m, _)| m == b[i]),
+                "step {}: robot {i} jumps",
+                t + 1
+            );
+            let (x, y) = (a[i] % ws.nx, a[i] / ws.nx);
+            for yy in y.saturating_sub(2)..(y + 3).min(ws.ny) {
+                for xx in x.saturating_sub(2)..(x + 3).min(ws.nx) {
+                    let j = at[yy * ws.nx + xx];
+                    if j == usize::MAX || j <= i {
+                        continue;
+                    }
+                    let d = closest_approach(
+                        ws.node_point(a[i]),
+                        ws.node_point(b[i]),
+                        ws.node_point(a[j]),
+                        ws.node_point(b[j]),
+                    );
+                    assert!(
+                        d >= sep - 1e-9,
+                        "step {}: robots {i} and {j} come within {d}",
+                        t + 1
+                    );
+                }
+            }
+        }
+        for &v in a {
+            at[v] = usize::MAX;
+        }
+    }
+}
+
 /// Space-utilisation optimisation (issue 10): with every robot's path scattered away from the
 /// others' first, PIBT's flows no longer meet head-on in the aisles, and warehouse-10-20-10-2-1
 /// × 250's first plan costs about LaCAM3's (21,440; measured 21,754) instead of half as much

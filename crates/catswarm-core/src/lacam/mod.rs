@@ -19,6 +19,7 @@ mod reserve;
 mod scatter;
 mod seen;
 mod table;
+mod untie;
 
 pub use lns::{Refine, Refined, NEIGHBOURHOOD, NEIGHBOURHOOD_WIDE};
 pub use monte_carlo::DRAWS;
@@ -241,7 +242,9 @@ impl<'w> Fleet<'w> {
     /// [`Self::solve`], and when the search stops short (its budget or the deadline), the best
     /// partial plan: the steps from `starts` to the configuration it visited nearest the goals
     /// (the least sum of distances; `None` when none was nearer than the start). A caller may
-    /// follow it and search again from there.
+    /// follow it and search again from there. With robots as wide as a cell a search that stops
+    /// short is carried on knot by knot ([`untie`]): that may spend `budget` again, and half its
+    /// time again past its deadline.
     pub fn solve_or_nearest(
         &self,
         starts: &[Node],
@@ -249,8 +252,13 @@ impl<'w> Fleet<'w> {
         budget: Budget,
     ) -> (Outcome, u64, Option<Vec<Vec<Node>>>) {
         let mut nearest = None;
-        let (outcome, spent) = self.solve_with(starts, seed, budget, None, Some(&mut nearest));
-        (outcome, spent, nearest)
+        if !self.g.straight_only {
+            let want = Partials::nearest(&mut nearest);
+            let (outcome, spent) = self.solve_with(starts, seed, budget, None, Some(want));
+            return (outcome, spent, nearest);
+        }
+        // Robots as wide as a cell: the knots a search leaves are untied one by one.
+        untie::solve(self, starts, seed, budget)
     }
 
     /// [`Self::solve_among`], and when the search does not reach its end (a safe plan's steps:
@@ -267,8 +275,8 @@ impl<'w> Fleet<'w> {
         among: Among<'_>,
     ) -> (Outcome, u64, Option<Vec<Vec<Node>>>) {
         let mut deepest = None;
-        let (outcome, spent) =
-            self.solve_with(starts, seed, budget, Some(among), Some(&mut deepest));
+        let want = Partials::nearest(&mut deepest);
+        let (outcome, spent) = self.solve_with(starts, seed, budget, Some(among), Some(want));
         (outcome, spent, deepest)
     }
 
@@ -289,7 +297,7 @@ impl<'w> Fleet<'w> {
         seed: u64,
         budget: Budget,
         among: Option<Among<'_>>,
-        nearest: Option<&mut Option<Vec<Vec<Node>>>>,
+        nearest: Option<Partials<'_>>,
     ) -> (Outcome, u64) {
         let goals = &self.goals[..];
         let mut spent: u64 = 0;
@@ -309,7 +317,7 @@ impl<'w> Fleet<'w> {
             starts,
             (seed, 2),
             budget,
-            (among, spread),
+            (among, spread, None),
             &mut spent,
             nearest,
         );
@@ -331,7 +339,7 @@ impl<'w> Fleet<'w> {
                 robot_moves: spent + once,
                 ..budget
             };
-            let with = (among, spread);
+            let with = (among, spread, None);
             match search(self, starts, (seed, 3 + k), retry, with, &mut spent, None) {
                 Outcome::Solved(plan) => {
                     let c = cost(&plan, goals);
@@ -386,21 +394,53 @@ pub fn cost(plan: &[Vec<Node>], goals: &[Node]) -> u64 {
         .sum()
 }
 
+/// Visits without one nearer the goals after which a search at separation 1.0 that has gone
+/// deep stops ([`Nearest::stalled`]).
+const STALL: u32 = 2_000;
+
+/// A plan: one configuration per step.
+type Plan = Vec<Vec<Node>>;
+
+/// Where a search that stops short writes its partial plans: the one to the configuration
+/// nearest the goals, and (`early`) the ones to the nearest within a depth, twice and four
+/// times that depth (shallowest first).
+struct Partials<'a> {
+    nearest: &'a mut Option<Plan>,
+    early: Option<(&'a mut Vec<Plan>, u32)>,
+}
+
+impl<'a> Partials<'a> {
+    fn nearest(out: &'a mut Option<Plan>) -> Partials<'a> {
+        Partials {
+            nearest: out,
+            early: None,
+        }
+    }
+}
+
+/// The search's generator and what it aims at: PIBT among the blocks, or along the scattered
+/// paths, and for a knot untied alone ([`untie::Local`]) the robots that move and their targets.
+type With<'a> = (
+    Option<Among<'a>>,
+    Option<&'a Scatter>,
+    Option<&'a untie::Local>,
+);
+
 fn search(
     fleet: &Fleet<'_>,
     starts: &[Node],
     (seed, stream): (u64, u64),
     budget: Budget,
-    (among, spread): (Option<Among<'_>>, Option<&Scatter>),
+    (among, spread, local): With<'_>,
     spent: &mut u64,
-    nearest: Option<&mut Option<Vec<Vec<Node>>>>,
+    nearest: Option<Partials<'_>>,
 ) -> Outcome {
     let n = starts.len();
     let (g, dist) = (&fleet.g, &fleet.dist[..]);
     if (0..n).any(|i| dist[i][starts[i]] == FAR) {
         return Outcome::NoPlan;
     }
-    let goal: Vec<u32> = fleet.goals.iter().map(|&v| v as u32).collect();
+    let goal = untie::targets(fleet, local);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(stream);
     let table = among.map(|a| a.table);
@@ -429,7 +469,7 @@ fn search(
         None => fleet.first_priority(starts),
     };
     seen.insert(key(&start, 0), 0);
-    visits.push(visit(start, ROOT, 0, priority, table));
+    visits.push(visit(start, ROOT, 0, priority, (table, local)));
     let mut open: Vec<u32> = vec![0];
     let mut fixed: Vec<(u32, u32)> = Vec::new();
     let mut rounds: u64 = 0;
@@ -443,7 +483,8 @@ fn search(
             && budget
                 .deadline
                 .is_some_and(|d| std::time::Instant::now() >= d);
-        if late || *spent >= budget.robot_moves {
+        let stalled = near.as_ref().is_some_and(|s| s.stalled(&visits, top));
+        if late || *spent >= budget.robot_moves || stalled {
             if let Some(near) = near {
                 near.write(&visits);
             }
@@ -464,6 +505,7 @@ fn search(
         };
         grow(&mut constraints, v, c, g, table, &mut rng);
         fixed_by(&constraints, c, &mut fixed);
+        untie::fix(local, &visits[top as usize].config, &mut fixed);
         let config = visits[top as usize].config.clone();
         let order = std::mem::take(&mut visits[top as usize].order);
         let depth = visits[top as usize].depth;
@@ -478,7 +520,7 @@ fn search(
             &mut rng,
         );
         visits[top as usize].order = order;
-        *spent += made * n as u64;
+        *spent += made * local.map_or(n, untie::Local::movers) as u64;
         let Some(next) = next else {
             // Among blocks a configuration can be a trap that only a deep tree of constraints
             // would get out of: after a few failures the search backs up and leaves it another
@@ -501,7 +543,7 @@ fn search(
         if let Some(near) = near.as_mut() {
             near.offer(&next, id, depth + 1, dist);
         }
-        visits.push(visit(next, top, depth + 1, priority, table));
+        visits.push(visit(next, top, depth + 1, priority, (table, local)));
         seen.insert(next_key, id);
         open.push(id);
     }
@@ -517,21 +559,23 @@ struct Nearest<'a> {
     depth: u32,
     id: u32,
     deepest: bool,
+    /// The same within depths: the output, the first depth, and the best so far within it,
+    /// twice and four times it (sum, visit).
+    early: Option<(&'a mut Vec<Plan>, u32)>,
+    early_best: [(u64, u32); 3],
 }
 
 impl<'a> Nearest<'a> {
-    fn new(
-        out: &'a mut Option<Vec<Vec<Node>>>,
-        dist: &[Vec<u32>],
-        start: &[u32],
-        deepest: bool,
-    ) -> Nearest<'a> {
+    fn new(want: Partials<'a>, dist: &[Vec<u32>], start: &[u32], deepest: bool) -> Nearest<'a> {
+        let h = sum_of_distances(dist, start);
         Nearest {
-            out,
-            h: sum_of_distances(dist, start),
+            out: want.nearest,
+            h,
             depth: 0,
             id: 0,
             deepest,
+            early: want.early,
+            early_best: [(h, 0); 3],
         }
     }
 
@@ -542,9 +586,25 @@ impl<'a> Nearest<'a> {
             return;
         }
         let h = sum_of_distances(dist, c);
+        let cap = self.early.as_ref().map_or(0, |e| e.1);
+        for (k, best) in self.early_best.iter_mut().enumerate() {
+            if depth <= cap << k && h < best.0 {
+                *best = (h, id);
+            }
+        }
         if h < self.h || (self.deepest && depth > self.depth) {
             (self.h, self.depth, self.id) = (h, depth, id);
         }
+    }
+
+    /// Robots as wide as a cell (when the early partial plans are asked for): whether the
+    /// search has gone twice as deep as the first of their depths, at visit `top`, and none of
+    /// the last [`STALL`] visits came nearer the goals. Its knots then cycle, each at its own
+    /// pace, and the rest of the budget is better spent untying them ([`untie`]).
+    fn stalled(&self, visits: &[Visit], top: u32) -> bool {
+        self.early.as_ref().is_some_and(|e| {
+            visits[top as usize].depth > 2 * e.1 && visits.len() as u32 - self.id > STALL
+        })
     }
 
     /// A search that ran out of configurations to try: no plan, but among the blocks (`deepest`)
@@ -560,6 +620,15 @@ impl<'a> Nearest<'a> {
     fn write(self, visits: &[Visit]) {
         if self.id != 0 {
             *self.out = Some(backtrack(visits, self.id));
+        }
+        if let Some((out, _)) = self.early {
+            let mut ids: Vec<u32> = self.early_best.iter().map(|b| b.1).collect();
+            ids.dedup();
+            out.extend(
+                ids.into_iter()
+                    .filter(|&id| id != 0)
+                    .map(|id| backtrack(visits, id)),
+            );
         }
     }
 }
@@ -628,15 +697,18 @@ fn child_priority(parent: &[f32], next: &[u32], goal: &[u32]) -> Vec<f32> {
 }
 
 /// A new visit with its root constraint (none fixed) and its order: highest priority first,
-/// robots that must leave their node (`first`: a block takes it) before all others.
+/// robots that must leave their node (`first`: a block takes it) before all others; only the
+/// robots of a knot untied alone (`local`).
 fn visit(
     config: Rc<[u32]>,
     parent: u32,
     depth: u32,
     priority: Vec<f32>,
-    table: Option<&BlockTable>,
+    (table, local): (Option<&BlockTable>, Option<&untie::Local>),
 ) -> Visit {
-    let mut order: Vec<u32> = (0..config.len() as u32).collect();
+    let mut order: Vec<u32> = (0..config.len() as u32)
+        .filter(|&i| local.is_none_or(|l| l.moves[i as usize]))
+        .collect();
     order.sort_by(|&a, &b| priority[b as usize].total_cmp(&priority[a as usize]));
     if let Some(t) = table {
         // A stable sort: among the robots that must leave, and among the rest, priority decides.
