@@ -457,11 +457,7 @@ fn search(
     rng.set_stream(stream);
     let table = among.map(|a| a.table);
     let start: Rc<[u32]> = starts.iter().map(|&v| v as u32).collect();
-    let mut pibt = match (table, spread) {
-        (Some(t), _) => Pibt::among(g, dist, t).with_escapes(among.map_or(&[], |a| a.escape)),
-        (None, Some(s)) => Pibt::scattered(g, dist, s),
-        (None, None) => Pibt::new(g, dist),
-    };
+    let mut pibt = generator(fleet, among, spread);
     // Among the blocks a configuration is a different place at each step the table knows (its
     // safe moves differ); from the horizon on, the same as without blocks.
     let horizon = table.map_or(0, |t| t.horizon() as u32);
@@ -489,12 +485,7 @@ fn search(
 
     while let Some(&top) = open.last() {
         rounds += 1;
-        // The clock is read every round for a large fleet (a generation of 1,000 robots takes
-        // milliseconds: 64 of them overran the deadline by a fifth of a second), else every 64.
-        let late = (rounds % 64 == 0 || n >= LARGE_FLEET)
-            && budget
-                .deadline
-                .is_some_and(|d| std::time::Instant::now() >= d);
+        let late = past_deadline(budget, rounds, n);
         let stalled = near.as_ref().is_some_and(|s| s.stalled(&visits, top));
         if late || *spent >= budget.robot_moves || stalled {
             if let Some(near) = near {
@@ -566,6 +557,31 @@ fn search(
         open.push(id);
     }
     near.map_or(Outcome::NoPlan, |n| n.exhausted(&visits))
+}
+
+/// The configuration generator of a search: among the blocks (with the escapes planned from
+/// them), along scattered paths, or plain PIBT.
+fn generator<'g>(
+    fleet: &'g Fleet<'_>,
+    among: Option<Among<'g>>,
+    spread: Option<&'g Scatter>,
+) -> Pibt<'g> {
+    let (g, dist) = (&fleet.g, &fleet.dist[..]);
+    match (among, spread) {
+        (Some(a), _) => Pibt::among(g, dist, a.table).with_escapes(a.escape),
+        (None, Some(s)) => Pibt::scattered(g, dist, s),
+        (None, None) => Pibt::new(g, dist),
+    }
+}
+
+/// Whether a search of `n` robots in its round `rounds` is past its deadline. The clock is read
+/// every round for a large fleet (a generation of 1,000 robots takes milliseconds: 64 of them
+/// overran the deadline by a fifth of a second), else every 64.
+fn past_deadline(budget: Budget, rounds: u64, n: usize) -> bool {
+    (rounds % 64 == 0 || n >= LARGE_FLEET)
+        && budget
+            .deadline
+            .is_some_and(|d| std::time::Instant::now() >= d)
 }
 
 /// The visit nearest the goals so far, by the sum of the robots' distances (or, `deepest`, the
