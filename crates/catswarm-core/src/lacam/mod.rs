@@ -266,12 +266,6 @@ impl<'w> Fleet<'w> {
         untie::solve(self, starts, seed, budget)
     }
 
-    /// [`Self::solve_among`], and when the search does not reach its end (a safe plan's steps:
-    /// [`Until::Steps`]), the deepest partial plan it found: the steps from `starts` to the
-    /// deepest configuration it visited (of equals, the nearest the goals; `None` when none was
-    /// deeper than the start). Every move of it is one the table allows, so its first step
-    /// keeps every robot that could be kept clear (and out of the blocks' traps) so, where the
-    /// last resort ([`Self::cornered_step`]) would not.
     /// Each robot's escape from `cur` among the blocks of `table`, for the robots a trap
     /// threatens (empty for the others): see [`escape`].
     pub fn escapes(&self, cur: &[Node], table: &BlockTable) -> Vec<Vec<u32>> {
@@ -279,6 +273,12 @@ impl<'w> Fleet<'w> {
         escape::escapes(&self.g, table, &cur)
     }
 
+    /// [`Self::solve_among`], and when the search does not reach its end (a safe plan's steps:
+    /// [`Until::Steps`]), the deepest partial plan it found: the steps from `starts` to the
+    /// deepest configuration it visited (of equals, the nearest the goals; `None` when none was
+    /// deeper than the start). Every move of it is one the table allows, so its first step
+    /// keeps every robot that could be kept clear (and out of the blocks' traps) so, where the
+    /// last resort ([`Self::cornered_step`]) would not.
     pub fn solve_among_or_deepest(
         &self,
         starts: &[Node],

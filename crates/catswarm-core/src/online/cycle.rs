@@ -103,15 +103,25 @@ impl Cycle {
     }
 }
 
-/// Why robots cannot all be home once the blocks repeat, by robot (`None`: no proof): a robot
-/// whose goal no step of the cycle leaves reachable; or, when every step leaves some goal out of
-/// reach (each alone reachable at some step), the robots whose goals are out of reach at some
-/// step.
-pub(super) fn unreachable(sc: &Scenario, ws: &Workspace) -> Vec<Option<String>> {
+/// Robot-block-steps of reachability the proof may test (robots × period × blocks, five places
+/// a robot may be on its goal from): beyond it no proof is tried (1,000 robots among 50 blocks
+/// over a period of 10,000 steps would be 2.5 G distance tests after the run).
+const MAX_TESTS: usize = 100_000_000;
+
+/// Why robots cannot all be home after step `from` (the run's last) once the blocks repeat, by
+/// robot (`None`: no proof): a robot whose goal no step of the cycle leaves reachable; or, when
+/// every step leaves some goal out of reach (each alone reachable at some step), the robots whose
+/// goals are out of reach at some step. Only from the cycle's start on: the steps before it are
+/// not looked at, so a run that ended earlier gets no proof.
+pub(super) fn unreachable(sc: &Scenario, ws: &Workspace, from: usize) -> Vec<Option<String>> {
     let mut out = vec![None; sc.robots.len()];
     let Some(cycle) = Cycle::find(sc) else {
         return out;
     };
+    let tests = (sc.robots.len() * cycle.period).saturating_mul(5 * sc.moving.len());
+    if from < cycle.start || tests > MAX_TESTS {
+        return out;
+    }
     let clear = sc.sim.obstacle_clearance;
     let open: Vec<Vec<bool>> = sc
         .robots

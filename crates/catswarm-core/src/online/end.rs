@@ -161,7 +161,7 @@ pub(super) fn reasons(
     // for a robot that moves on the map's grid (the catswarm method's joint plan does).
     let on_grid = sc.world.map.is_some() && sc.sim.method == crate::scenario::Method::Catswarm;
     let out_of_reach = if away && on_grid {
-        super::cycle::unreachable(sc, ws)
+        super::cycle::unreachable(sc, ws, t)
     } else {
         vec![None; pos.len()]
     };
