@@ -62,16 +62,27 @@ pub(crate) fn escapes(g: &Graph<'_>, table: &BlockTable, cur: &[u32]) -> Vec<Vec
             };
         }
     }
+    // Per node, the one escape on it after its first step, or `NONE - 1` for two or more (one
+    // pass: testing each pair of escapes was quadratic in the robots threatened).
+    let mut crossed = vec![NONE; g.ws.len()];
+    for &j in &planned {
+        for &v in &out[j][1..] {
+            let c = &mut crossed[v as usize];
+            *c = if *c == NONE || *c == j as u32 {
+                j as u32
+            } else {
+                NONE - 1
+            };
+        }
+    }
     let shared: Vec<bool> = (0..cur.len())
         .map(|i| {
             let p = &out[i];
             !p.is_empty()
-                && (p[1..]
-                    .iter()
-                    .any(|&v| on[v as usize] != NONE && on[v as usize] != i as u32)
-                    || planned
-                        .iter()
-                        .any(|&j| j != i && out[j][1..].iter().any(|v| p[1..].contains(v))))
+                && p[1..].iter().any(|&v| {
+                    (on[v as usize] != NONE && on[v as usize] != i as u32)
+                        || crossed[v as usize] == NONE - 1
+                })
         })
         .collect();
     for (p, keep) in out.iter_mut().zip(shared) {
