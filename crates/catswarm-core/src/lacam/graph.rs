@@ -164,13 +164,15 @@ impl<'w> Graph<'w> {
     }
 }
 
-/// [`Graph::node_rule`]: whether every pair of one-cell moves (or waits) from nodes within
-/// `reach` that shares no node and is no swap keeps the separation, tried on the unit pattern.
-fn node_rule(ws: &Workspace, sep: f64, reach: i64) -> bool {
-    // At separation 0 robots starting on one node need not conflict: no rule to shortcut.
-    if sep <= 0.0 {
-        return false;
-    }
+/// Calls `f` for every pair of one-cell moves (or waits) of the grid's move set on the unit
+/// pattern: one robot from the origin to `a1`, the other from `o` (within `reach` cells on both
+/// axes) to `b1`, with the closest approach of the two moves; while `f` returns true, and whether
+/// it always did. ([`node_rule`] and [`near_reach`] read the same pattern.)
+fn unit_move_pairs(
+    ws: &Workspace,
+    reach: i64,
+    mut f: impl FnMut((i64, i64), (i64, i64), (i64, i64), f64) -> bool,
+) -> bool {
     let r = ws.resolution;
     let dirs: Vec<(i64, i64)> = crate::workspace::unit_moves(ws.moves())
         .map(|p| (p.x.round() as i64, p.y.round() as i64))
@@ -181,13 +183,9 @@ fn node_rule(ws: &Workspace, sep: f64, reach: i64) -> bool {
         for oy in -reach..=reach {
             for &(ax, ay) in &dirs {
                 for &(bx, by) in &dirs {
-                    let (a0, a1) = ((0, 0), (ax, ay));
-                    let (b0, b1) = ((ox, oy), (ox + bx, oy + by));
-                    if a0 == b0 || a1 == b1 || (a0 == b1 && a1 == b0) {
-                        continue;
-                    }
+                    let b1 = (ox + bx, oy + by);
                     let d = closest_approach(pt(0, 0), pt(ax, ay), pt(ox, oy), pt(b1.0, b1.1));
-                    if d < sep + crate::geometry::MARGIN {
+                    if !f((ox, oy), (ax, ay), b1, d) {
                         return false;
                     }
                 }
@@ -197,34 +195,31 @@ fn node_rule(ws: &Workspace, sep: f64, reach: i64) -> bool {
     true
 }
 
+/// [`Graph::node_rule`]: whether every pair of one-cell moves (or waits) from nodes within
+/// `reach` that shares no node and is no swap keeps the separation, tried on the unit pattern.
+fn node_rule(ws: &Workspace, sep: f64, reach: i64) -> bool {
+    // At separation 0 robots starting on one node need not conflict: no rule to shortcut.
+    if sep <= 0.0 {
+        return false;
+    }
+    unit_move_pairs(ws, reach, |o, a1, b1, d| {
+        let shared = o == (0, 0) || a1 == b1 || (a1 == o && b1 == (0, 0));
+        shared || d >= sep + crate::geometry::MARGIN
+    })
+}
+
 /// [`Graph::near`]: the largest offset (cells, on either axis) between two robots' nodes at
 /// which a pair of one-cell moves (or waits) not ending on one node comes closer than `sep`,
 /// tried on the unit pattern within `reach` (a swap counts whatever the separation).
 fn near_reach(ws: &Workspace, sep: f64, reach: i64) -> i64 {
-    let r = ws.resolution;
-    let dirs: Vec<(i64, i64)> = crate::workspace::unit_moves(ws.moves())
-        .map(|p| (p.x.round() as i64, p.y.round() as i64))
-        .chain([(0, 0)])
-        .collect();
-    let pt = |x: i64, y: i64| Point::new(x as f64 * r, y as f64 * r);
     let mut near = 0;
-    for ox in -reach..=reach {
-        for oy in -reach..=reach {
-            for &(ax, ay) in &dirs {
-                for &(bx, by) in &dirs {
-                    let (a1, b1) = ((ax, ay), (ox + bx, oy + by));
-                    if a1 == b1 {
-                        continue;
-                    }
-                    let swap = a1 == (ox, oy) && b1 == (0, 0);
-                    let d = closest_approach(pt(0, 0), pt(ax, ay), pt(ox, oy), pt(b1.0, b1.1));
-                    if swap || d < sep + crate::geometry::MARGIN {
-                        near = near.max(ox.abs().max(oy.abs()));
-                    }
-                }
-            }
+    unit_move_pairs(ws, reach, |o, a1, b1, d| {
+        let swap = a1 == o && b1 == (0, 0);
+        if a1 != b1 && (swap || d < sep + crate::geometry::MARGIN) {
+            near = near.max(o.0.abs().max(o.1.abs()));
         }
-    }
+        true
+    });
     near
 }
 
