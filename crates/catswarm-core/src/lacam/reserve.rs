@@ -252,30 +252,57 @@ impl<'g> Reservations<'g> {
 mod tests {
     use super::*;
     use crate::lacam::{Budget, Outcome};
-    use crate::workspace::Workspace;
+    use crate::workspace::{Node, Workspace};
 
-    /// The move check that asks the robot bound for the end node and then only the robots
-    /// within [`Graph::near`] answers what asking every robot within reach does, for every move
-    /// of every robot at every step of a joint plan at separation 1.0 (each robot taken out).
-    #[test]
-    fn the_near_move_check_answers_what_asking_every_robot_within_reach_does() {
-        let sc = crate::Scenario::paper();
-        let ws = Workspace::with_moves(&sc.world, 4);
+    /// The paper's workspace on a grid of four moves.
+    fn paper_grid() -> Workspace {
+        Workspace::with_moves(&crate::Scenario::paper().world, 4)
+    }
+
+    /// The free nodes of `ws`, and a joint plan at separation `sep` of up to `robots` robots
+    /// spread over them, each bound for the free node `shift` places on from its start.
+    fn joint_plan(
+        ws: &Workspace,
+        robots: usize,
+        shift: usize,
+        sep: f64,
+    ) -> (Vec<usize>, Vec<Vec<Node>>) {
         let free: Vec<usize> = (0..ws.len()).filter(|&n| ws.free.data[n]).collect();
-        let k = 40.min(free.len() / 3);
+        let k = robots.min(free.len() / 3);
         let starts: Vec<usize> = (0..k).map(|i| free[i * free.len() / k]).collect();
         let goals: Vec<usize> = (0..k)
-            .map(|i| free[(i * free.len() / k + 7) % free.len()])
+            .map(|i| free[(i * free.len() / k + shift) % free.len()])
             .collect();
         let budget = Budget {
             robot_moves: 4_000_000,
             retries: 0,
             deadline: None,
         };
-        let (Outcome::Solved(plan), _) = crate::lacam::solve(&ws, &starts, &goals, 1.0, 1, budget)
+        let (Outcome::Solved(plan), _) = crate::lacam::solve(ws, &starts, &goals, sep, 1, budget)
         else {
             panic!("no plan");
         };
+        (free, plan)
+    }
+
+    /// The table of every robot's path in `plan` but robot `i`'s.
+    fn all_but<'g>(g: &'g Graph<'g>, plan: &[Vec<Node>], i: u32) -> Reservations<'g> {
+        let k = plan[0].len();
+        let mut t = Reservations::new(g, k);
+        for j in (0..k as u32).filter(|&j| j != i) {
+            t.insert(j, plan.iter().map(|c| c[j as usize] as u32).collect());
+        }
+        t
+    }
+
+    /// The move check that asks the robot bound for the end node and then only the robots
+    /// within [`Graph::near`] answers what asking every robot within reach does, for every move
+    /// of every robot at every step of a joint plan at separation 1.0 (each robot taken out).
+    #[test]
+    fn the_near_move_check_answers_what_asking_every_robot_within_reach_does() {
+        let ws = paper_grid();
+        let (free, plan) = joint_plan(&ws, 40, 7, 1.0);
+        let k = plan[0].len();
         let g = Graph::new(&ws, 1.0);
         assert!(g.near < g.reach && g.straight_only);
         let full = |t: &Reservations<'_>, i: u32, s: u32, u: u32, v: u32| {
@@ -287,10 +314,7 @@ mod tests {
         let mut checked = 0;
         let mut refused = 0;
         for i in (0..k as u32).step_by(3) {
-            let mut t = Reservations::new(&g, k);
-            for j in (0..k as u32).filter(|&j| j != i) {
-                t.insert(j, plan.iter().map(|c| c[j as usize] as u32).collect());
-            }
+            let t = all_but(&g, &plan, i);
             for s in 0..plan.len() as u32 {
                 for &u in &free {
                     let u = u as u32;
@@ -311,31 +335,14 @@ mod tests {
     /// 0.7 with four moves, refused rests (`u32::MAX`) and late ones among them.
     #[test]
     fn the_rest_on_a_goal_under_the_grid_rule_begins_where_asking_every_visit_within_reach_says() {
-        let sc = crate::Scenario::paper();
-        let ws = Workspace::with_moves(&sc.world, 4);
-        let free: Vec<usize> = (0..ws.len()).filter(|&n| ws.free.data[n]).collect();
-        let k = 60.min(free.len() / 3);
-        let starts: Vec<usize> = (0..k).map(|i| free[i * free.len() / k]).collect();
-        let goals: Vec<usize> = (0..k)
-            .map(|i| free[(i * free.len() / k + 11) % free.len()])
-            .collect();
-        let budget = Budget {
-            robot_moves: 4_000_000,
-            retries: 0,
-            deadline: None,
-        };
-        let (Outcome::Solved(plan), _) = crate::lacam::solve(&ws, &starts, &goals, 0.7, 1, budget)
-        else {
-            panic!("no plan");
-        };
+        let ws = paper_grid();
+        let (free, plan) = joint_plan(&ws, 60, 11, 0.7);
+        let k = plan[0].len();
         let g = Graph::new(&ws, 0.7);
         let (mut late, mut refused) = (0, 0);
         for i in 0..k as u32 {
-            let mut t = Reservations::new(&g, k);
+            let t = all_but(&g, &plan, i);
             assert!(t.grid_rule);
-            for j in (0..k as u32).filter(|&j| j != i) {
-                t.insert(j, plan.iter().map(|c| c[j as usize] as u32).collect());
-            }
             for &v in &free {
                 let fast = t.free_from(i, v as u32);
                 assert_eq!(
