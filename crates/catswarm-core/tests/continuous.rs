@@ -74,13 +74,7 @@ fn ring_of_150_brings_every_robot_home_without_a_touch() {
         "{:?}",
         &v.violations[..v.violations.len().min(5)]
     );
-    let missing: Vec<&str> = sc
-        .robots
-        .iter()
-        .zip(&v.reached)
-        .filter(|(_, &r)| !r)
-        .map(|(r, _)| r.name.as_str())
-        .collect();
+    let missing = missing(&sc, &v.reached);
     assert!(
         missing.is_empty(),
         "not home after {} steps: {missing:?}",
@@ -89,6 +83,23 @@ fn ring_of_150_brings_every_robot_home_without_a_touch() {
     assert!(
         run.steps < sc.sim.max_steps as usize,
         "the run ends once all are home"
+    );
+}
+
+/// A run of `sc` with no violation and every robot home.
+fn assert_clean_and_home(sc: &catswarm_core::Scenario) {
+    let (run, v) = run(sc);
+    assert!(
+        v.violations.is_empty(),
+        "{} violations, first {:?}",
+        v.violations.len(),
+        &v.violations[..v.violations.len().min(3)]
+    );
+    assert!(
+        missing(sc, &v.reached).is_empty(),
+        "not home after {} steps: {:?}",
+        run.steps,
+        missing(sc, &v.reached)
     );
 }
 
@@ -171,19 +182,7 @@ fn ring_of_60_among_5_blocks_seed_3_brings_every_robot_home_without_a_touch() {
     inst.seed = 3;
     inst.max_steps = Some(1500);
     let sc = continuous_scenario(&inst).unwrap();
-    let (run, v) = run(&sc);
-    assert!(
-        v.violations.is_empty(),
-        "{} violations, first {:?}",
-        v.violations.len(),
-        &v.violations[..v.violations.len().min(3)]
-    );
-    assert!(
-        missing(&sc, &v.reached).is_empty(),
-        "not home after {} steps: {:?}",
-        run.steps,
-        missing(&sc, &v.reached)
-    );
+    assert_clean_and_home(&sc);
 }
 
 /// A robot a block threatens in a crowd must keep a safe move for the next step too (issue 14,
@@ -196,19 +195,7 @@ fn ring_of_60_among_5_blocks_seed_3_brings_every_robot_home_without_a_touch() {
 #[test]
 fn ring_of_120_among_5_blocks_seed_1_keeps_a_safe_move_for_every_threatened_robot() {
     let sc = continuous_scenario(&instance(RING, 120, 5)).unwrap();
-    let (run, v) = run(&sc);
-    assert!(
-        v.violations.is_empty(),
-        "{} violations, first {:?}",
-        v.violations.len(),
-        &v.violations[..v.violations.len().min(3)]
-    );
-    assert!(
-        missing(&sc, &v.reached).is_empty(),
-        "not home after {} steps: {:?}",
-        run.steps,
-        missing(&sc, &v.reached)
-    );
+    assert_clean_and_home(&sc);
 }
 
 /// The issue's world among blocks: 100 robots, 10 blocks roaming a 60 × 60 square. Robots left
