@@ -24,29 +24,45 @@ fn assert_plan_safe(ws: &Workspace, plan: &[Vec<Node>], starts: &[Node], goals: 
     assert_steps_safe(ws, plan, starts, sep);
 }
 
+/// Robot `i`'s move over step `t + 1` (from `a` to `b`) is one grid move or a wait.
+fn assert_moves_on_the_grid(ws: &Workspace, (a, b): (&[Node], &[Node]), i: usize, t: usize) {
+    assert!(
+        a[i] == b[i] || ws.neighbors(a[i]).any(|(m, _)| m == b[i]),
+        "step {}: robot {i} jumps",
+        t + 1
+    );
+}
+
+/// Robots `i` and `j` keep `sep` apart at every instant of step `t + 1` (from `a` to `b`).
+fn assert_apart(
+    ws: &Workspace,
+    (a, b): (&[Node], &[Node]),
+    (i, j): (usize, usize),
+    sep: f64,
+    t: usize,
+) {
+    let d = closest_approach(
+        ws.node_point(a[i]),
+        ws.node_point(b[i]),
+        ws.node_point(a[j]),
+        ws.node_point(b[j]),
+    );
+    assert!(
+        d >= sep - 1e-9,
+        "step {}: robots {i} and {j} come within {d}",
+        t + 1
+    );
+}
+
 /// [`assert_plan_safe`] for a plan that need not end on the goals (a partial one).
 fn assert_steps_safe(ws: &Workspace, plan: &[Vec<Node>], starts: &[Node], sep: f64) {
     assert_eq!(plan.first().map(Vec::as_slice), Some(starts));
     for (t, w) in plan.windows(2).enumerate() {
         let (a, b) = (&w[0], &w[1]);
         for i in 0..a.len() {
-            assert!(
-                a[i] == b[i] || ws.neighbors(a[i]).any(|(m, _)| m == b[i]),
-                "step {}: robot {i} jumps",
-                t + 1
-            );
+            assert_moves_on_the_grid(ws, (a, b), i, t);
             for j in i + 1..a.len() {
-                let d = closest_approach(
-                    ws.node_point(a[i]),
-                    ws.node_point(b[i]),
-                    ws.node_point(a[j]),
-                    ws.node_point(b[j]),
-                );
-                assert!(
-                    d >= sep - 1e-9,
-                    "step {}: robots {i} and {j} come within {d}",
-                    t + 1
-                );
+                assert_apart(ws, (a, b), (i, j), sep, t);
             }
         }
     }
@@ -204,11 +220,7 @@ fn assert_steps_safe_near(ws: &Workspace, plan: &[Vec<Node>], starts: &[Node], s
             at[v] = i;
         }
         for i in 0..a.len() {
-            assert!(
-                a[i] == b[i] || ws.neighbors(a[i]).any(|(m, _)| m == b[i]),
-                "step {}: robot {i} jumps",
-                t + 1
-            );
+            assert_moves_on_the_grid(ws, (a, b), i, t);
             let (x, y) = (a[i] % ws.nx, a[i] / ws.nx);
             for yy in y.saturating_sub(2)..(y + 3).min(ws.ny) {
                 for xx in x.saturating_sub(2)..(x + 3).min(ws.nx) {
@@ -216,17 +228,7 @@ fn assert_steps_safe_near(ws: &Workspace, plan: &[Vec<Node>], starts: &[Node], s
                     if j == usize::MAX || j <= i {
                         continue;
                     }
-                    let d = closest_approach(
-                        ws.node_point(a[i]),
-                        ws.node_point(b[i]),
-                        ws.node_point(a[j]),
-                        ws.node_point(b[j]),
-                    );
-                    assert!(
-                        d >= sep - 1e-9,
-                        "step {}: robots {i} and {j} come within {d}",
-                        t + 1
-                    );
+                    assert_apart(ws, (a, b), (i, j), sep, t);
                 }
             }
         }
