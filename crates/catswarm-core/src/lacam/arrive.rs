@@ -110,7 +110,7 @@ pub(crate) fn arrive(
 /// centre is covered at every step for a rest, free every 2nd step for an arrival). Clear moves
 /// only: [`BlockTable::allowed`] lets a robot the blocks have trapped make any move.
 pub(super) fn reachable_at(g: &Graph<'_>, table: &BlockTable, s: usize, goal: u32) -> bool {
-    let ok = |u: u32| table.clear(s, u, goal) && table.allowed(s, u, goal);
+    let ok = |u: u32| table.allowed_clear(s, u, goal);
     ok(goal) || g.neighbors(goal).iter().any(|&u| ok(u))
 }
 

@@ -77,7 +77,7 @@ impl AmongBlocks<'_> {
     pub(super) fn rest_from(&self, goal: u32) -> u32 {
         (1..=self.rest_until.min(self.table.horizon()))
             .rev()
-            .find(|&s| !(self.table.clear(s, goal, goal) && self.table.allowed(s, goal, goal)))
+            .find(|&s| !self.table.allowed_clear(s, goal, goal))
             .map_or(0, |s| s as u32)
     }
 }

@@ -349,6 +349,14 @@ impl BlockTable {
             || (!self.alive(s - 1, from) && (self.clear(s, from, to) || self.surrounded(s, from)))
     }
 
+    /// [`Self::allowed`], and no block's sweep cuts the move: not the any-move a robot the
+    /// blocks have trapped is allowed (what a rest on a goal or an arrival at the run's end may
+    /// count on).
+    #[inline]
+    pub fn allowed_clear(&self, s: usize, from: u32, to: u32) -> bool {
+        self.clear(s, from, to) && self.allowed(s, from, to)
+    }
+
     /// Whether every move open to a robot on `n` over step `s` (staying too) loses the
     /// clearance from a block.
     pub fn surrounded(&self, s: usize, n: u32) -> bool {
