@@ -430,6 +430,12 @@ impl<'a> Partials<'a> {
     }
 }
 
+/// `seed` mixed with `k` (a step, a round): the seed of one of many searches made from one
+/// scenario seed, each its own and the same on every run.
+pub(crate) fn mix_seed(seed: u64, k: u64) -> u64 {
+    seed ^ k.wrapping_mul(0x9E37_79B9_7F4A_7C15)
+}
+
 /// The search's generator and what it aims at: PIBT among the blocks, or along the scattered
 /// paths, and for a knot untied alone ([`untie::Local`]) the robots that move and their targets.
 type With<'a> = (

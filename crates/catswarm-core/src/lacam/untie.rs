@@ -128,7 +128,7 @@ pub(crate) fn solve(
             nearest: &mut nearest,
             early: Some((&mut early, early_cap(&fleet.dist, &from))),
         };
-        let seed = seed ^ (round as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let seed = super::mix_seed(seed, round as u64);
         let (outcome, more) = fleet.solve_with(&from, seed, first, None, Some(want));
         spent += more;
         let join = |prefix: &Plan, p: Plan| -> Plan {

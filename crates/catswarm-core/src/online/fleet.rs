@@ -254,7 +254,7 @@ impl<'w> Planner<'w> {
                 now + d.saturating_duration_since(now) / 2
             }),
         };
-        let seed = sc.seed ^ (t as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let seed = lacam::mix_seed(sc.seed, t as u64);
         let began = std::time::Instant::now();
         let (mut outcome, spent, nearest) = fleet.solve_or_nearest(&starts, seed, budget);
         self.left = self.left.saturating_sub(spent);
@@ -381,7 +381,7 @@ impl<'w> Planner<'w> {
                 next
             }
             None => {
-                let seed = sc.seed ^ (t as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+                let seed = lacam::mix_seed(sc.seed, t as u64);
                 let fleet = self.fleet.as_ref()?;
                 fleet.cornered_step_escaping(&cur, table, &self.priority, seed, &escape)
             }
@@ -446,7 +446,7 @@ impl<'w> Planner<'w> {
     ) -> Option<(Vec<Vec<Node>>, usize, bool)> {
         let fleet = self.fleet.as_ref()?;
         let n = cur.len() as u64;
-        let seed = sc.seed ^ (t as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let seed = lacam::mix_seed(sc.seed, t as u64);
         // The escapes steer only the safe search: a whole search that follows them failed more
         // often and took the run's time (its plan is refined without them anyway).
         let among = |until, escape| Among {
