@@ -28,6 +28,15 @@ const ESCAPE_MIN: usize = 3;
 
 const NONE: u32 = u32::MAX;
 
+/// Whether robot `i`, on `here` at step `s - 1` of the search (its escape's `s - 1`-th node),
+/// is on its escape with a step of it still to make.
+#[inline]
+pub(crate) fn on_escape(escape: &[Vec<u32>], i: usize, s: usize, here: u32) -> bool {
+    escape
+        .get(i)
+        .is_some_and(|p| p.len() > s && p[s - 1] == here)
+}
+
 /// Each robot's escape from `cur` (node at each step from now, `[0]` = where it stands), or an
 /// empty path when it is not threatened, already doomed, or needs no more than a step aside.
 pub(crate) fn escapes(g: &Graph<'_>, table: &BlockTable, cur: &[u32]) -> Vec<Vec<u32>> {

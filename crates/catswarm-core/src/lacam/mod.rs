@@ -757,8 +757,7 @@ fn visit(
         let s = depth as usize + 1;
         let soon = |v: u32| (s..s + NEAR_STEPS).any(|k| t.near(k, v));
         // Robots on their escape from a trap next (see [`escape`]).
-        let escaping =
-            |i: usize, v: u32| escape.get(i).is_some_and(|p| p.len() > s && p[s - 1] == v);
+        let escaping = |i: usize, v: u32| escape::on_escape(escape, i, s, v);
         order.sort_by_key(|&i| {
             let v = config[i as usize];
             (t.safe(s, v, v), !escaping(i as usize, v), !soon(v))

@@ -5,6 +5,7 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+use super::escape::on_escape;
 use super::pibt::Pibt;
 use super::table::BlockTable;
 use super::Fleet;
@@ -80,10 +81,10 @@ impl Fleet<'_> {
         let cur: Vec<u32> = cur.iter().map(|&v| v as u32).collect();
         let mut order: Vec<u32> = (0..cur.len() as u32).collect();
         order.sort_by(|&a, &b| priority[b as usize].total_cmp(&priority[a as usize]));
-        let escaping = |i: usize| escape.get(i).is_some_and(|p| p.len() > 1);
+        // The escapes start where the robots stand (`cur`): step 1 is the next.
         order.sort_by_key(|&i| {
             let v = cur[i as usize];
-            (table.safe(1, v, v), !escaping(i as usize))
+            (table.safe(1, v, v), !on_escape(escape, i as usize, 1, v))
         });
         let mut pibt = Pibt::among(&self.g, &self.dist, table).with_escapes(escape);
         pibt.soft = true;

@@ -86,10 +86,7 @@ impl<'g> Pibt<'g> {
     /// Whether robot `i`, on `here`, is on its escape with a step of it still to make.
     #[inline]
     fn escaping(&self, i: u32, here: u32) -> bool {
-        let s = self.step;
-        self.escape
-            .get(i as usize)
-            .is_some_and(|p| p.len() > s && p[s - 1] == here)
+        super::escape::on_escape(self.escape, i as usize, self.step, here)
     }
 
     /// Whether the move `from`→`to` keeps clear of the blocks this step (always, without them).
