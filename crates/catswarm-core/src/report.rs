@@ -81,6 +81,9 @@ pub struct CorneredEntry {
     pub step: usize,
     pub robot: String,
     pub reason: &'static str,
+    /// Present when no plan could have avoided the hit: why (see `online/forced.rs`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub unavoidable: Option<String>,
 }
 
 /// The run's figures.
@@ -304,6 +307,7 @@ impl RunReport {
                     step: c.step,
                     robot: sc.robots[c.robot].name.clone(),
                     reason: c.reason,
+                    unavoidable: c.unavoidable.clone(),
                 })
                 .collect(),
             joint_plan: run.joint_plan.map(|j| {

@@ -188,4 +188,7 @@ pub struct CorneredAt {
     pub robot: usize,
     /// Why, as [`crate::lacam::Reason::as_str`] says it.
     pub reason: &'static str,
+    /// When no plan could have kept the robot to fewer hits by this step, the proof (found
+    /// once the run is over, from the blocks' whole motion: `online/forced.rs`).
+    pub unavoidable: Option<String>,
 }

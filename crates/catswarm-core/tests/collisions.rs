@@ -122,3 +122,64 @@ fn robots_that_share_a_dead_end_a_block_sweeps_leave_it_together_and_are_never_h
         .all(|(r, b)| r.positions.last() == Some(&b.goal));
     assert!(home, "every robot home");
 }
+
+/// The dead end above with a one-cell niche beside it at y = 5: one robot can wait there while
+/// the block drives past to the closed end and back; two cannot.
+const NICHE: &str =
+    "type octile\nheight 8\nwidth 4\nmap\n@@@@\n@.@@\n@.@@\n@.@@\n@.@@\n@..@\n@.@@\n@@@@\n";
+
+/// Issue 9, item 6: a hit is reported `unavoidable` when even the robot alone on the grid could
+/// not have kept clear of the block by then (the blocks' whole motion, known after the run), and
+/// only then. In the dead end R1's first hit, at its closed end, is forced; beside the niche
+/// one of the two robots is hit (they share one hiding place), but either alone could have
+/// hidden there in time, so no hit of theirs is called unavoidable: such a hit is the crowd's,
+/// not proven, and counts as a defect.
+#[test]
+fn a_hit_is_reported_unavoidable_only_when_the_robot_alone_could_not_have_kept_clear() {
+    let unavoidable = |rep: &RunReport, who: &str| {
+        rep.cornered
+            .iter()
+            .filter(|c| c.robot == who)
+            .map(|c| c.unavoidable.clone())
+            .collect::<Vec<_>>()
+    };
+    for sep in [0.7, 1.0] {
+        let sc = dead_end(sep);
+        let (run, verdict) = crate::common::run(&sc);
+        let paths = plan_all(&Workspace::for_scenario(&sc), &sc.robots, &sc.apf).unwrap();
+        let rep = RunReport::new(&sc, &paths, &run, &verdict, Timings::default());
+        // R1's first hit is forced; a second, as it stays while the block fills the end, is
+        // not: alone it could have crossed the block's path at the cost of that one hit.
+        let r1 = unavoidable(&rep, "R1");
+        let first = r1.first().cloned().flatten();
+        let first = first.unwrap_or_else(|| panic!("sep {sep}: R1 {r1:?}"));
+        assert!(
+            first.starts_with("unavoidable: even alone on the grid"),
+            "{first}"
+        );
+        assert!(first.contains("at 1 of the steps"), "{first}");
+        assert_eq!(r1.iter().flatten().count(), 1, "sep {sep}: {r1:?}");
+    }
+    let text = "seed = 1\n[workspace]\nmap = \"niche.map\"\n[sim]\nmax_steps = 12\n\
+         [[robots]]\nname = \"R1\"\nstart = [1.0, 6.0]\ngoal = [1.0, 6.0]\n\
+         [[robots]]\nname = \"R2\"\nstart = [1.0, 5.0]\ngoal = [1.0, 1.0]\n\
+         [[moving_obstacles]]\nname = \"M1\"\ncenter = [1.0, 1.0]\nsize = [1.0, 1.0]\nvelocity = [0.0, 1.0]\n";
+    let sc = crate::common::load(text, &[("niche.map", NICHE)]);
+    let (run, verdict) = crate::common::run(&sc);
+    let paths = plan_all(&Workspace::for_scenario(&sc), &sc.robots, &sc.apf).unwrap();
+    let rep = RunReport::new(&sc, &paths, &run, &verdict, Timings::default());
+    let hits = verdict
+        .violations
+        .iter()
+        .filter(|v| v.kind.as_str() == "robot-moving-obstacle")
+        .count();
+    assert!(hits > 0, "two robots, one niche: one is hit");
+    assert!(!rep.cornered.is_empty());
+    for who in ["R1", "R2"] {
+        assert!(
+            unavoidable(&rep, who).iter().all(Option::is_none),
+            "{who}: {:?}",
+            rep.cornered
+        );
+    }
+}

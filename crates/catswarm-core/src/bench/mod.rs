@@ -220,6 +220,8 @@ pub struct Row {
     /// by other robots: a defect of the plan).
     pub surrounded: usize,
     pub crowded: usize,
+    /// Of those, the hits no plan could have avoided (report.json's `cornered[].unavoidable`).
+    pub unavoidable: usize,
 }
 
 impl Row {
@@ -290,6 +292,7 @@ fn run_timed(inst: &Instance, sc: &Scenario, time_limit: Option<Duration>) -> (R
         first_seconds: None,
         surrounded: 0,
         crowded: 0,
+        unavoidable: 0,
     };
     let Ok(paths) = planned else {
         return (row, ws);
@@ -322,6 +325,11 @@ fn run_timed(inst: &Instance, sc: &Scenario, time_limit: Option<Duration>) -> (R
     };
     row.surrounded = named(crate::lacam::Reason::Surrounded);
     row.crowded = named(crate::lacam::Reason::Crowded);
+    row.unavoidable = run
+        .cornered
+        .iter()
+        .filter(|c| c.unavoidable.is_some())
+        .count();
     row.steps = s.steps;
     row.status = if timed_out {
         Status::Timeout

@@ -5,7 +5,7 @@ use std::fmt::Write;
 use super::Row;
 
 /// The header of `results.csv`.
-pub const RESULTS_HEADER: &str = "map,scen,robots,blocks,seed,moves,method,separation,status,reached,violations,deadlocks_resolved,sum_of_costs,makespan,lower_bound,soc_ratio,offline_seconds,online_seconds,peak_rss_mb,first_sum_of_costs,first_seconds,surrounded,crowded";
+pub const RESULTS_HEADER: &str = "map,scen,robots,blocks,seed,moves,method,separation,status,reached,violations,deadlocks_resolved,sum_of_costs,makespan,lower_bound,soc_ratio,offline_seconds,online_seconds,peak_rss_mb,first_sum_of_costs,first_seconds,surrounded,crowded,unavoidable";
 
 /// A CSV field, quoted when it holds a comma, a quote or a line break.
 fn field(s: &str) -> String {
@@ -24,7 +24,8 @@ fn opt<T: std::fmt::Display>(v: Option<T>) -> String {
 /// `makespan` when some robot did not arrive, `soc_ratio` likewise, `lower_bound` when a goal is
 /// unreachable, `peak_rss_mb` when it was not measured, `first_sum_of_costs` and `first_seconds`
 /// (the grid planner's first solution, before its refinement) without a static joint plan;
-/// `surrounded` and `crowded` count the robot–block hits the grid planner named, by reason.
+/// `surrounded` and `crowded` count the robot–block hits the grid planner named, by reason, and
+/// `unavoidable` those of them no plan could have avoided.
 pub fn results_csv(rows: &[Row]) -> String {
     let mut s = String::with_capacity(64 * (rows.len() + 1));
     s.push_str(RESULTS_HEADER);
@@ -33,7 +34,7 @@ pub fn results_csv(rows: &[Row]) -> String {
         let i = &r.instance;
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.6},{:.6},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.6},{:.6},{},{},{},{},{},{}",
             field(&i.map),
             field(&i.scen_label()),
             i.robots,
@@ -57,6 +58,7 @@ pub fn results_csv(rows: &[Row]) -> String {
             opt(r.first_seconds.map(|x| format!("{x:.6}"))),
             r.surrounded,
             r.crowded,
+            r.unavoidable,
         );
     }
     s

@@ -397,6 +397,7 @@ impl<'w> Planner<'w> {
                 step: t,
                 robot: c.robot,
                 reason: c.reason.as_str(),
+                unavoidable: None,
             })
             .collect();
         // PIBT's rule, kept across steps: a robot off its goal rises, one on it drops back.

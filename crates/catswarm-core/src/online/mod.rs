@@ -19,6 +19,7 @@ mod cycle;
 mod decide;
 mod end;
 mod fleet;
+mod forced;
 mod state;
 mod step;
 mod view;

@@ -437,6 +437,13 @@ impl<'a> Online<'a> {
             end,
             self.run.steps,
         );
+        // The hits no plan could have avoided, now that the blocks' whole motion is known.
+        let starts: Vec<Point> = self.sc.robots.iter().map(|r| r.start).collect();
+        let blocks = (&self.block_tracks[..], &self.half[..], self.clear);
+        let proofs = super::forced::unavoidable(self.ws, &starts, blocks, &self.run.cornered);
+        for (c, p) in self.run.cornered.iter_mut().zip(proofs) {
+            c.unavoidable = p;
+        }
         self.run.end = end;
         self.run.joint_plan = self.planner.refined;
         self.run.robots = self.tracks;
