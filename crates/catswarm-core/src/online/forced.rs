@@ -18,8 +18,9 @@ use crate::run::CorneredAt;
 use crate::workspace::{Node, Workspace};
 
 /// Node-steps the check may look at (robots named × steps × nodes), so that a large map with a
-/// long run and many named robots does not take seconds after the run: beyond it, no proof.
-pub(super) const MAX_WORK: u64 = 2_000_000_000;
+/// long run and many named robots does not take seconds after the run: beyond it, no proof
+/// (maze-32-32-2 × 100 + 20 blocks, 60 robots named over 2,000 steps: 1.2·10⁸, 0.5 s here).
+pub(super) const MAX_WORK: u64 = 500_000_000;
 
 /// Hit counts beyond this are not told apart (a robot hit more often is proven for this many).
 const CAP: u8 = u8::MAX - 1;
