@@ -45,13 +45,14 @@ pub fn bench(opts: &BenchOpts) -> Result<Outcome, Fatal> {
     }
     let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
     output::print(&format!(
-        "bench {}: {} instances, {} solved, {} incomplete, {} timeout, {} error\nwrote {}\n",
+        "bench {}: {} instances, {} solved, {} incomplete, {} timeout, {} error{}\nwrote {}\n",
         ran.suite.name,
         rows.len(),
         count(Status::Solved),
         count(Status::Incomplete),
         count(Status::Timeout),
         count(Status::Error),
+        impossible_note(rows),
         names.join(", ")
     ));
     Ok(if ran.interrupted_of.is_some() {
@@ -175,14 +176,26 @@ pub fn write(ran: &Ran, out: &Path) -> Result<Vec<PathBuf>, Fatal> {
     written
 }
 
+/// `; N proven impossible` when some unsolved instance could not have been solved by any plan
+/// on the grid within its steps (a block covered some goal at every step).
+fn impossible_note(rows: &[Row]) -> String {
+    let n = rows.iter().filter(|r| r.impossible).count();
+    if n == 0 {
+        String::new()
+    } else {
+        format!(" ({n} of them proven impossible: some goal under a block at every step)")
+    }
+}
+
 fn progress_line(k: usize, total: usize, r: &Row) -> String {
     let ratio = r
         .soc_ratio()
         .map_or_else(|| "-".into(), |x| format!("{x:.3}"));
     format!(
-        "[{k}/{total}] {}: {} {}/{} reached, {} violations, SoC/LB {ratio}, {} steps, offline {:.3} s, online {:.3} s",
+        "[{k}/{total}] {}: {}{} {}/{} reached, {} violations, SoC/LB {ratio}, {} steps, offline {:.3} s, online {:.3} s",
         r.instance.name(),
         r.status.as_str(),
+        if r.impossible { " (impossible)" } else { "" },
         r.reached,
         r.instance.robots,
         r.violations,

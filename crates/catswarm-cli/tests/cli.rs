@@ -922,7 +922,7 @@ fn core_data() -> PathBuf {
 const TINY_SUITE: &str = "name = \"tiny\"\nmoves = [8, 4]\nblocks = [0, 2]\n\
     [[maps]]\nname = \"empty-8-8\"\nrobots = [2, 5]\n";
 
-const RESULTS_HEADER: &str = "map,scen,robots,blocks,seed,moves,method,separation,status,reached,violations,deadlocks_resolved,sum_of_costs,makespan,lower_bound,soc_ratio,offline_seconds,online_seconds,peak_rss_mb,first_sum_of_costs,first_seconds,surrounded,crowded";
+const RESULTS_HEADER: &str = "map,scen,robots,blocks,seed,moves,method,separation,status,reached,violations,deadlocks_resolved,sum_of_costs,makespan,lower_bound,soc_ratio,offline_seconds,online_seconds,peak_rss_mb,first_sum_of_costs,first_seconds,surrounded,crowded,impossible";
 
 fn bench(case: &Case, extra: &[&str]) -> Output {
     let data = core_data();

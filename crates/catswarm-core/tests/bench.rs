@@ -10,7 +10,7 @@ use catswarm_core::bench::{
 };
 use catswarm_core::offline::plan_all;
 use catswarm_core::online::navigate::GoalField;
-use catswarm_core::online::{simulate, simulate_until};
+use catswarm_core::online::{never_all_home, simulate, simulate_until};
 use catswarm_core::{Point, Scenario, Workspace};
 
 fn data(name: &str) -> String {
@@ -92,6 +92,65 @@ fn blocks_are_placed_from_the_seed_away_from_every_start() {
     let starts: Vec<Point> = sc.robots.iter().map(|r| r.start).collect();
     let a = place_blocks(map, &starts, 10, 3).unwrap();
     assert_eq!(a, sc.moving);
+}
+
+#[test]
+fn a_placement_no_plan_could_finish_is_drawn_again() {
+    // room-32-32-4 × 100 with 10 blocks, scen 1: the first draw leaves, at every one of the
+    // 2,000 steps, some goal under a block (no stay on it nor a move onto it clear), so no
+    // planner could finish it: the bench draws again from the same stream and keeps the first
+    // placement without that proof.
+    let mut inst = instance("room-32-32-4", 100, 10, 8, 1);
+    inst.separation = bench::Separation::new(0.7).unwrap();
+    let sc = scenario(&inst);
+    let ws = Workspace::for_scenario(&sc);
+    let starts: Vec<Point> = sc.robots.iter().map(|r| r.start).collect();
+    let first = place_blocks(sc.map().unwrap(), &starts, 10, 1).unwrap();
+    let mut drawn = sc.clone();
+    drawn.moving = first;
+    let proof = never_all_home(&drawn, &ws, 2000).expect("the first draw is impossible");
+    assert_eq!(proof.steps, 2000);
+    assert!(proof.covered.iter().any(|&c| c > 0));
+    assert_ne!(sc.moving, drawn.moving, "drawn again");
+    assert_eq!(
+        never_all_home(&sc, &ws, 2000),
+        None,
+        "the draw kept is not proven impossible"
+    );
+    // A placement without the proof is the first draw, as before.
+    let ok = scenario(&instance("random-32-32-10", 100, 10, 8, 3));
+    let starts: Vec<Point> = ok.robots.iter().map(|r| r.start).collect();
+    assert_eq!(
+        ok.moving,
+        place_blocks(ok.map().unwrap(), &starts, 10, 3).unwrap()
+    );
+}
+
+#[test]
+fn an_instance_no_draw_can_make_finishable_is_run_and_marked_impossible() {
+    // room-32-32-4 × 100 with 40 blocks, 60 steps: none of the draws leaves every goal free at
+    // once in time. The row says so (`impossible`), and results.csv writes it.
+    let mut inst = instance("room-32-32-4", 100, 40, 8, 1);
+    inst.max_steps = Some(60);
+    let sc = scenario(&inst);
+    let ws = Workspace::for_scenario(&sc);
+    assert!(never_all_home(&sc, &ws, 60).is_some());
+    let row = run_instance(&inst, &sc, Some(Duration::from_millis(50)));
+    assert_ne!(row.status, Status::Solved);
+    assert!(row.impossible);
+    let csv = bench::results_csv(&[row]);
+    let line = csv.lines().nth(1).unwrap();
+    assert!(line.ends_with(",true"), "{line}");
+    // The run alone says why each robot left short is: no plan could have them all home.
+    let run = simulate(&sc, &ws, &plan_all(&ws, &sc.robots, &sc.apf).unwrap());
+    let why: Vec<&String> = run.why.iter().flatten().collect();
+    assert!(!why.is_empty());
+    for w in why {
+        assert!(
+            w.contains("no plan on the grid has every robot home by step 60"),
+            "{w}"
+        );
+    }
 }
 
 #[test]

@@ -5,7 +5,7 @@
 use catswarm_core::lacam::{Among, BlockTable, Budget, Fleet, Outcome, Until};
 use catswarm_core::offline::plan_all;
 use catswarm_core::online::obstacles::{robot_block_distance, Blocks};
-use catswarm_core::online::simulate;
+use catswarm_core::online::{never_all_home, simulate};
 use catswarm_core::report::{self, RunReport, Timings};
 use catswarm_core::run::Run;
 use catswarm_core::scenario::Scenario;
@@ -428,6 +428,46 @@ fn a_goal_pair_that_a_bouncing_blocks_cycle_never_frees_together_is_named_out_of
         assert!(
             w.contains("out of reach") && w.contains("repeats every 4 steps"),
             "{w}"
+        );
+    }
+}
+
+#[test]
+fn no_step_with_every_goal_free_is_a_proof_and_a_solved_run_never_has_one() {
+    // The pocket of the test above: at every step one of the two goals is under M1, and the
+    // proof counts each goal covered at about every other step. The diagonal room of the test
+    // below is solved: the proof must find a step with both goals free by the run's end.
+    let pocket = "type octile\nheight 5\nwidth 9\nmap\n@@@@@@@@@\n@...@@@@@\n@.......@\n@.......@\n@@@@@@@@@\n";
+    let text = "seed = 1\n[workspace]\nmap = \"map.map\"\n[sim]\nrobot_separation = 0.7\nmax_steps = 120\n\
+        [[robots]]\nname = \"R1\"\nstart = [7.0, 3.0]\ngoal = [3.0, 1.0]\n\
+        [[robots]]\nname = \"R2\"\nstart = [6.0, 3.0]\ngoal = [1.0, 1.0]\n\
+        [[moving_obstacles]]\nname = \"M1\"\ncenter = [1.0, 1.0]\nsize = [1.0, 1.0]\nvelocity = [1.0, 0.0]\n";
+    let sc = load(text, Some(pocket));
+    let ws = Workspace::for_scenario(&sc);
+    let p = never_all_home(&sc, &ws, 120).expect("never both free");
+    assert!(p.covered.iter().all(|&c| (40..=80).contains(&c)), "{p:?}");
+    assert!(p.covered.iter().sum::<usize>() >= 120, "{p:?}");
+    let room = "type octile\nheight 5\nwidth 7\nmap\n@@@@@@@\n@...@..\n@......\n@...@..\n@@@@@@@\n";
+    let text = "seed = 1\n[workspace]\nmap = \"map.map\"\n[sim]\nrobot_separation = 0.7\nmax_steps = 300\n\
+        [[robots]]\nname = \"R1\"\nstart = [6.0, 3.0]\ngoal = [2.0, 2.0]\n\
+        [[robots]]\nname = \"R2\"\nstart = [5.0, 1.0]\ngoal = [3.0, 3.0]\n\
+        [[moving_obstacles]]\nname = \"M1\"\ncenter = [1.0, 3.0]\nsize = [1.0, 1.0]\nvelocity = [1.0, -1.0]\n";
+    let sc = load(text, Some(room));
+    let rep = home_clean_by(&sc, 40);
+    let end = rep.summary.steps;
+    assert_eq!(
+        never_all_home(&sc, &Workspace::for_scenario(&sc), end),
+        None
+    );
+    // And on bench instances solved among 20 blocks.
+    for scen in [1, 2] {
+        let sc = map_scen_with_blocks("random-32-32-10", scen, 50, 20, 0.7);
+        let rep = home_clean_by(&sc, 2000);
+        let ws = Workspace::for_scenario(&sc);
+        assert_eq!(
+            never_all_home(&sc, &ws, rep.summary.steps),
+            None,
+            "scen {scen}"
         );
     }
 }

@@ -160,6 +160,7 @@ fn _bench<'py>(
         d.set_item("offline_seconds", r.offline_seconds)?;
         d.set_item("online_seconds", r.online_seconds)?;
         d.set_item("peak_rss_mb", r.peak_rss_mb)?;
+        d.set_item("impossible", r.impossible)?;
         rows.append(d)?;
     }
     Ok(rows)

@@ -4,9 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use catswarm_cli::input::{self, Loaded};
-use catswarm_core::bench::place_blocks;
+use catswarm_core::bench::place_finishable_blocks;
 use catswarm_core::scenario::{Format, Scenario as CoreScenario, Source};
-use catswarm_core::Point;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -113,7 +112,8 @@ impl Scenario {
 
     /// A MovingAI instance: the map, the first ``count`` agents of the ``.scen`` (named a0, a1,
     /// ...), ``moves`` 8 or 4, the robots' separation in cells, and ``blocks`` moving 1x1 blocks
-    /// placed from ``seed`` (as ``catswarm bench`` places them).
+    /// placed from ``seed`` as ``catswarm bench`` places them (a placement no plan could finish
+    /// within ``max_steps`` is drawn again).
     #[staticmethod]
     #[pyo3(signature = (map_path, scen_path, count, moves = 8, separation = 1.0, blocks = 0, seed = 1))]
     fn from_movingai(
@@ -141,9 +141,7 @@ impl Scenario {
             return Ok(sc);
         }
         let core = &sc.loaded.scenario;
-        let map = core.map().expect("a scenario from a .map file is on a map");
-        let starts: Vec<Point> = core.robots.iter().map(|r| r.start).collect();
-        let placed = place_blocks(map, &starts, blocks, seed).map_err(|problem| {
+        let placed = place_finishable_blocks(core, blocks, seed).map_err(|problem| {
             ScenarioError::new_err(format!(
                 "{shown}: blocks: {problem}; ask for fewer blocks or fewer robots"
             ))

@@ -199,6 +199,7 @@ fn bench_row(robots: usize, blocks: usize, moves: u8, seconds: f64) -> catswarm_
         first_seconds: None,
         surrounded: 0,
         crowded: 0,
+        impossible: false,
     }
 }
 

@@ -11,6 +11,7 @@ use rand_chacha::ChaCha8Rng;
 use super::Instance;
 use crate::geometry::Point;
 use crate::mapf::GridMap;
+use crate::online::never_all_home;
 use crate::scenario::{Format, InputError, MovingBlock, Robot, Scenario, Source};
 use crate::workspace::{Node, Workspace, DIRS};
 
@@ -73,7 +74,10 @@ pub fn scenario_toml_at(inst: &Instance, blocks: &[MovingBlock], map: &str, scen
 }
 
 /// Builds and validates an instance's scenario: the map, the first `robots` agents of the
-/// `.scen`, `[sim] moves`, and `blocks` moving blocks from [`place_blocks`].
+/// `.scen`, `[sim] moves`, and `blocks` moving blocks drawn as [`place_blocks`] draws them. A
+/// placement under which no plan could finish within `max_steps` ([`never_all_home`]: at every
+/// step some goal is covered by a block) is drawn again from the same stream, up to
+/// [`BLOCK_DRAWS`] times: such an instance measures no planner (issue 9's rooms and mazes).
 pub fn build_scenario(inst: &Instance, files: Files<'_>) -> Result<Scenario, InputError> {
     let (map_file, scen_file) = (inst.map_file(), inst.scen_file());
     let label = format!("bench instance {}", inst.name());
@@ -99,10 +103,8 @@ pub fn build_scenario(inst: &Instance, files: Files<'_>) -> Result<Scenario, Inp
     if inst.blocks == 0 {
         return Ok(sc);
     }
-    let map = sc.map().expect("a bench scenario is on a map");
-    let starts: Vec<Point> = sc.robots.iter().map(|r| r.start).collect();
     let blocks =
-        place_blocks(map, &starts, inst.blocks, inst.seed).map_err(|problem| InputError {
+        place_finishable_blocks(&sc, inst.blocks, inst.seed).map_err(|problem| InputError {
             file: label.clone(),
             line: None,
             field: "blocks".into(),
@@ -110,6 +112,56 @@ pub fn build_scenario(inst: &Instance, files: Files<'_>) -> Result<Scenario, Inp
             fix: "ask for fewer blocks or fewer robots".into(),
         })?;
     load(&scenario_toml(inst, &blocks))
+}
+
+/// The blocks `catswarm bench` places for `sc` (a scenario on a map, its blocks ignored):
+/// [`place_blocks`]'s draw, drawn again from the same stream while no plan could finish within
+/// `sc.sim.max_steps` under it ([`never_all_home`]: at every step some goal is covered by a
+/// block), up to [`BLOCK_DRAWS`] draws: such an instance measures no planner (issue 9's rooms
+/// and mazes). Fails as [`place_blocks`] does.
+pub fn place_finishable_blocks(
+    sc: &Scenario,
+    count: usize,
+    seed: u64,
+) -> Result<Vec<MovingBlock>, String> {
+    let map = sc
+        .map()
+        .ok_or("moving blocks are placed on a map's cells")?;
+    let starts: Vec<Point> = sc.robots.iter().map(|r| r.start).collect();
+    let cells = block_cells(map, &starts);
+    if cells.len() < count {
+        return Err(too_few_cells(count, cells.len()));
+    }
+    let ws = Workspace::for_scenario(sc);
+    let steps = sc.sim.max_steps as usize;
+    let mut rng = blocks_rng(seed);
+    let mut drawn = sc.clone();
+    for draw in 1.. {
+        drawn.moving = draw_blocks(cells.clone(), count, &mut rng);
+        if draw == BLOCK_DRAWS || never_all_home(&drawn, &ws, steps).is_none() {
+            break;
+        }
+    }
+    Ok(drawn.moving)
+}
+
+/// Placements drawn for one instance, at most: the first that is not provably impossible is
+/// kept (almost always the first draw; room-32-32-4 and maze-32-32-2 with many blocks need more,
+/// and some keep none: the last draw is then kept, and `results.csv` says `impossible`).
+pub const BLOCK_DRAWS: usize = 20;
+
+/// The stream the placements are drawn from: stream 1 of ChaCha8 from the seed, so the draws
+/// do not repeat the simulation's.
+fn blocks_rng(seed: u64) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(1);
+    rng
+}
+
+fn too_few_cells(count: usize, cells: usize) -> String {
+    format!(
+        "{count} moving blocks asked for, but only {cells} free cells lie at least {BLOCK_START_DISTANCE} cells from every robot start"
+    )
 }
 
 /// Places `count` moving 1×1 blocks on free cells of `map`, from `seed` (stream 1 of ChaCha8, so
@@ -133,6 +185,15 @@ pub fn place_blocks(
     count: usize,
     seed: u64,
 ) -> Result<Vec<MovingBlock>, String> {
+    let cells = block_cells(map, starts);
+    if cells.len() < count {
+        return Err(too_few_cells(count, cells.len()));
+    }
+    Ok(draw_blocks(cells, count, &mut blocks_rng(seed)))
+}
+
+/// The free cells of `map` at least [`BLOCK_START_DISTANCE`] cells from every start.
+fn block_cells(map: &GridMap, starts: &[Point]) -> Vec<(i64, i64)> {
     let (w, h) = (map.width(), map.height());
     // Cells within BLOCK_START_DISTANCE - 1 of a start are out.
     let mut near = vec![false; w * h];
@@ -145,18 +206,15 @@ pub fn place_blocks(
             }
         }
     }
-    let mut cells: Vec<(i64, i64)> = (0..h as i64)
+    (0..h as i64)
         .flat_map(|y| (0..w as i64).map(move |x| (x, y)))
         .filter(|&(x, y)| !map.is_blocked(x, y) && !near[y as usize * w + x as usize])
-        .collect();
-    if cells.len() < count {
-        return Err(format!(
-            "{count} moving blocks asked for, but only {} free cells lie at least {BLOCK_START_DISTANCE} cells from every robot start",
-            cells.len()
-        ));
-    }
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    rng.set_stream(1);
+        .collect()
+}
+
+/// `count` blocks on distinct cells of `cells` (at least `count` of them), each with a
+/// direction, drawn from `rng`.
+fn draw_blocks(mut cells: Vec<(i64, i64)>, count: usize, rng: &mut ChaCha8Rng) -> Vec<MovingBlock> {
     let mut out = Vec::with_capacity(count);
     for k in 0..count {
         let j = rng.gen_range(k..cells.len());
@@ -170,7 +228,7 @@ pub fn place_blocks(
             velocity: Point::new(dx as f64, dy as f64),
         });
     }
-    Ok(out)
+    out
 }
 
 /// Breadth-first search state, reused between robots.

@@ -27,14 +27,14 @@ use std::time::{Duration, Instant};
 
 pub use continuous::{continuous_scenario, continuous_toml, is_generated, DISC, RING, SQUARE};
 pub use instance::{
-    build_scenario, lower_bound, place_blocks, scenario_toml, scenario_toml_at, Bfs, Files,
-    BLOCK_START_DISTANCE,
+    build_scenario, lower_bound, place_blocks, place_finishable_blocks, scenario_toml,
+    scenario_toml_at, Bfs, Files, BLOCK_START_DISTANCE,
 };
 pub use suite::{parse_list, Group, Suite};
 pub use table::{groups, median, results_csv, summary_md, Key, RunInfo, RESULTS_HEADER};
 
 use crate::offline::plan_all;
-use crate::online::simulate_until;
+use crate::online::{never_all_home, simulate_until};
 use crate::report::{self, RunReport, Timings};
 use crate::scenario::Scenario;
 use crate::verify::verify;
@@ -220,6 +220,10 @@ pub struct Row {
     /// by other robots: a defect of the plan).
     pub surrounded: usize,
     pub crowded: usize,
+    /// Proven that no plan on the grid's moves could have solved the instance within its
+    /// `max_steps`: at every step some goal was covered by a block ([`never_all_home`]; looked
+    /// for on unsolved grid instances with blocks, after the run and outside its timings).
+    pub impossible: bool,
 }
 
 impl Row {
@@ -262,6 +266,9 @@ pub fn run_instance(inst: &Instance, sc: &Scenario, time_limit: Option<Duration>
     let (mut row, ws) = run_timed(inst, sc, time_limit);
     // Not the planner's work: computed after the run, outside its timings and its deadline.
     row.lower_bound = lower_bound(&ws, &sc.robots);
+    row.impossible = row.status != Status::Solved
+        && sc.world.map.is_some()
+        && never_all_home(sc, &ws, sc.sim.max_steps as usize).is_some();
     row
 }
 
@@ -290,6 +297,7 @@ fn run_timed(inst: &Instance, sc: &Scenario, time_limit: Option<Duration>) -> (R
         first_seconds: None,
         surrounded: 0,
         crowded: 0,
+        impossible: false,
     };
     let Ok(paths) = planned else {
         return (row, ws);

@@ -5,7 +5,7 @@ use std::fmt::Write;
 use super::Row;
 
 /// The header of `results.csv`.
-pub const RESULTS_HEADER: &str = "map,scen,robots,blocks,seed,moves,method,separation,status,reached,violations,deadlocks_resolved,sum_of_costs,makespan,lower_bound,soc_ratio,offline_seconds,online_seconds,peak_rss_mb,first_sum_of_costs,first_seconds,surrounded,crowded";
+pub const RESULTS_HEADER: &str = "map,scen,robots,blocks,seed,moves,method,separation,status,reached,violations,deadlocks_resolved,sum_of_costs,makespan,lower_bound,soc_ratio,offline_seconds,online_seconds,peak_rss_mb,first_sum_of_costs,first_seconds,surrounded,crowded,impossible";
 
 /// A CSV field, quoted when it holds a comma, a quote or a line break.
 fn field(s: &str) -> String {
@@ -24,7 +24,9 @@ fn opt<T: std::fmt::Display>(v: Option<T>) -> String {
 /// `makespan` when some robot did not arrive, `soc_ratio` likewise, `lower_bound` when a goal is
 /// unreachable, `peak_rss_mb` when it was not measured, `first_sum_of_costs` and `first_seconds`
 /// (the grid planner's first solution, before its refinement) without a static joint plan;
-/// `surrounded` and `crowded` count the robot–block hits the grid planner named, by reason.
+/// `surrounded` and `crowded` count the robot–block hits the grid planner named, by reason;
+/// `impossible` is `true` when no plan on the grid's moves could have solved the instance within
+/// its `max_steps` (some goal covered by a block at every step), else `false`.
 pub fn results_csv(rows: &[Row]) -> String {
     let mut s = String::with_capacity(64 * (rows.len() + 1));
     s.push_str(RESULTS_HEADER);
@@ -33,7 +35,7 @@ pub fn results_csv(rows: &[Row]) -> String {
         let i = &r.instance;
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.6},{:.6},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.6},{:.6},{},{},{},{},{},{}",
             field(&i.map),
             field(&i.scen_label()),
             i.robots,
@@ -57,6 +59,7 @@ pub fn results_csv(rows: &[Row]) -> String {
             opt(r.first_seconds.map(|x| format!("{x:.6}"))),
             r.surrounded,
             r.crowded,
+            r.impossible,
         );
     }
     s
@@ -149,8 +152,12 @@ pub fn summary_md(rows: &[Row], info: RunInfo<'_>) -> String {
         .count();
     let _ = writeln!(
         s,
-        "{} instances, {solved} solved; time limit {} s per instance; {} instance(s) at a time.\n",
+        "{} instances, {solved} solved{}; time limit {} s per instance; {} instance(s) at a time.\n",
         rows.len(),
+        match rows.iter().filter(|r| r.impossible).count() {
+            0 => String::new(),
+            n => format!(", {n} proven impossible"),
+        },
         info.time_limit,
         info.jobs
     );
@@ -164,6 +171,9 @@ pub fn summary_md(rows: &[Row], info: RunInfo<'_>) -> String {
     s.push_str(
         "- *solved*: every robot on its goal and no violation found by the verifier; *success* is \
          solved / instances.\n\
+         - *impossible*: unsolved instances that no plan on the grid could have solved within \
+         `max_steps` (at every step some goal was under a block: no stay on it, nor a move onto \
+         it, clear); *success* counts them as unsolved.\n\
          - *reached*: the median share of robots on their goals at the end.\n\
          - *SoC / LB*: sum of costs over the lower bound (each robot's own shortest path in steps \
          under the same move rule), median over the instances where every robot arrived; \
@@ -173,14 +183,15 @@ pub fn summary_md(rows: &[Row], info: RunInfo<'_>) -> String {
          - *peak MiB*: the process's peak resident memory (VmHWM) when the instance ended: a \
          peak so far over every instance before and beside it, not the instance's own.\n\n",
     );
-    s.push_str("| map | moves | method | sep | blocks | robots | instances | solved | success | timeouts | reached | SoC / LB | makespan | offline s | online s | peak MiB |\n");
-    s.push_str("| --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+    s.push_str("| map | moves | method | sep | blocks | robots | instances | solved | success | impossible | timeouts | reached | SoC / LB | makespan | offline s | online s | peak MiB |\n");
+    s.push_str("| --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
     for ((map, moves, method, sep, blocks, robots), g) in groups(rows) {
         let n = g.len();
         let ok = g
             .iter()
             .filter(|r| r.status == super::Status::Solved)
             .count();
+        let impossible = g.iter().filter(|r| r.impossible).count();
         let timeouts = g
             .iter()
             .filter(|r| r.status == super::Status::Timeout)
@@ -204,7 +215,7 @@ pub fn summary_md(rows: &[Row], info: RunInfo<'_>) -> String {
             .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))));
         let _ = writeln!(
             s,
-            "| {map} | {moves} | {} | {sep} | {blocks} | {robots} | {n} | {ok} | {:.0}% | {timeouts} | {}% | {} | {} | {} | {} | {} |",
+            "| {map} | {moves} | {} | {sep} | {blocks} | {robots} | {n} | {ok} | {:.0}% | {impossible} | {timeouts} | {}% | {} | {} | {} | {} | {} |",
             method.as_str(),
             100.0 * ok as f64 / n as f64,
             cell(reached, 1),

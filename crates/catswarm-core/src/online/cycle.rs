@@ -79,28 +79,122 @@ impl Cycle {
         None
     }
 
-    /// For each step of the cycle, whether a robot can be on the node `goal` at that step's end:
-    /// staying there, or stepping onto it from a neighbour, keeping `clearance` from every block
-    /// (the planner's measure and margin).
+    /// For each step of the cycle, whether a robot can be on the node `goal` at that step's end
+    /// ([`on_goal_clear`] against every block).
     pub(super) fn reachable(&self, ws: &Workspace, goal: Point, clearance: f64) -> Vec<bool> {
-        let Some(n) = ws.node_at(goal) else {
+        let Some(from) = ways_onto(ws, goal) else {
             return vec![true; self.period];
         };
-        let g = ws.node_point(n);
-        let from: Vec<Point> = std::iter::once(g)
-            .chain(ws.neighbors(n).map(|(m, _)| ws.node_point(m)))
-            .collect();
+        let all: Vec<usize> = (0..self.half.len()).collect();
         (1..=self.period)
             .map(|s| {
                 let (c0, c1) = (&self.frames[s - 1], &self.frames[s]);
-                from.iter().any(|&p| {
-                    (0..self.half.len()).all(|k| {
-                        robot_block_distance(p, g, c0[k], c1[k], self.half[k]) >= clearance + MARGIN
-                    })
-                })
+                on_goal_clear(&from, (c0, c1), &self.half, &all, clearance)
             })
             .collect()
     }
+}
+
+/// The goal's node point first, then its free neighbours' (where a robot on the grid can be
+/// one step before standing on it); `None` for a goal off the grid's nodes.
+fn ways_onto(ws: &Workspace, goal: Point) -> Option<Vec<Point>> {
+    let n = ws.node_at(goal)?;
+    Some(
+        std::iter::once(ws.node_point(n))
+            .chain(ws.neighbors(n).map(|(m, _)| ws.node_point(m)))
+            .collect(),
+    )
+}
+
+/// Whether a robot can be on the goal `from[0]` at a step's end, the blocks `near` moving from
+/// `c.0` to `c.1` over that step: staying there, or stepping onto it from a neighbour, keeping
+/// `clearance` from each of them (the planner's measure and margin).
+fn on_goal_clear(
+    from: &[Point],
+    c: (&[Point], &[Point]),
+    half: &[Point],
+    near: &[usize],
+    clearance: f64,
+) -> bool {
+    let g = from[0];
+    from.iter().any(|&p| {
+        near.iter()
+            .all(|&k| robot_block_distance(p, g, c.0[k], c.1[k], half[k]) >= clearance + MARGIN)
+    })
+}
+
+/// Proof that no plan on the grid's moves has every robot home within the first `steps` steps:
+/// at each of them some goal is covered by a block (no way onto it, nor a stay on it, is clear).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NeverAllHome {
+    pub steps: usize,
+    /// Per robot, the steps among them at which its goal was covered.
+    pub covered: Vec<usize>,
+}
+
+/// Whether the blocks of `sc` leave every goal reachable at once at some step `1..=steps`
+/// (`None`: they do, or there is no block; no proof either way that the robots can make it),
+/// else the proof. Unlike [`unreachable`] it needs no cycle, so it also holds for many blocks
+/// whose whole state never repeats within a run: for a run that used its `max_steps`, or for a
+/// benchmark instance that no planner can finish (issue 9: 200 robots among 40 blocks on a
+/// 32 × 32 map). The blocks are run as the simulator runs them, each step looking only at the
+/// goals near a block's sweep (a grid of the goals' nodes): steps × blocks × the goals near one.
+pub fn never_all_home(sc: &Scenario, ws: &Workspace, steps: usize) -> Option<NeverAllHome> {
+    if sc.moving.is_empty() {
+        return None;
+    }
+    let clear = sc.sim.obstacle_clearance;
+    let from: Vec<Option<Vec<Point>>> = sc.robots.iter().map(|r| ways_onto(ws, r.goal)).collect();
+    let mut at_node: HashMap<usize, Vec<usize>> = HashMap::new();
+    for (i, f) in from.iter().enumerate() {
+        if let Some(f) = f {
+            at_node.entry(ws.nearest_node(f[0])).or_default().push(i);
+        }
+    }
+    // A block can come within `clearance` of a robot on its way onto a goal only if the goal is
+    // within this of the block's swept box (a way onto a goal is one move long at most).
+    let reach = clear + ws.resolution * std::f64::consts::SQRT_2 + 1e-6;
+    let mut blocks = Blocks::new(&sc.moving);
+    let mut rng = ChaCha8Rng::seed_from_u64(sc.seed);
+    rng.set_stream(1);
+    let mut covered = vec![0; sc.robots.len()];
+    let mut near: Vec<(usize, usize)> = Vec::new();
+    let mut group = Vec::new();
+    for _ in 1..=steps {
+        let c0 = blocks.centers.clone();
+        blocks.advance(&sc.world, &mut rng);
+        let c1 = &blocks.centers;
+        near.clear();
+        for k in 0..c0.len() {
+            let lo = c0[k].min(c1[k]) - blocks.half[k] - Point::new(reach, reach);
+            let hi = c0[k].max(c1[k]) + blocks.half[k] + Point::new(reach, reach);
+            let (x0, y0) = ws.node_coords(ws.nearest_node(lo));
+            let (x1, y1) = ws.node_coords(ws.nearest_node(hi));
+            for y in y0..=y1 {
+                for x in x0..=x1 {
+                    if let Some(goals) = at_node.get(&(y * ws.nx + x)) {
+                        near.extend(goals.iter().map(|&i| (i, k)));
+                    }
+                }
+            }
+        }
+        near.sort_unstable();
+        let mut open = true;
+        for run in near.chunk_by(|a, b| a.0 == b.0) {
+            let i = run[0].0;
+            group.clear();
+            group.extend(run.iter().map(|&(_, k)| k));
+            let f = from[i].as_deref().expect("only goals on nodes are indexed");
+            if !on_goal_clear(f, (&c0, c1), &blocks.half, &group, clear) {
+                covered[i] += 1;
+                open = false;
+            }
+        }
+        if open {
+            return None;
+        }
+    }
+    Some(NeverAllHome { steps, covered })
 }
 
 /// Robot-block-steps of reachability the proof may test (robots × period × blocks, five places

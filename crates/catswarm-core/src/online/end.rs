@@ -160,11 +160,24 @@ pub(super) fn reasons(
     // Out of reach for good: the blocks' cycle keeps a goal (or every goal at once) covered
     // for a robot that moves on the map's grid (the catswarm method's joint plan does).
     let on_grid = sc.world.map.is_some() && sc.sim.method == crate::scenario::Method::Catswarm;
-    let out_of_reach = if away && on_grid {
+    let mut out_of_reach = if away && on_grid {
         super::cycle::unreachable(sc, ws, t)
     } else {
         vec![None; pos.len()]
     };
+    // Without a cycle (many blocks), the steps the run had: none of them left every goal
+    // reachable at once, so no plan could have ended it sooner.
+    if away && on_grid && end == End::MaxSteps && out_of_reach.iter().all(Option::is_none) {
+        if let Some(p) = super::cycle::never_all_home(sc, ws, t) {
+            for (i, o) in out_of_reach.iter_mut().enumerate() {
+                *o = Some(format!(
+                    "no plan on the grid has every robot home by step {t}: at each step some \
+                     goal is covered by a block (this one's at {} of them)",
+                    p.covered[i]
+                ));
+            }
+        }
+    }
     (0..pos.len())
         .map(|i| {
             if pos[i].distance(sc.robots[i].goal) <= 1e-6 {

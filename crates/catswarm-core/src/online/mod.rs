@@ -30,6 +30,7 @@ use crate::run::End;
 use crate::run::Run;
 use crate::scenario::Scenario;
 use crate::workspace::Workspace;
+pub use cycle::{never_all_home, NeverAllHome};
 pub use end::SETTLE_STEPS;
 use state::Online;
 
