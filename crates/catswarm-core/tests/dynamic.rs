@@ -220,6 +220,62 @@ fn a_plan_among_blocks_keeps_every_move_clear_of_them_by_brute_force() {
 }
 
 #[test]
+fn a_whole_search_among_blocks_cut_short_gives_its_nearest_steps_and_the_static_search_finishes_them(
+) {
+    // The fleet's whole search among blocks, out of budget, hands over the steps to the visit
+    // nearest the goals (not the deepest, as a safe plan's): each move clear of the blocks, the
+    // end nearer the goals than the start. From its end, past the table's horizon, the static
+    // search finishes the plan (online/fleet.rs: warehouse × 200 among 10 blocks).
+    let sc = random_map_with_blocks(100, 20);
+    let ws = Workspace::for_scenario(&sc);
+    let (future, half) = foresee(&sc, 12);
+    let table = BlockTable::new(&ws, &future, &half, 0.5);
+    let at = |p| ws.node_at(p).unwrap();
+    let starts: Vec<Node> = sc.robots.iter().map(|r| at(r.start)).collect();
+    let goals: Vec<Node> = sc.robots.iter().map(|r| at(r.goal)).collect();
+    let fleet = Fleet::new(&ws, &goals, 0.7);
+    let among = Among {
+        table: &table,
+        until: Until::Home,
+        priority: None,
+        escape: &[],
+    };
+    let budget = |robot_moves| Budget {
+        robot_moves,
+        retries: 0,
+        deadline: None,
+    };
+    let (out, _, near) = fleet.solve_among_or_deepest(&starts, 1, budget(4_000), among);
+    assert!(matches!(out, Outcome::Budget), "{out:?}");
+    let near = near.expect("a partial plan");
+    assert_eq!(near[0], starts);
+    assert!(fleet.nearer(&near, &starts));
+    let dist = |c: &[Node]| -> u64 {
+        (0..c.len())
+            .map(|i| u64::from(fleet.distance(i, c[i])))
+            .sum()
+    };
+    // Nearest: no configuration of the partial plan is nearer than its end.
+    let end = dist(near.last().unwrap());
+    assert!(near.iter().all(|c| dist(c) >= end));
+    for (t, w) in near.windows(2).enumerate().take(table.horizon()) {
+        for (&a, &b) in w[0].iter().zip(&w[1]) {
+            assert!(
+                brute_clear(&ws, &future, &half, t + 1, a, b),
+                "step {}",
+                t + 1
+            );
+        }
+    }
+    let (rest, _) = fleet.solve(near.last().unwrap(), 1, budget(4_000_000));
+    let Outcome::Solved(rest) = rest else {
+        panic!("{rest:?}")
+    };
+    assert_eq!(rest[0], *near.last().unwrap());
+    assert_eq!(*rest.last().unwrap(), goals);
+}
+
+#[test]
 fn a_knot_at_a_rooms_doors_that_a_block_keeps_closing_is_undone_and_every_robot_gets_home() {
     // room-32-32-4 × 50 with 10 blocks (the bench's row, scen 1, separation 0.7): M5 bounces in
     // the 3 × 3 room at x 9-11, y 29-31 and leaves its two doors passable only every few steps.

@@ -179,6 +179,22 @@ impl<'w> Fleet<'w> {
         &self.goals
     }
 
+    /// Robot `i`'s fewest steps from node `v` to its goal (other robots ignored).
+    pub fn distance(&self, i: usize, v: Node) -> u32 {
+        self.dist[i][v]
+    }
+
+    /// Whether `plan` ends nearer the goals than `cur` (the robots' distances added up).
+    pub fn nearer(&self, plan: &[Vec<Node>], cur: &[Node]) -> bool {
+        let sum = |c: &[Node]| -> u64 {
+            c.iter()
+                .enumerate()
+                .map(|(i, &v)| u64::from(self.distance(i, v)))
+                .sum()
+        };
+        plan.last().is_some_and(|end| sum(end) < sum(cur))
+    }
+
     /// `plan` (a plan of [`Self::solve`]) with a lower sum of costs, or the same, found by
     /// large-neighbourhood search within `budget` ([`lns`]); with what the refinement did.
     pub fn refine(
@@ -487,7 +503,8 @@ fn search(
     let mut open: Vec<u32> = vec![0];
     let mut fixed: Vec<(u32, u32)> = Vec::new();
     let mut rounds: u64 = 0;
-    let mut near = nearest.map(|out| Nearest::new(out, dist, &visits[0].config, table.is_some()));
+    let deepest = table.is_some() && matches!(until, Until::Steps(_));
+    let mut near = nearest.map(|out| Nearest::new(out, dist, &visits[0].config, deepest));
 
     while let Some(&top) = open.last() {
         rounds += 1;
@@ -591,8 +608,9 @@ fn past_deadline(budget: Budget, rounds: u64, n: usize) -> bool {
 }
 
 /// The visit nearest the goals so far, by the sum of the robots' distances (or, `deepest`, the
-/// deepest, then the nearest: among the blocks, where every step of it is clear), for a caller
-/// that asked for the best partial plan of a search that stops short.
+/// deepest, then the nearest: for a safe plan among the blocks, where every step of it is clear;
+/// a whole search among them wants the nearest, as without them), for a caller that asked for
+/// the best partial plan of a search that stops short.
 struct Nearest<'a> {
     out: &'a mut Option<Vec<Vec<Node>>>,
     h: u64,

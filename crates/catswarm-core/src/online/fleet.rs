@@ -419,7 +419,7 @@ impl<'w> Planner<'w> {
         else {
             return;
         };
-        if plan[*at] != cur {
+        if plan[*at] != cur || plan.last().is_none_or(|c| c[..] != *fleet.goals()) {
             return;
         }
         let budget = lacam::Refine {
@@ -472,9 +472,17 @@ impl<'w> Planner<'w> {
                 },
                 deadline: slice,
             };
-            let (outcome, spent) =
-                fleet.solve_among(cur, seed, budget, Some(among(Until::Home, &[])));
+            let (outcome, spent, nearest) =
+                fleet.solve_among_or_deepest(cur, seed, budget, among(Until::Home, &[]));
             self.left = self.left.saturating_sub(spent);
+            let outcome = match (outcome, nearest) {
+                (Outcome::Budget, Some(near)) if near.len() > table.horizon() + 1 => {
+                    let (o, spent) = finish_static(fleet, near, seed, budget);
+                    self.left = self.left.saturating_sub(spent);
+                    o
+                }
+                (o, _) => o,
+            };
             let past = deadline.is_some_and(|d| std::time::Instant::now() >= d);
             match outcome {
                 Outcome::Solved(c)
@@ -536,6 +544,33 @@ impl<'w> Planner<'w> {
             }
         }
     }
+}
+
+/// A whole search among the blocks that ran out of budget with its nearest configuration
+/// past the table's horizon: from there on it searched as if there were no blocks, only
+/// with the weaker generator of a search among them (one draw, no scattered paths). The
+/// static search finishes from that configuration (warehouse-10-20-10-2-1 × 200 among 10
+/// blocks: the searches among them came within 6-8 robots of home, 350 steps deep, and
+/// stopped there ten times over, till the run's budget was gone at step 145; the static
+/// search finishes it in a few hundred configurations). The steps past the horizon are
+/// checked against the table as it sees further, as any whole plan's.
+fn finish_static(
+    fleet: &Fleet<'_>,
+    near: Vec<Vec<Node>>,
+    seed: u64,
+    budget: Budget,
+) -> (Outcome, u64) {
+    let end = near.last().expect("a partial plan has steps").clone();
+    let (outcome, spent) = fleet.solve(&end, seed, budget);
+    let outcome = match outcome {
+        Outcome::Solved(rest) => {
+            let mut c = near;
+            c.extend(rest.into_iter().skip(1));
+            Outcome::Solved(c)
+        }
+        o => o,
+    };
+    (outcome, spent)
 }
 
 /// The steps of `plan` from `at` (where the fleet stands: `cur`) that the table allows, as a plan
