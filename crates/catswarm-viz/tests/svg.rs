@@ -200,6 +200,7 @@ fn bench_row(robots: usize, blocks: usize, moves: u8, seconds: f64) -> catswarm_
         surrounded: 0,
         crowded: 0,
         unavoidable: 0,
+        impossible: false,
     }
 }
 
