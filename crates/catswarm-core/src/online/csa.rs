@@ -9,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::geometry::Point;
 use crate::scenario::CsaParams;
-use crate::workspace::unit_moves;
+use crate::workspace::{unit_moves, DIRS};
 
 /// Eq. 10: robots in seek mode, `round(MR × n)` (half away from zero: 0.4 × 12 = 4.8 → 5).
 ///
@@ -40,6 +40,34 @@ pub fn assign_flags(
         .enumerate()
         .filter_map(|(i, r)| r.map(|l| (i, l, rng.gen::<u64>())))
         .collect();
+    let n_seek = seek_count(mixture_ratio, active.len());
+    // Only which robots come first matters, not their order: a selection, not a sort (the
+    // stable sort of a thousand was ~2% of the ring of 1,000's step). Ties are broken by index,
+    // as the stable sort of the robots in index order broke them (`assign_flags_plain`).
+    if n_seek > 0 && n_seek < active.len() {
+        active.select_nth_unstable_by(n_seek - 1, |a, b| {
+            b.1.total_cmp(&a.1).then(a.2.cmp(&b.2)).then(a.0.cmp(&b.0))
+        });
+    }
+    let mut flags = vec![false; remaining.len()];
+    for &(i, _, _) in active.iter().take(n_seek) {
+        flags[i] = true;
+    }
+    flags
+}
+
+/// [`assign_flags`] by a stable sort of every robot (the oracle of its test).
+#[cfg(test)]
+fn assign_flags_plain(
+    remaining: &[Option<f64>],
+    mixture_ratio: f64,
+    rng: &mut ChaCha8Rng,
+) -> Vec<bool> {
+    let mut active: Vec<(usize, f64, u64)> = remaining
+        .iter()
+        .enumerate()
+        .filter_map(|(i, r)| r.map(|l| (i, l, rng.gen::<u64>())))
+        .collect();
     active.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.2.cmp(&b.2)));
     let n_seek = seek_count(mixture_ratio, active.len());
     let mut flags = vec![false; remaining.len()];
@@ -59,6 +87,56 @@ pub fn copy_directions(params: &CsaParams, moves: u8) -> Vec<Point> {
 /// direction drawn without replacement from the seed; with SPC one copy fewer and the present
 /// position as a candidate (it comes first in the list).
 pub fn seek_copies(
+    pos: Point,
+    resolution: f64,
+    params: &CsaParams,
+    moves: u8,
+    rng: &mut ChaCha8Rng,
+) -> Vec<Point> {
+    // `seek_copies_plain` without its two vectors and its sort (~2% of the ring of 1,000's
+    // step): the directions on the stack, shuffled as the plain list was (the same draws, the
+    // same permutation: a shuffle does not look at what it moves), and the ones kept listed in
+    // the sort's order, `y` then `x`, which for unit moves is the order of `(y + 1) * 3 + x + 1`.
+    let m = if params.cdc == 2 { moves } else { 4 };
+    let mut dirs = [(0i64, 0i64); 8];
+    let mut n = 0;
+    for (d, &v) in DIRS.iter().enumerate() {
+        if m == 8 || d % 2 == 0 {
+            dirs[n] = v;
+            n += 1;
+        }
+    }
+    let want = if params.spc {
+        params.smp.saturating_sub(1)
+    } else {
+        params.smp
+    } as usize;
+    let mut out = Vec::with_capacity(want.min(n) + 1);
+    if params.spc {
+        out.push(pos);
+    }
+    let at =
+        |(dx, dy): (i64, i64)| pos + Point::new(dx as f64, dy as f64) * (params.srd * resolution);
+    if want < n {
+        dirs[..n].shuffle(rng);
+        let kept = dirs[..want]
+            .iter()
+            .fold(0u16, |m, &(dx, dy)| m | 1 << ((dy + 1) * 3 + dx + 1));
+        out.extend(
+            (0..9)
+                .filter(|k| kept & 1 << k != 0)
+                .map(|k| at((k % 3 - 1, k / 3 - 1))),
+        );
+    } else {
+        out.extend(dirs[..n].iter().map(|&d| at(d)));
+    }
+    out
+}
+
+/// [`seek_copies`] as first written: a list of directions, shuffled, cut and sorted (the oracle
+/// of its test).
+#[cfg(test)]
+fn seek_copies_plain(
     pos: Point,
     resolution: f64,
     params: &CsaParams,
@@ -118,6 +196,55 @@ mod tests {
         assert_eq!((seek_count(0.4, 2), track_count(0.4, 2)), (1, 1));
         assert_eq!(seek_count(0.0, 7), 0);
         assert_eq!(seek_count(1.0, 7), 7);
+    }
+
+    /// The selection flags the robots the stable sort flagged, and draws as many numbers, on
+    /// lengths with many ties (whole cells, as on a grid) and a few robots left out.
+    #[test]
+    fn assign_flags_selects_what_the_sort_flagged() {
+        let mut draw = ChaCha8Rng::seed_from_u64(11);
+        for seed in 0..300 {
+            let n = draw.gen_range(0..300);
+            let rem: Vec<Option<f64>> = (0..n)
+                .map(|_| draw.gen_bool(0.9).then(|| draw.gen_range(0..20) as f64))
+                .collect();
+            let mr = draw.gen_range(0.0..1.0);
+            let (mut a, mut b) = (
+                ChaCha8Rng::seed_from_u64(seed),
+                ChaCha8Rng::seed_from_u64(seed),
+            );
+            assert_eq!(
+                assign_flags(&rem, mr, &mut a),
+                assign_flags_plain(&rem, mr, &mut b)
+            );
+            assert_eq!(a.gen::<u64>(), b.gen::<u64>());
+        }
+    }
+
+    /// The copies on the stack are the plain list's, in its order, and leave the stream where
+    /// it left it: every CDC, SPC, SMP from 0 to 9 and both move rules.
+    #[test]
+    fn seek_copies_are_the_plain_lists() {
+        let mut params = CsaParams::default();
+        for seed in 0..40 {
+            for (cdc, spc, smp, moves) in (1..=2u32).flat_map(|c| {
+                [false, true].into_iter().flat_map(move |s| {
+                    (0..10u32).flat_map(move |k| [4u8, 8].into_iter().map(move |m| (c, s, k, m)))
+                })
+            }) {
+                (params.cdc, params.spc, params.smp, params.srd) = (cdc, spc, smp, 1.5);
+                let pos = Point::new(3.25, -7.5);
+                let (mut a, mut b) = (
+                    ChaCha8Rng::seed_from_u64(seed),
+                    ChaCha8Rng::seed_from_u64(seed),
+                );
+                assert_eq!(
+                    seek_copies(pos, 0.5, &params, moves, &mut a),
+                    seek_copies_plain(pos, 0.5, &params, moves, &mut b)
+                );
+                assert_eq!(a.gen::<u64>(), b.gen::<u64>());
+            }
+        }
     }
 
     #[test]

@@ -13,8 +13,8 @@ use std::collections::VecDeque;
 
 use crate::geometry::{Point, SAME_POINT};
 use crate::online::bot::{Bot, Evade};
-use crate::online::detect::SpatialHash;
-use crate::online::navigate::{attach, GoalFields, NodeHash};
+use crate::online::detect::{cell_index, SpatialHash};
+use crate::online::navigate::{attach, GoalFields};
 use crate::workspace::Workspace;
 
 /// Steps without progress after which a robot counts as deadlocked.
@@ -30,6 +30,39 @@ fn priority(b: &Bot) -> u32 {
     b.evade.as_ref().map_or(b.rank, |e| e.priority.min(b.rank))
 }
 
+/// The refuge search's memory, kept from one search to the next: which grid nodes the search
+/// has reached (`seen[n] == round`) and from where. A search used to hash its nodes into a map
+/// made anew each time (with the test against the served robot's way, most of a ring's deadlock
+/// handling); a round number makes the marks of earlier searches void at no cost.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Marks {
+    round: u32,
+    seen: Vec<u32>,
+    parent: Vec<u32>,
+}
+
+impl Marks {
+    /// A new search over `nodes` grid nodes: no node reached yet.
+    fn begin(&mut self, nodes: usize) {
+        if self.seen.len() != nodes || self.round == u32::MAX {
+            self.seen = vec![0; nodes];
+            self.parent = vec![0; nodes];
+            self.round = 0;
+        }
+        self.round += 1;
+    }
+
+    fn reached(&self, n: usize) -> bool {
+        self.seen[n] == self.round
+    }
+
+    /// Marks `n` reached from `from` (`u32::MAX`: a first node).
+    fn reach(&mut self, n: usize, from: u32) {
+        self.seen[n] = self.round;
+        self.parent[n] = from;
+    }
+}
+
 /// Releases finished orders and issues new ones; returns how many deadlocks it resolved.
 pub(crate) fn resolve(
     bots: &mut [Bot],
@@ -37,12 +70,12 @@ pub(crate) fn resolve(
     hash: &SpatialHash,
     sep: f64,
     t: usize,
-    fields: &mut GoalFields,
+    (fields, marks): (&mut GoalFields, &mut Marks),
 ) -> usize {
     // The longest move in one step (the contract's speed limit).
     let hop = ws.resolution * std::f64::consts::SQRT_2;
     release(bots, ws, sep + hop, t, fields);
-    issue(bots, ws, hash, (sep, hop), t, fields)
+    issue(bots, ws, hash, (sep, hop), t, (fields, marks))
 }
 
 /// Ends the orders that are done: the served robot has passed (its way ahead keeps clear of
@@ -76,7 +109,7 @@ fn issue(
     hash: &SpatialHash,
     (sep, hop): (f64, f64),
     t: usize,
-    fields: &mut GoalFields,
+    (fields, marks): (&mut GoalFields, &mut Marks),
 ) -> usize {
     let mut resolved = 0;
     let mut order: Vec<usize> = (0..bots.len())
@@ -131,7 +164,7 @@ fn issue(
             bots[served].evade = None;
             bots[served].replan(served, ws, fields);
         }
-        if let Some(way) = refuge(ws, hash, bots, mover, served, sep) {
+        if let Some(way) = refuge(ws, hash, bots, (mover, served), sep, marks) {
             let p = priority(&bots[served]);
             let refuge = *way.last().expect("a way has points");
             let deadline = t + 8 * way.len() + 4 * PATH_HORIZON;
@@ -165,7 +198,8 @@ fn blocker(
     near: &mut Vec<usize>,
 ) -> Option<usize> {
     let ahead: Vec<Point> = bots[a].ahead(3).to_vec();
-    hash.near(bots[a].pos, sep + 4.0 * hop, near);
+    // In no set order: the nearest is chosen with ties broken by index.
+    hash.near_unordered(bots[a].pos, sep + 4.0 * hop, near);
     near.iter()
         .copied()
         .filter(|&j| j != a)
@@ -253,15 +287,16 @@ fn refuge(
     ws: &Workspace,
     hash: &SpatialHash,
     bots: &[Bot],
-    mover: usize,
-    served: usize,
+    (mover, served): (usize, usize),
     sep: f64,
+    marks: &mut Marks,
 ) -> Option<Vec<Point>> {
     let s = &bots[served];
     let hop = ws.resolution * std::f64::consts::SQRT_2;
     let mut avoid: Vec<Point> = vec![s.pos];
     avoid.extend_from_slice(s.ahead(PATH_HORIZON));
-    let on_path = |q: Point| near_any(&avoid, q, sep + hop * 0.5);
+    let avoid = Buckets::new(&avoid, sep + hop * 0.5);
+    let on_path = |q: Point| avoid.near_any(q);
     let blocked_by_served = |q: Point| q.distance(s.pos) < sep + 1e-6;
     // No robot has moved yet this step: the hash's points are where the robots stand.
     let taken = |q: Point| {
@@ -270,11 +305,11 @@ fn refuge(
         })
     };
     let start = bots[mover].pos;
-    let mut parent: std::collections::HashMap<usize, usize, NodeHash> = Default::default();
+    marks.begin(ws.free.data.len());
     let mut queue = VecDeque::new();
     for (n, _) in attach(ws, start) {
-        if !blocked_by_served(ws.node_point(n)) && !parent.contains_key(&n) {
-            parent.insert(n, usize::MAX);
+        if !blocked_by_served(ws.node_point(n)) && !marks.reached(n) {
+            marks.reach(n, u32::MAX);
             queue.push_back(n);
         }
     }
@@ -288,12 +323,13 @@ fn refuge(
         if !on_path(q) && !taken(q) {
             let mut way = vec![q];
             let mut k = n;
-            while let Some(&p) = parent.get(&k) {
-                if p == usize::MAX {
+            while marks.reached(k) {
+                let p = marks.parent[k];
+                if p == u32::MAX {
                     break;
                 }
-                way.push(ws.node_point(p));
-                k = p;
+                way.push(ws.node_point(p as usize));
+                k = p as usize;
             }
             way.push(start);
             way.reverse();
@@ -301,8 +337,8 @@ fn refuge(
             return Some(way);
         }
         for (m, _) in ws.neighbors(n) {
-            if !parent.contains_key(&m) && !blocked_by_served(ws.node_point(m)) {
-                parent.insert(m, n);
+            if !marks.reached(m) && !blocked_by_served(ws.node_point(m)) {
+                marks.reach(m, n as u32);
                 queue.push_back(m);
             }
         }
@@ -323,9 +359,94 @@ fn near_any(pts: &[Point], q: Point, r: f64) -> bool {
     })
 }
 
+/// Points bucketed into square cells of twice the radius `r`, for [`near_any`]'s question
+/// asked of many places: only the 3 × 3 cells around a place hold points within `r` of it.
+/// The served robot's way is 49 points; a refuge search asks it of every node it visits.
+struct Buckets {
+    r: f64,
+    cell: f64,
+    origin: Point,
+    nx: usize,
+    ny: usize,
+    /// `pts[start[c]..start[c + 1]]` are the points of cell `c`.
+    start: Vec<u32>,
+    pts: Vec<Point>,
+}
+
+impl Buckets {
+    /// At most this many cells a side: a way longer than that (never, at 48 points a move apart
+    /// and a radius of a move) goes into the border cells, which stay exact.
+    const MAX_SIDE: usize = 64;
+
+    fn new(pts: &[Point], r: f64) -> Buckets {
+        let cell = (2.0 * r * (1.0 + 1e-12)).max(1e-9);
+        let lo = pts.iter().copied().fold(Point::INFINITY, Point::min);
+        let hi = pts.iter().copied().fold(Point::NEG_INFINITY, Point::max);
+        let origin = if pts.is_empty() { Point::ZERO } else { lo };
+        let side = |w: f64| ((w / cell) as usize + 1).clamp(1, Self::MAX_SIDE);
+        let (nx, ny) = if pts.is_empty() {
+            (1, 1)
+        } else {
+            (side(hi.x - lo.x), side(hi.y - lo.y))
+        };
+        let mut b = Buckets {
+            r,
+            cell,
+            origin,
+            nx,
+            ny,
+            start: vec![0; nx * ny + 1],
+            pts: vec![Point::ZERO; pts.len()],
+        };
+        let keys: Vec<usize> = pts.iter().map(|&p| b.key(p)).collect();
+        for &k in &keys {
+            b.start[k + 1] += 1;
+        }
+        for c in 0..nx * ny {
+            b.start[c + 1] += b.start[c];
+        }
+        let mut fill = b.start.clone();
+        for (p, &k) in pts.iter().zip(&keys) {
+            b.pts[fill[k] as usize] = *p;
+            fill[k] += 1;
+        }
+        b
+    }
+
+    /// Cell coordinates of `p`, clamped to the grid (a place beyond it asks the border cells).
+    fn coords(&self, p: Point) -> (usize, usize) {
+        let c = (p - self.origin) / self.cell;
+        (
+            cell_index(c.x).min(self.nx - 1),
+            cell_index(c.y).min(self.ny - 1),
+        )
+    }
+
+    fn key(&self, p: Point) -> usize {
+        let (x, y) = self.coords(p);
+        y * self.nx + x
+    }
+
+    /// [`near_any`] of all the points: the same answer. A point within `r` of `q` on both axes
+    /// lies at most one cell from `q`'s on each axis (cells are `2r` wide, a hair more), and
+    /// clamping keeps that true at the borders.
+    fn near_any(&self, q: Point) -> bool {
+        let (x, y) = self.coords(q);
+        let (x0, x1) = (x.saturating_sub(1), (x + 1).min(self.nx - 1));
+        for row in y.saturating_sub(1)..=(y + 1).min(self.ny - 1) {
+            let (a, b) = (row * self.nx + x0, row * self.nx + x1);
+            let pts = &self.pts[self.start[a] as usize..self.start[b + 1] as usize];
+            if near_any(pts, q, self.r) {
+                return true;
+            }
+        }
+        false
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::near_any;
+    use super::{near_any, Buckets};
     use crate::geometry::Point;
     use rand::{Rng, SeedableRng};
 
@@ -353,6 +474,42 @@ mod tests {
                 .collect();
             let plain = pts.iter().any(|p| p.distance(q) < r);
             assert_eq!(near_any(&pts, q, r), plain);
+        }
+    }
+
+    /// The buckets give the plain test's answer, for ways like a served robot's (a chain of
+    /// moves, 49 points) and scattered points, asked at places near them and far off.
+    #[test]
+    fn buckets_agree_with_the_plain_distance_test() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(15);
+        for round in 0..500 {
+            let r = rng.gen_range(0.05..3.0);
+            let mut p = Point::new(rng.gen_range(-300.0..300.0), rng.gen_range(-300.0..300.0));
+            let n = rng.gen_range(0..60);
+            let pts: Vec<Point> = (0..n)
+                .map(|_| {
+                    let a = rng.gen_range(0.0..std::f64::consts::TAU);
+                    let step = if round % 3 == 0 {
+                        rng.gen_range(0.0..40.0)
+                    } else {
+                        1.4
+                    };
+                    p += Point::new(a.cos(), a.sin()) * step;
+                    p
+                })
+                .collect();
+            let b = Buckets::new(&pts, r);
+            for _ in 0..200 {
+                let base = if pts.is_empty() || rng.gen_bool(0.1) {
+                    Point::new(rng.gen_range(-600.0..600.0), rng.gen_range(-600.0..600.0))
+                } else {
+                    pts[rng.gen_range(0..pts.len())]
+                };
+                let a = rng.gen_range(0.0..std::f64::consts::TAU);
+                let d = r * rng.gen_range(0.0..3.0) * (1.0 + rng.gen_range(-1e-15..1e-15));
+                let q = base + Point::new(a.cos(), a.sin()) * d;
+                assert_eq!(b.near_any(q), pts.iter().any(|p| p.distance(q) < r));
+            }
         }
     }
 }

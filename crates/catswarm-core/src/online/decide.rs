@@ -99,7 +99,7 @@ fn collision(
     unit: f64,
 ) -> bool {
     view.hash
-        .any_near(here, 4.0 * unit + 2.0 * view.reach, |j| {
+        .any_near_own_first(here, 4.0 * unit + 2.0 * view.reach, |j| {
             if j == i {
                 return false;
             }
@@ -139,7 +139,7 @@ fn may_cross_lanes(
     if b.stall < crate::online::deadlock::STALL_STEPS && !homing {
         return false;
     }
-    view.hash.within(b.pos, 2.0 * unit, scratch);
+    view.hash.within_unordered(b.pos, 2.0 * unit, scratch);
     scratch
         .iter()
         .all(|&j| j == i || view.pos[j].distance(b.pos) > 2.0 * unit)
@@ -192,10 +192,12 @@ fn seek(
         scratch,
     );
     let mut cands: Vec<(Point, f64)> = Vec::new();
-    let mut around = Vec::new();
-    view.around(i, here, &mut around);
+    // The scratch buffer is free again (`may_cross_lanes` is done with it): no allocation.
+    let around = scratch;
+    view.around(i, here, around);
+    let mut last = 0;
     for c in copies {
-        if view.safe_among(here, c, &around) {
+        if view.safe_among_from(here, c, around, &mut last) {
             // A place a block will reach costs heavily, unless the robot may cross and can still
             // get clear.
             let danger = view.danger(c);
@@ -217,7 +219,7 @@ fn seek(
             let mut best: Option<(Point, f64)> = None;
             for d in view.moves_at(here, sc.sim.moves) {
                 let c = here + d;
-                if view.safe_among(here, c, &around) {
+                if view.safe_among_from(here, c, around, &mut last) {
                     let s = view.danger(c) * 1e3 + c.distance(target);
                     if best.is_none_or(|(_, bs)| s < bs) {
                         best = Some((c, s));

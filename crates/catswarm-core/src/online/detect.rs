@@ -78,6 +78,10 @@ pub struct SpatialHash {
     start: Vec<u32>,
     items: Vec<u32>,
     pts: Vec<Point>,
+    /// The cell of each point and each cell's next free slot, kept between rebuilds for their
+    /// memory.
+    keys: Vec<u32>,
+    fill: Vec<u32>,
 }
 
 impl SpatialHash {
@@ -93,6 +97,8 @@ impl SpatialHash {
             start: vec![0; nx * ny + 1],
             items: Vec::new(),
             pts: Vec::new(),
+            keys: Vec::new(),
+            fill: Vec::new(),
         }
     }
 
@@ -107,30 +113,37 @@ impl SpatialHash {
 
     /// Replaces the contents with `points`, id = index.
     pub fn rebuild(&mut self, points: &[Point]) {
-        self.start.iter_mut().for_each(|s| *s = 0);
-        let keys: Vec<usize> = points
-            .iter()
-            .map(|&p| {
-                let (x, y) = self.key(p);
-                y * self.nx + x
-            })
-            .collect();
+        self.start.fill(0);
+        let mut keys = std::mem::take(&mut self.keys);
+        keys.clear();
+        keys.extend(points.iter().map(|&p| {
+            let (x, y) = self.key(p);
+            (y * self.nx + x) as u32
+        }));
         for &k in &keys {
-            self.start[k + 1] += 1;
+            self.start[k as usize + 1] += 1;
         }
-        for c in 0..self.nx * self.ny {
-            self.start[c + 1] += self.start[c];
+        let mut total = 0;
+        for s in self.start.iter_mut() {
+            total += *s;
+            *s = total;
         }
-        let mut fill = self.start.clone();
+        // Each cell's next free slot, in a buffer kept between rebuilds (no allocation a step).
+        let mut fill = std::mem::take(&mut self.fill);
+        fill.clear();
+        fill.extend_from_slice(&self.start);
         self.items.clear();
         self.items.resize(points.len(), 0);
         self.pts.clear();
         self.pts.resize(points.len(), Point::ZERO);
         for (id, &k) in keys.iter().enumerate() {
-            self.items[fill[k] as usize] = id as u32;
-            self.pts[fill[k] as usize] = points[id];
-            fill[k] += 1;
+            let slot = &mut fill[k as usize];
+            self.items[*slot as usize] = id as u32;
+            self.pts[*slot as usize] = points[id];
+            *slot += 1;
         }
+        self.keys = keys;
+        self.fill = fill;
     }
 
     /// The rows of cells within `radius` of `p`'s cell: each row's range in `items`.
@@ -145,19 +158,43 @@ impl SpatialHash {
         })
     }
 
+    /// The rows of cells that the box `p ± radius` (a hair more) overlaps: each row's range in
+    /// `items`. Every point within `radius` of `p` lies in them, since a cell's key grows with
+    /// the point; fewer cells than [`Self::rows`]' square of whole cells around `p`'s (a radius
+    /// of one cell and a hair, as the safety test asks, spans 3 × 3 cells here, not 5 × 5).
+    #[inline]
+    fn rows_over(
+        &self,
+        p: Point,
+        radius: f64,
+    ) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
+        let r = Point::splat(radius + 1e-6);
+        let ((x0, y0), (x1, y1)) = (self.key(p - r), self.key(p + r));
+        (y0..=y1).map(move |y| {
+            let row = y * self.nx;
+            self.start[row + x0] as usize..self.start[row + x1 + 1] as usize
+        })
+    }
+
     /// The ids whose points lie within `radius` of `p` (a hair more, never less), in increasing
     /// order: [`Self::near`] without the ones the caller would only find too far.
     pub fn within(&self, p: Point, radius: f64, out: &mut Vec<usize>) {
+        self.within_unordered(p, radius, out);
+        out.sort_unstable();
+    }
+
+    /// [`Self::within`] in no set order (row by row of cells): for callers whose answer does
+    /// not depend on it (an `any` or `all` over the ids), without the sort.
+    pub fn within_unordered(&self, p: Point, radius: f64, out: &mut Vec<usize>) {
         out.clear();
         let r2 = (radius + 1e-9) * (radius + 1e-9);
-        for range in self.rows(p, radius) {
+        for range in self.rows_over(p, radius) {
             for k in range {
                 if self.pts[k].distance_squared(p) <= r2 {
                     out.push(self.items[k] as usize);
                 }
             }
         }
-        out.sort_unstable();
     }
 
     /// Whether `hit` holds for some id of [`Self::near`]'s cells (in no set order: for tests
@@ -168,12 +205,42 @@ impl SpatialHash {
             .any(|range| self.items[range].iter().any(|&k| hit(k as usize)))
     }
 
+    /// [`Self::any_near`] over the same cells, `p`'s own cell first: the same answer, found
+    /// sooner where robots stand close (in a crowd the robot that answers is most often in the
+    /// same cell; Algorithm 2's flag asks 5 × 5 cells, and stops at the first robot near).
+    #[inline]
+    pub fn any_near_own_first(
+        &self,
+        p: Point,
+        radius: f64,
+        mut hit: impl FnMut(usize) -> bool,
+    ) -> bool {
+        let (kx, ky) = self.key(p);
+        let c = ky * self.nx + kx;
+        let own = self.start[c] as usize..self.start[c + 1] as usize;
+        if self.items[own.clone()].iter().any(|&k| hit(k as usize)) {
+            return true;
+        }
+        self.rows(p, radius).any(|range| {
+            // Only the own row's range holds the own cell (an empty one splits nothing).
+            let (a, b) = if range.start <= own.start && own.end <= range.end {
+                (range.start..own.start, own.end..range.end)
+            } else {
+                (range, 0..0)
+            };
+            self.items[a]
+                .iter()
+                .chain(&self.items[b])
+                .any(|&k| hit(k as usize))
+        })
+    }
+
     /// Whether `hit` holds for some id whose point lies within `radius` of `p` (in no set
     /// order: for tests whose answer does not depend on it).
     #[inline]
     pub fn any_within(&self, p: Point, radius: f64, mut hit: impl FnMut(usize) -> bool) -> bool {
         let r2 = (radius + 1e-9) * (radius + 1e-9);
-        for range in self.rows(p, radius) {
+        for range in self.rows_over(p, radius) {
             for k in range {
                 if self.pts[k].distance_squared(p) <= r2 && hit(self.items[k] as usize) {
                     return true;
@@ -186,11 +253,16 @@ impl SpatialHash {
     /// The ids in the cells within `radius` of `p`'s cell (a superset of the ids within
     /// `radius`), in increasing order.
     pub fn near(&self, p: Point, radius: f64, out: &mut Vec<usize>) {
+        self.near_unordered(p, radius, out);
+        out.sort_unstable();
+    }
+
+    /// [`Self::near`] in no set order, without the sort (see [`Self::within_unordered`]).
+    pub fn near_unordered(&self, p: Point, radius: f64, out: &mut Vec<usize>) {
         out.clear();
         for range in self.rows(p, radius) {
             out.extend(self.items[range].iter().map(|&i| i as usize));
         }
-        out.sort_unstable();
     }
 }
 
@@ -220,4 +292,66 @@ pub fn detect(
         }
     }
     det
+}
+
+#[cfg(test)]
+mod tests {
+    use super::SpatialHash;
+    use crate::geometry::Point;
+    use rand::{Rng, SeedableRng};
+
+    /// `within` (over the cells the query's box overlaps) finds exactly the points a scan of
+    /// all of them finds, `any_within` agrees, and `within_unordered` holds the same ids; with
+    /// points beyond the hash's bounds (the border cells) and radii about a cell.
+    #[test]
+    fn within_finds_what_a_scan_of_every_point_finds() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+        for _ in 0..200 {
+            let cell = rng.gen_range(0.5..4.0);
+            let (lo, hi) = (Point::ZERO, Point::splat(rng.gen_range(5.0..60.0)));
+            let mut hash = SpatialHash::new(cell, lo, hi);
+            let n = rng.gen_range(0..300);
+            let pts: Vec<Point> = (0..n)
+                .map(|_| {
+                    Point::new(
+                        rng.gen_range(-3.0..hi.x + 3.0),
+                        rng.gen_range(-3.0..hi.y + 3.0),
+                    )
+                })
+                .collect();
+            hash.rebuild(&pts);
+            let (mut out, mut un) = (Vec::new(), Vec::new());
+            for _ in 0..50 {
+                let p = Point::new(
+                    rng.gen_range(-5.0..hi.x + 5.0),
+                    rng.gen_range(-5.0..hi.y + 5.0),
+                );
+                let radius = cell * rng.gen_range(0.0..2.5);
+                let r2 = (radius + 1e-9) * (radius + 1e-9);
+                let scan: Vec<usize> = (0..n)
+                    .filter(|&k| pts[k].distance_squared(p) <= r2)
+                    .collect();
+                hash.within(p, radius, &mut out);
+                assert_eq!(out, scan);
+                hash.within_unordered(p, radius, &mut un);
+                un.sort_unstable();
+                assert_eq!(un, scan);
+                assert_eq!(hash.any_within(p, radius, |_| true), !scan.is_empty());
+                // The own cell first: the same ids asked, each once.
+                let (mut asked, mut all) = (Vec::new(), Vec::new());
+                hash.any_near_own_first(p, radius, |k| {
+                    asked.push(k);
+                    false
+                });
+                hash.near(p, radius, &mut all);
+                asked.sort_unstable();
+                assert_eq!(asked, all);
+                let pick = all.get(all.len() / 2).copied();
+                assert_eq!(
+                    hash.any_near_own_first(p, radius, |k| Some(k) == pick),
+                    hash.any_near(p, radius, |k| Some(k) == pick)
+                );
+            }
+        }
+    }
 }

@@ -35,7 +35,7 @@ fn search(
     let mut near = Vec::new();
     let mut free_of_robots = |q: Point| {
         let Some(i) = robot else { return true };
-        view.hash.within(q, view.sep, &mut near);
+        view.hash.within_unordered(q, view.sep, &mut near);
         near.iter()
             .all(|&j| j == i || view.pos[j].distance(q) >= view.sep + MARGIN)
     };

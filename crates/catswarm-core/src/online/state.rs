@@ -66,6 +66,8 @@ pub(super) struct Online<'a> {
     table: Option<BlockTable>,
     /// Whether anything still changes (see [`end`]).
     watch: Watch,
+    /// The refuge searches' marks, kept between steps for their memory.
+    marks: deadlock::Marks,
 }
 
 impl<'a> Online<'a> {
@@ -152,6 +154,7 @@ impl<'a> Online<'a> {
             among,
             table: None,
             watch,
+            marks: deadlock::Marks::default(),
         }
     }
 
@@ -328,7 +331,7 @@ impl<'a> Online<'a> {
                 &self.hash,
                 self.sep,
                 t,
-                &mut self.fields,
+                (&mut self.fields, &mut self.marks),
             );
         }
         let mut step = Step {
@@ -350,6 +353,7 @@ impl<'a> Online<'a> {
             fields: &mut self.fields,
             rng: &mut self.rng,
             scratch: Vec::new(),
+            pool: Vec::new(),
             run: &mut self.run,
         };
         for i in step.order() {

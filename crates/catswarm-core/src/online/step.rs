@@ -41,6 +41,8 @@ pub(super) struct Step<'a> {
     pub(super) fields: &'a mut GoalFields,
     pub(super) rng: &'a mut ChaCha8Rng,
     pub(super) scratch: Vec<usize>,
+    /// Buffers for the pushes' neighbours, one a level of the chain, kept for their memory.
+    pub(super) pool: Vec<Vec<usize>>,
     pub(super) run: &'a mut Run,
 }
 
@@ -68,11 +70,10 @@ impl Step<'_> {
     /// stalled robots, then the rest; robots on their goals last. Within a class, by rank.
     pub(super) fn order(&self) -> Vec<usize> {
         let view = view!(self);
-        let mut order: Vec<(u8, u64, u32, usize)> = self
+        let keys: Vec<(u8, u64, u32)> = self
             .bots
             .iter()
-            .enumerate()
-            .map(|(i, b)| {
+            .map(|b| {
                 let danger = view.danger(b.pos);
                 let class = if danger > 0.0 {
                     0
@@ -85,11 +86,10 @@ impl Step<'_> {
                 } else {
                     4
                 };
-                (class, (danger * 1e6) as u64, b.rank, i)
+                (class, (danger * 1e6) as u64, b.rank)
             })
             .collect();
-        order.sort_unstable();
-        order.into_iter().map(|(_, _, _, i)| i).collect()
+        order_by_keys(&keys)
     }
 
     /// Decides robot `i`'s move and commits it. `requester`: the robot that asked `i` to vacate.
@@ -249,20 +249,26 @@ impl Step<'_> {
     /// with `fine`, the finer moves near a block in an open world (see [`StepView::moves_at`]).
     fn moves_by_preference(&mut self, i: usize, fine: bool) -> Vec<(Point, f64)> {
         let here = self.bots[i].pos;
-        let steps: Vec<Point> = if fine {
-            view!(self).moves_at(here, self.sc.sim.moves)
+        // `moves_at`'s moves, without collecting them first.
+        let dodge = fine && view!(self).fine_at(here);
+        let res = self.ws.resolution;
+        let mut out: Vec<(Point, f64)> =
+            Vec::with_capacity(if dodge { self.dodges.len() } else { 8 });
+        let free = |d: Point| Some(here + d).filter(|&q| self.ws.segment_free(here, q));
+        if dodge {
+            out.extend(
+                self.dodges
+                    .iter()
+                    .filter_map(|&d| free(d))
+                    .map(|q| (q, 0.0)),
+            );
         } else {
-            let res = self.ws.resolution;
-            crate::workspace::unit_moves(self.sc.sim.moves)
-                .map(|d| d * res)
-                .collect()
-        };
-        let mut out: Vec<(Point, f64)> = steps
-            .into_iter()
-            .map(|d| here + d)
-            .filter(|&q| self.ws.segment_free(here, q))
-            .map(|q| (q, 0.0))
-            .collect();
+            out.extend(
+                crate::workspace::unit_moves(self.sc.sim.moves)
+                    .filter_map(|d| free(d * res))
+                    .map(|q| (q, 0.0)),
+            );
+        }
         for c in out.iter_mut() {
             c.1 = self.preference(i, c.0);
         }
@@ -288,15 +294,21 @@ impl Step<'_> {
         let here = self.bots[i].pos;
         let fine = self.homing(i);
         let open = !self.dodges.is_empty();
-        let mut around = Vec::new();
+        let mut around = std::mem::take(&mut self.scratch);
         view!(self).around(i, here, &mut around);
+        let mut out = (here, Mode::Wait, false);
+        let mut last = 0;
         for (q, _) in self.moves_by_preference(i, fine) {
             let view = view!(self);
-            if view.safe_among(here, q, &around) && !(open && view.danger(q) > 0.0) {
-                return (q, Mode::Seek, self.bots[i].evade.is_none());
+            if view.safe_among_from(here, q, &around, &mut last) && !(open && view.danger(q) > 0.0)
+            {
+                out = (q, Mode::Seek, self.bots[i].evade.is_none());
+                break;
             }
         }
-        (here, Mode::Wait, false)
+        // The buffer back for the next decision (no settle runs in between).
+        self.scratch = around;
+        out
     }
 
     /// Robot `i` cannot move: try its preferred moves, making the one or two undecided robots in
@@ -315,8 +327,26 @@ impl Step<'_> {
         let stay = self.preference(i, here);
         let urgent = requester.is_some() || view!(self).danger(here) > 0.0;
         // The robots any move from here could come too close to: the same for every move.
-        let mut near = Vec::new();
+        // A buffer from the pool: the pushes below settle other robots, which take their own.
+        let mut near = self.pool.pop().unwrap_or_default();
         self.hash.within(here, sep + 2.0 * self.hop, &mut near);
+        let found = self.push_through(i, requester, depth, priority, (stay, urgent), &near);
+        self.pool.push(near);
+        found
+    }
+
+    /// [`Self::push`] over its moves, `near` the robots any of them could come too close to.
+    fn push_through(
+        &mut self,
+        i: usize,
+        requester: Option<usize>,
+        depth: usize,
+        priority: u64,
+        (stay, urgent): (f64, bool),
+        near: &[usize],
+    ) -> Option<Point> {
+        let here = self.bots[i].pos;
+        let sep = self.sc.sim.robot_separation;
         for (q, pref) in self.moves_by_preference(i, self.homing(i)) {
             if !urgent && pref >= stay {
                 break;
@@ -331,7 +361,7 @@ impl Step<'_> {
             // `hits` is `too_close` with exact bounds first (no robot it leaves out could come
             // too close): the same blockers, fewer closest-approach tests.
             let len = here.distance(q) + 1e-6;
-            for &j in &near {
+            for &j in near {
                 if j == i {
                     continue;
                 }
@@ -399,6 +429,88 @@ impl Step<'_> {
                     b.arrived = false;
                 }
             }
+        }
+    }
+}
+
+/// The robots sorted by their keys `(class, danger, rank)`, then by index: [`order_plain`]'s
+/// order. The ranks are a permutation of the robots (a shuffle at the start), and only the
+/// threatened class has a danger other than 0: so the threatened robots are sorted, and every
+/// other class is read off the robots in rank order, in time linear in the fleet (the sort of a
+/// thousand keys was ~3% of the ring of 1,000's step). Keys that break this (never made by the
+/// step) take the sort.
+pub(super) fn order_by_keys(keys: &[(u8, u64, u32)]) -> Vec<usize> {
+    let n = keys.len();
+    let mut by_rank = vec![usize::MAX; n];
+    for (i, &(class, danger, rank)) in keys.iter().enumerate() {
+        let r = rank as usize;
+        if r >= n || by_rank[r] != usize::MAX || class > 4 || (class > 0 && danger != 0) {
+            return order_plain(keys);
+        }
+        by_rank[r] = i;
+    }
+    let mut first: Vec<(u64, u32, usize)> = keys
+        .iter()
+        .enumerate()
+        .filter(|(_, k)| k.0 == 0)
+        .map(|(i, k)| (k.1, k.2, i))
+        .collect();
+    first.sort_unstable();
+    let mut out: Vec<usize> = first.into_iter().map(|(_, _, i)| i).collect();
+    out.reserve(n - out.len());
+    for class in 1..=4 {
+        out.extend(by_rank.iter().copied().filter(|&i| keys[i].0 == class));
+    }
+    out
+}
+
+/// [`order_by_keys`] by a plain sort (the oracle of its test).
+pub(super) fn order_plain(keys: &[(u8, u64, u32)]) -> Vec<usize> {
+    let mut order: Vec<(u8, u64, u32, usize)> = keys
+        .iter()
+        .enumerate()
+        .map(|(i, &(c, d, r))| (c, d, r, i))
+        .collect();
+    order.sort_unstable();
+    order.into_iter().map(|(_, _, _, i)| i).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{order_by_keys, order_plain};
+    use rand::seq::SliceRandom;
+    use rand::{Rng, SeedableRng};
+
+    /// The step's order read off the ranks is the sort's, on shuffled ranks with every class
+    /// and dangers drawn (and on keys that are no permutation, which take the sort).
+    #[test]
+    fn order_by_keys_is_the_sorted_order() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
+        for round in 0..300 {
+            let n = rng.gen_range(0..200);
+            let mut ranks: Vec<u32> = (0..n as u32).collect();
+            ranks.shuffle(&mut rng);
+            let keys: Vec<(u8, u64, u32)> = ranks
+                .iter()
+                .map(|&r| {
+                    let class = rng.gen_range(0..5u8);
+                    let danger = if class == 0 {
+                        rng.gen_range(0..4u64) * 1_000_000
+                    } else {
+                        0
+                    };
+                    (
+                        class,
+                        danger,
+                        if round % 10 == 9 {
+                            rng.gen_range(0..3)
+                        } else {
+                            r
+                        },
+                    )
+                })
+                .collect();
+            assert_eq!(order_by_keys(&keys), order_plain(&keys));
         }
     }
 }

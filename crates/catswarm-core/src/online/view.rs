@@ -92,16 +92,31 @@ impl StepView<'_> {
 
     /// The robots other than `i` that a move from `from` could come too close to: those within
     /// the separation and two moves (for [`Self::safe_among`], when many moves from one place are
-    /// tested).
+    /// tested), in no set order.
     pub fn around(&self, i: usize, from: Point, out: &mut Vec<usize>) {
+        // In no set order: every caller asks `safe_among`, an `any` over them.
         self.hash
-            .within(from, self.sep + 2.0 * self.reach + 1e-6, out);
+            .within_unordered(from, self.sep + 2.0 * self.reach + 1e-6, out);
         out.retain(|&j| j != i);
     }
 
     /// [`Self::safe`] against the robots of [`Self::around`] (made for the same robot and `from`):
     /// the same answer, one neighbour query for all the moves from one place.
     pub fn safe_among(&self, from: Point, to: Point, around: &[usize]) -> bool {
+        self.safe_among_from(from, to, around, &mut 0)
+    }
+
+    /// [`Self::safe_among`] asking first `around[*last]`, the robot that made the last move
+    /// tested unsafe (`*last` is set to whichever does now): the same answer, since the test
+    /// of each robot depends on nothing else. Moves from one place in a crowd are mostly stopped
+    /// by the same neighbour, which the plain scan met only after the robots before it.
+    pub fn safe_among_from(
+        &self,
+        from: Point,
+        to: Point,
+        around: &[usize],
+        last: &mut usize,
+    ) -> bool {
         if from == to {
             return self.clear_of_blocks(from, to, 1);
         }
@@ -109,7 +124,19 @@ impl StepView<'_> {
             return false;
         }
         let len = from.distance(to) + 1e-6;
-        !around.iter().any(|&j| self.hits(j, from, to, len)) && self.clear_of_blocks(from, to, 1)
+        if around
+            .get(*last)
+            .is_some_and(|&j| self.hits(j, from, to, len))
+        {
+            return false;
+        }
+        match around.iter().position(|&j| self.hits(j, from, to, len)) {
+            Some(k) => {
+                *last = k;
+                false
+            }
+            None => self.clear_of_blocks(from, to, 1),
+        }
     }
 
     /// Whether the move `from`→`to` comes closer than the separation to robot `j`: to its
@@ -216,6 +243,10 @@ pub(crate) struct BlockIndex {
     nx: usize,
     ny: usize,
     lists: Vec<Vec<u16>>,
+    /// Whether every list is empty (no block at all): then a robot asks no cell. Most of the
+    /// ring's questions about blocks (is there danger here, is this move clear of them) had
+    /// no block to ask about, and still looked up a cell.
+    none: bool,
 }
 
 impl BlockIndex {
@@ -229,6 +260,7 @@ impl BlockIndex {
             nx,
             ny,
             lists: vec![Vec::new(); nx * ny],
+            none: true,
         }
     }
 
@@ -242,7 +274,12 @@ impl BlockIndex {
 
     /// Fills the index from each block's sweep box `(lo, hi)` grown by `half + margin`.
     pub(crate) fn rebuild(&mut self, sweep: &[(Point, Point)], half: &[Point], margin: f64) {
+        if self.none && sweep.is_empty() {
+            // Empty, and stays so.
+            return;
+        }
         self.lists.iter_mut().for_each(Vec::clear);
+        self.none = sweep.is_empty();
         for (k, &(lo, hi)) in sweep.iter().enumerate() {
             let r = half[k] + Point::splat(margin);
             let ((x0, y0), (x1, y1)) = (self.key(lo - r), self.key(hi + r));
@@ -256,6 +293,9 @@ impl BlockIndex {
 
     /// The blocks that may come near `p` this step or in the foresight.
     pub(crate) fn at(&self, p: Point) -> &[u16] {
+        if self.none {
+            return &[];
+        }
         let (x, y) = self.key(p);
         &self.lists[y * self.nx + x]
     }
