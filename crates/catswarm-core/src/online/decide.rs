@@ -8,7 +8,7 @@ use crate::online::bot::Bot;
 use crate::online::csa;
 use crate::online::detect::{classify, DistanceClass};
 use crate::online::navigate::GoalFields;
-use crate::online::view::StepView;
+use crate::online::view::{Scratch, StepView};
 use crate::run::Mode;
 use crate::scenario::{Fitness, Scenario};
 
@@ -28,7 +28,7 @@ pub(super) fn decide(
     unit: f64,
     rng: &mut ChaCha8Rng,
     fields: &mut GoalFields,
-    scratch: &mut Vec<usize>,
+    scratch: &mut Scratch,
 ) -> (Point, Mode, bool) {
     let b = &bots[i];
     let here = b.pos;
@@ -38,7 +38,7 @@ pub(super) fn decide(
     let stay_ok = view.safe(i, here, here)
         && (view.danger(here) == 0.0
             || !view.dodges.is_empty()
-                && may_cross_lanes(b, view, i, unit, scratch)
+                && may_cross_lanes(b, view, i, unit, &mut scratch.ids)
                 && crate::online::escape::can_clear(i, here, sc.sim.moves, view));
     if !stay_ok && view.danger(here) > 0.0 {
         // A block will come where the robot stands: escape through its foreseen positions.
@@ -62,7 +62,7 @@ pub(super) fn decide(
     let intent_ok = intent != here
         && view.safe(i, here, intent)
         && (view.danger(intent) == 0.0
-            || may_cross_lanes(b, view, i, unit, scratch)
+            || may_cross_lanes(b, view, i, unit, &mut scratch.ids)
                 && crate::online::escape::can_clear(i, intent, sc.sim.moves, view));
     // Algorithm 2, asked only when its answer matters.
     if !block_near && intent_ok && !collision(i, here, intent, bots, view, unit) {
@@ -155,7 +155,7 @@ fn seek(
     sc: &Scenario,
     rng: &mut ChaCha8Rng,
     fields: &mut GoalFields,
-    scratch: &mut Vec<usize>,
+    scratch: &mut Scratch,
     replan: bool,
 ) -> (Point, Mode, bool) {
     let ws = view.ws;
@@ -189,15 +189,15 @@ fn seek(
         view,
         i,
         sc.sim.robot_separation.max(ws.resolution),
-        scratch,
+        &mut scratch.ids,
     );
     let mut cands: Vec<(Point, f64)> = Vec::new();
-    // The scratch buffer is free again (`may_cross_lanes` is done with it): no allocation.
-    let around = scratch;
-    view.around(i, here, around);
+    // The scratch buffers are free again (`may_cross_lanes` is done with them).
+    view.around_near(i, here, (&mut scratch.ids, &mut scratch.near));
+    let around = &scratch.near;
     let mut last = 0;
     for c in copies {
-        if view.safe_among_from(here, c, around, &mut last) {
+        if view.safe_near(here, c, around, &mut last) {
             // A place a block will reach costs heavily, unless the robot may cross and can still
             // get clear.
             let danger = view.danger(c);
@@ -219,7 +219,7 @@ fn seek(
             let mut best: Option<(Point, f64)> = None;
             for d in view.moves_at(here, sc.sim.moves) {
                 let c = here + d;
-                if view.safe_among_from(here, c, around, &mut last) {
+                if view.safe_near(here, c, around, &mut last) {
                     let s = view.danger(c) * 1e3 + c.distance(target);
                     if best.is_none_or(|(_, bs)| s < bs) {
                         best = Some((c, s));

@@ -352,7 +352,7 @@ impl<'a> Online<'a> {
             modes: vec![Mode::Wait; n],
             fields: &mut self.fields,
             rng: &mut self.rng,
-            scratch: Vec::new(),
+            scratch: Default::default(),
             pool: Vec::new(),
             run: &mut self.run,
         };

@@ -8,7 +8,7 @@ use crate::online::bot::Bot;
 use crate::online::decide::decide;
 use crate::online::detect::SpatialHash;
 use crate::online::navigate::GoalFields;
-use crate::online::view::{BlockIndex, StepView};
+use crate::online::view::{BlockIndex, Scratch, StepView};
 use crate::run::{Mode, Run};
 use crate::scenario::Scenario;
 use crate::workspace::Workspace;
@@ -40,7 +40,7 @@ pub(super) struct Step<'a> {
     pub(super) modes: Vec<Mode>,
     pub(super) fields: &'a mut GoalFields,
     pub(super) rng: &'a mut ChaCha8Rng,
-    pub(super) scratch: Vec<usize>,
+    pub(super) scratch: Scratch,
     /// Buffers for the pushes' neighbours, one a level of the chain, kept for their memory.
     pub(super) pool: Vec<Vec<usize>>,
     pub(super) run: &'a mut Run,
@@ -295,13 +295,12 @@ impl Step<'_> {
         let fine = self.homing(i);
         let open = !self.dodges.is_empty();
         let mut around = std::mem::take(&mut self.scratch);
-        view!(self).around(i, here, &mut around);
+        view!(self).around_near(i, here, (&mut around.ids, &mut around.near));
         let mut out = (here, Mode::Wait, false);
         let mut last = 0;
         for (q, _) in self.moves_by_preference(i, fine) {
             let view = view!(self);
-            if view.safe_among_from(here, q, &around, &mut last) && !(open && view.danger(q) > 0.0)
-            {
+            if view.safe_near(here, q, &around.near, &mut last) && !(open && view.danger(q) > 0.0) {
                 out = (q, Mode::Seek, self.bots[i].evade.is_none());
                 break;
             }

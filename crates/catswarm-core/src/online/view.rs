@@ -100,6 +100,57 @@ impl StepView<'_> {
         out.retain(|&j| j != i);
     }
 
+    /// [`Self::around`], each robot as the safety test of a move from `from` reads it (where it
+    /// stands, its committed move, its squared distance from `from`): read once for all the
+    /// moves tested from there, not once a move. Valid while no robot commits (one decision).
+    pub(crate) fn around_near(
+        &self,
+        i: usize,
+        from: Point,
+        (ids, out): (&mut Vec<usize>, &mut Vec<Near>),
+    ) {
+        self.around(i, from, ids);
+        out.clear();
+        out.extend(ids.iter().map(|&j| Near {
+            at: self.pos[j],
+            then: self.committed[j],
+            d2: self.pos[j].distance_squared(from),
+        }));
+    }
+
+    /// [`Self::safe_among_from`] against the robots of [`Self::around_near`] (made for the same
+    /// robot and `from`, nobody having committed since): the same tests on the same numbers.
+    pub(crate) fn safe_near(
+        &self,
+        from: Point,
+        to: Point,
+        near: &[Near],
+        last: &mut usize,
+    ) -> bool {
+        if from == to {
+            return self.clear_of_blocks(from, to, 1);
+        }
+        if from.distance(to) > self.reach + 1e-9 || !self.ws.segment_free(from, to) {
+            return false;
+        }
+        let len = from.distance(to) + 1e-6;
+        // `hits`, on the numbers read before.
+        let still = (self.sep + len) * (self.sep + len);
+        let hit = |n: &Near| {
+            (n.then.is_some() || n.d2 <= still) && self.too_close_at(n.at, n.then, from, to)
+        };
+        if near.get(*last).is_some_and(hit) {
+            return false;
+        }
+        match near.iter().position(hit) {
+            Some(k) => {
+                *last = k;
+                false
+            }
+            None => self.clear_of_blocks(from, to, 1),
+        }
+    }
+
     /// [`Self::safe`] against the robots of [`Self::around`] (made for the same robot and `from`):
     /// the same answer, one neighbour query for all the moves from one place.
     pub fn safe_among(&self, from: Point, to: Point, around: &[usize]) -> bool {
@@ -142,9 +193,15 @@ impl StepView<'_> {
     /// Whether the move `from`→`to` comes closer than the separation to robot `j`: to its
     /// committed move, or, while it is still to decide, to where it stands.
     pub fn too_close(&self, j: usize, from: Point, to: Point) -> bool {
-        let d = match self.committed[j] {
-            Some(nj) => closest_approach(from, to, self.pos[j], nj),
-            None => segment_point_distance(from, to, self.pos[j]),
+        self.too_close_at(self.pos[j], self.committed[j], from, to)
+    }
+
+    /// [`Self::too_close`] for a robot standing at `at` with the committed move `then`.
+    #[inline]
+    fn too_close_at(&self, at: Point, then: Option<Point>, from: Point, to: Point) -> bool {
+        let d = match then {
+            Some(nj) => closest_approach(from, to, at, nj),
+            None => segment_point_distance(from, to, at),
         };
         d < self.sep + MARGIN
     }
@@ -203,6 +260,21 @@ impl StepView<'_> {
             d - self.clear <= 3.0 * unit
         })
     }
+}
+
+/// A robot near a move's start, as [`StepView::around_near`] read it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Near {
+    at: Point,
+    then: Option<Point>,
+    d2: f64,
+}
+
+/// The buffers of one decision's neighbour queries, kept from one decision to the next.
+#[derive(Debug, Default)]
+pub(crate) struct Scratch {
+    pub ids: Vec<usize>,
+    pub near: Vec<Near>,
 }
 
 /// Directions of [`dodges`]: every 22.5°.
@@ -375,12 +447,22 @@ mod tests {
                 dodges: &[],
             };
             let from = Point::new(rng.gen_range(2.0..6.0), rng.gen_range(2.0..6.0));
+            // The seek copies' test on the neighbours read once gives the plain safety test's
+            // answer (robot 0 deciding; moves over the speed limit and none at all too).
+            let (mut ids, mut near) = (Vec::new(), Vec::new());
+            view.around_near(0, from, (&mut ids, &mut near));
+            let mut last = 0;
             for _ in 0..16 {
                 let a = rng.gen_range(0.0..std::f64::consts::TAU);
                 let to = from + Point::new(a.cos(), a.sin()) * rng.gen_range(0.0..reach);
                 let len = from.distance(to) + 1e-6;
                 for j in 0..n {
                     assert_eq!(view.hits(j, from, to, len), view.too_close(j, from, to));
+                }
+                for to in [to, from, from + (to - from) * 1.5] {
+                    let plain = view.safe(0, from, to);
+                    assert_eq!(view.safe_among(from, to, &ids), plain);
+                    assert_eq!(view.safe_near(from, to, &near, &mut last), plain);
                 }
             }
         }
