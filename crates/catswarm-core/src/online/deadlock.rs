@@ -416,10 +416,7 @@ impl Buckets {
     /// Cell coordinates of `p`, clamped to the grid (a place beyond it asks the border cells).
     fn coords(&self, p: Point) -> (usize, usize) {
         let c = (p - self.origin) / self.cell;
-        (
-            cell_index(c.x).min(self.nx - 1),
-            cell_index(c.y).min(self.ny - 1),
-        )
+        (cell_index(c.x, self.nx), cell_index(c.y, self.ny))
     }
 
     fn key(&self, p: Point) -> usize {

@@ -58,12 +58,16 @@ impl Detection {
     }
 }
 
-/// `c.floor().max(0.0) as usize` without the call to `floor` (a library call on the baseline
-/// x86-64 target, ~3% of a ring's run): `as` truncates toward zero and saturates, so a `c` at
-/// or above 0 truncates to its floor, one in (-1, 0) to 0, lower ones and NaN to 0, as before.
+/// `(c.floor().max(0.0) as usize).min(n - 1)` (`n` ≥ 1) without the call to `floor` (a library
+/// call on the baseline x86-64 target, ~3% of a ring's run) and through `i64`, not `usize`: the
+/// baseline target has no float → unsigned conversion, so a saturating `as usize` is a dozen
+/// instructions with branches, `as i64` one conversion and two compares. `as` truncates toward
+/// zero and saturates, so a `c` at or above 0 truncates to its floor, one in (-1, 0) to 0, lower
+/// ones and NaN to 0; one at or beyond 2^63 saturates to `i64::MAX` where `usize` kept more, and
+/// both clamp to `n - 1`. Tested against the plain version in `online::view`.
 #[inline]
-pub(crate) fn cell_index(c: f64) -> usize {
-    c as usize
+pub(crate) fn cell_index(c: f64, n: usize) -> usize {
+    (c as i64).clamp(0, n as i64 - 1) as usize
 }
 
 /// Points bucketed into square cells over the workspace, rebuilt every step: a counting sort into
@@ -105,10 +109,7 @@ impl SpatialHash {
     #[inline]
     fn key(&self, p: Point) -> (usize, usize) {
         let c = (p - self.origin) / self.cell;
-        (
-            cell_index(c.x).min(self.nx - 1),
-            cell_index(c.y).min(self.ny - 1),
-        )
+        (cell_index(c.x, self.nx), cell_index(c.y, self.ny))
     }
 
     /// Replaces the contents with `points`, id = index.
@@ -162,7 +163,9 @@ impl SpatialHash {
     /// `items`. Every point within `radius` of `p` lies in them, since a cell's key grows with
     /// the point; fewer cells than [`Self::rows`]' square of whole cells around `p`'s (a radius
     /// of one cell and a hair, as the safety test asks, spans 3 × 3 cells here, not 5 × 5).
-    #[inline]
+    // Always inlined: with the cheaper `cell_index` LLVM otherwise kept it out of line, and
+    // the call cost what the conversion saved (callgrind, ring of 1,000).
+    #[inline(always)]
     fn rows_over(
         &self,
         p: Point,

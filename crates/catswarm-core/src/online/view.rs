@@ -338,10 +338,7 @@ impl BlockIndex {
 
     fn key(&self, p: Point) -> (usize, usize) {
         let c = (p - self.origin) / self.cell;
-        (
-            cell_index(c.x).min(self.nx - 1),
-            cell_index(c.y).min(self.ny - 1),
-        )
+        (cell_index(c.x, self.nx), cell_index(c.y, self.ny))
     }
 
     /// Fills the index from each block's sweep box `(lo, hi)` grown by `half + margin`.
@@ -379,9 +376,13 @@ mod tests {
     use crate::online::detect::cell_index;
     use rand::{Rng, SeedableRng};
 
-    /// The hash's and the block index's cell, without `floor`, is the one `floor` gave.
+    /// The hash's, the block index's and the refuge buckets' cell, without `floor` and through
+    /// `i64`, is the one `floor`, `as usize` and the clamp to the grid gave: negatives, NaN,
+    /// infinities, values at and around 2^63 and 2^64 (where `i64` saturates and `usize` does
+    /// not), exact cell boundaries and a hair either side, on grids of 1 to 2^40 cells.
     #[test]
-    fn cell_index_is_the_floor_clamped_at_zero() {
+    fn cell_index_is_the_floor_clamped_to_the_grid() {
+        let plain = |x: f64, n: usize| (x.floor().max(0.0) as usize).min(n - 1);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
         let mut xs = vec![
             0.0,
@@ -394,16 +395,35 @@ mod tests {
             7.0,
             1e300,
             -1e300,
+            9.223_372_036_854_775e18,
+            -9.223_372_036_854_775e18,
+            1.844_674_407_370_955e19,
+            2f64.powi(63),
+            2f64.powi(64),
+            f64::MAX,
+            f64::MIN,
             f64::NAN,
+            -f64::NAN,
             f64::INFINITY,
             f64::NEG_INFINITY,
             f64::MIN_POSITIVE,
             -f64::MIN_POSITIVE,
         ];
+        // Each whole number and the floats either side of it (one ulp away).
+        for k in (-3..200).filter(|&k| k != 0) {
+            let b = f64::from(k);
+            xs.extend([
+                b,
+                f64::from_bits(b.to_bits() - 1),
+                f64::from_bits(b.to_bits() + 1),
+            ]);
+        }
         xs.extend((0..100_000).map(|_| rng.gen_range(-600.0..600.0)));
         xs.extend((0..1_000).map(|_| f64::from_bits(rng.gen())));
-        for x in xs {
-            assert_eq!(cell_index(x), x.floor().max(0.0) as usize, "x = {x:?}");
+        for n in [1, 2, 7, 157, 1 << 20, 1 << 40] {
+            for &x in &xs {
+                assert_eq!(cell_index(x, n), plain(x, n), "x = {x:?}, n = {n}");
+            }
         }
     }
 
