@@ -92,16 +92,41 @@ impl StepView<'_> {
 
     /// The robots other than `i` that a move from `from` could come too close to: those within
     /// the separation and two moves (for [`Self::safe_among`], when many moves from one place are
-    /// tested).
+    /// tested), in no set order.
     pub fn around(&self, i: usize, from: Point, out: &mut Vec<usize>) {
+        // In no set order: every caller asks `safe_among`, an `any` over them.
         self.hash
-            .within(from, self.sep + 2.0 * self.reach + 1e-6, out);
+            .within_unordered(from, self.sep + 2.0 * self.reach + 1e-6, out);
         out.retain(|&j| j != i);
     }
 
-    /// [`Self::safe`] against the robots of [`Self::around`] (made for the same robot and `from`):
-    /// the same answer, one neighbour query for all the moves from one place.
-    pub fn safe_among(&self, from: Point, to: Point, around: &[usize]) -> bool {
+    /// [`Self::around`], each robot as the safety test of a move from `from` reads it (where it
+    /// stands, its committed move, its squared distance from `from`): read once for all the
+    /// moves tested from there, not once a move. Valid while no robot commits (one decision).
+    pub(crate) fn around_near(
+        &self,
+        i: usize,
+        from: Point,
+        (ids, out): (&mut Vec<usize>, &mut Vec<Near>),
+    ) {
+        self.around(i, from, ids);
+        out.clear();
+        out.extend(ids.iter().map(|&j| Near {
+            at: self.pos[j],
+            then: self.committed[j],
+            d2: self.pos[j].distance_squared(from),
+        }));
+    }
+
+    /// [`Self::safe_among_from`] against the robots of [`Self::around_near`] (made for the same
+    /// robot and `from`, nobody having committed since): the same tests on the same numbers.
+    pub(crate) fn safe_near(
+        &self,
+        from: Point,
+        to: Point,
+        near: &[Near],
+        last: &mut usize,
+    ) -> bool {
         if from == to {
             return self.clear_of_blocks(from, to, 1);
         }
@@ -109,15 +134,74 @@ impl StepView<'_> {
             return false;
         }
         let len = from.distance(to) + 1e-6;
-        !around.iter().any(|&j| self.hits(j, from, to, len)) && self.clear_of_blocks(from, to, 1)
+        // `hits`, on the numbers read before.
+        let still = (self.sep + len) * (self.sep + len);
+        let hit = |n: &Near| {
+            (n.then.is_some() || n.d2 <= still) && self.too_close_at(n.at, n.then, from, to)
+        };
+        if near.get(*last).is_some_and(hit) {
+            return false;
+        }
+        match near.iter().position(hit) {
+            Some(k) => {
+                *last = k;
+                false
+            }
+            None => self.clear_of_blocks(from, to, 1),
+        }
+    }
+
+    /// [`Self::safe`] against the robots of [`Self::around`] (made for the same robot and `from`):
+    /// the same answer, one neighbour query for all the moves from one place.
+    pub fn safe_among(&self, from: Point, to: Point, around: &[usize]) -> bool {
+        self.safe_among_from(from, to, around, &mut 0)
+    }
+
+    /// [`Self::safe_among`] asking first `around[*last]`, the robot that made the last move
+    /// tested unsafe (`*last` is set to whichever does now): the same answer, since the test
+    /// of each robot depends on nothing else. Moves from one place in a crowd are mostly stopped
+    /// by the same neighbour, which the plain scan met only after the robots before it.
+    pub fn safe_among_from(
+        &self,
+        from: Point,
+        to: Point,
+        around: &[usize],
+        last: &mut usize,
+    ) -> bool {
+        if from == to {
+            return self.clear_of_blocks(from, to, 1);
+        }
+        if from.distance(to) > self.reach + 1e-9 || !self.ws.segment_free(from, to) {
+            return false;
+        }
+        let len = from.distance(to) + 1e-6;
+        if around
+            .get(*last)
+            .is_some_and(|&j| self.hits(j, from, to, len))
+        {
+            return false;
+        }
+        match around.iter().position(|&j| self.hits(j, from, to, len)) {
+            Some(k) => {
+                *last = k;
+                false
+            }
+            None => self.clear_of_blocks(from, to, 1),
+        }
     }
 
     /// Whether the move `from`→`to` comes closer than the separation to robot `j`: to its
     /// committed move, or, while it is still to decide, to where it stands.
     pub fn too_close(&self, j: usize, from: Point, to: Point) -> bool {
-        let d = match self.committed[j] {
-            Some(nj) => closest_approach(from, to, self.pos[j], nj),
-            None => segment_point_distance(from, to, self.pos[j]),
+        self.too_close_at(self.pos[j], self.committed[j], from, to)
+    }
+
+    /// [`Self::too_close`] for a robot standing at `at` with the committed move `then`.
+    #[inline]
+    fn too_close_at(&self, at: Point, then: Option<Point>, from: Point, to: Point) -> bool {
+        let d = match then {
+            Some(nj) => closest_approach(from, to, at, nj),
+            None => segment_point_distance(from, to, at),
         };
         d < self.sep + MARGIN
     }
@@ -178,6 +262,21 @@ impl StepView<'_> {
     }
 }
 
+/// A robot near a move's start, as [`StepView::around_near`] read it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Near {
+    at: Point,
+    then: Option<Point>,
+    d2: f64,
+}
+
+/// The buffers of one decision's neighbour queries, kept from one decision to the next.
+#[derive(Debug, Default)]
+pub(crate) struct Scratch {
+    pub ids: Vec<usize>,
+    pub near: Vec<Near>,
+}
+
 /// Directions of [`dodges`]: every 22.5°.
 const DODGE_DIRECTIONS: usize = 16;
 
@@ -216,6 +315,10 @@ pub(crate) struct BlockIndex {
     nx: usize,
     ny: usize,
     lists: Vec<Vec<u16>>,
+    /// Whether every list is empty (no block at all): then a robot asks no cell. Most of the
+    /// ring's questions about blocks (is there danger here, is this move clear of them) had
+    /// no block to ask about, and still looked up a cell.
+    none: bool,
 }
 
 impl BlockIndex {
@@ -229,20 +332,23 @@ impl BlockIndex {
             nx,
             ny,
             lists: vec![Vec::new(); nx * ny],
+            none: true,
         }
     }
 
     fn key(&self, p: Point) -> (usize, usize) {
         let c = (p - self.origin) / self.cell;
-        (
-            cell_index(c.x).min(self.nx - 1),
-            cell_index(c.y).min(self.ny - 1),
-        )
+        (cell_index(c.x, self.nx), cell_index(c.y, self.ny))
     }
 
     /// Fills the index from each block's sweep box `(lo, hi)` grown by `half + margin`.
     pub(crate) fn rebuild(&mut self, sweep: &[(Point, Point)], half: &[Point], margin: f64) {
+        if self.none && sweep.is_empty() {
+            // Empty, and stays so.
+            return;
+        }
         self.lists.iter_mut().for_each(Vec::clear);
+        self.none = sweep.is_empty();
         for (k, &(lo, hi)) in sweep.iter().enumerate() {
             let r = half[k] + Point::splat(margin);
             let ((x0, y0), (x1, y1)) = (self.key(lo - r), self.key(hi + r));
@@ -256,6 +362,9 @@ impl BlockIndex {
 
     /// The blocks that may come near `p` this step or in the foresight.
     pub(crate) fn at(&self, p: Point) -> &[u16] {
+        if self.none {
+            return &[];
+        }
         let (x, y) = self.key(p);
         &self.lists[y * self.nx + x]
     }
@@ -267,9 +376,13 @@ mod tests {
     use crate::online::detect::cell_index;
     use rand::{Rng, SeedableRng};
 
-    /// The hash's and the block index's cell, without `floor`, is the one `floor` gave.
+    /// The hash's, the block index's and the refuge buckets' cell, without `floor` and through
+    /// `i64`, is the one `floor`, `as usize` and the clamp to the grid gave: negatives, NaN,
+    /// infinities, values at and around 2^63 and 2^64 (where `i64` saturates and `usize` does
+    /// not), exact cell boundaries and a hair either side, on grids of 1 to 2^40 cells.
     #[test]
-    fn cell_index_is_the_floor_clamped_at_zero() {
+    fn cell_index_is_the_floor_clamped_to_the_grid() {
+        let plain = |x: f64, n: usize| (x.floor().max(0.0) as usize).min(n - 1);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
         let mut xs = vec![
             0.0,
@@ -282,16 +395,35 @@ mod tests {
             7.0,
             1e300,
             -1e300,
+            9.223_372_036_854_775e18,
+            -9.223_372_036_854_775e18,
+            1.844_674_407_370_955e19,
+            2f64.powi(63),
+            2f64.powi(64),
+            f64::MAX,
+            f64::MIN,
             f64::NAN,
+            -f64::NAN,
             f64::INFINITY,
             f64::NEG_INFINITY,
             f64::MIN_POSITIVE,
             -f64::MIN_POSITIVE,
         ];
+        // Each whole number and the floats either side of it (one ulp away).
+        for k in (-3..200).filter(|&k| k != 0) {
+            let b = f64::from(k);
+            xs.extend([
+                b,
+                f64::from_bits(b.to_bits() - 1),
+                f64::from_bits(b.to_bits() + 1),
+            ]);
+        }
         xs.extend((0..100_000).map(|_| rng.gen_range(-600.0..600.0)));
         xs.extend((0..1_000).map(|_| f64::from_bits(rng.gen())));
-        for x in xs {
-            assert_eq!(cell_index(x), x.floor().max(0.0) as usize, "x = {x:?}");
+        for n in [1, 2, 7, 157, 1 << 20, 1 << 40] {
+            for &x in &xs {
+                assert_eq!(cell_index(x, n), plain(x, n), "x = {x:?}, n = {n}");
+            }
         }
     }
 
@@ -335,12 +467,22 @@ mod tests {
                 dodges: &[],
             };
             let from = Point::new(rng.gen_range(2.0..6.0), rng.gen_range(2.0..6.0));
+            // The seek copies' test on the neighbours read once gives the plain safety test's
+            // answer (robot 0 deciding; moves over the speed limit and none at all too).
+            let (mut ids, mut near) = (Vec::new(), Vec::new());
+            view.around_near(0, from, (&mut ids, &mut near));
+            let mut last = 0;
             for _ in 0..16 {
                 let a = rng.gen_range(0.0..std::f64::consts::TAU);
                 let to = from + Point::new(a.cos(), a.sin()) * rng.gen_range(0.0..reach);
                 let len = from.distance(to) + 1e-6;
                 for j in 0..n {
                     assert_eq!(view.hits(j, from, to, len), view.too_close(j, from, to));
+                }
+                for to in [to, from, from + (to - from) * 1.5] {
+                    let plain = view.safe(0, from, to);
+                    assert_eq!(view.safe_among(from, to, &ids), plain);
+                    assert_eq!(view.safe_near(from, to, &near, &mut last), plain);
                 }
             }
         }
