@@ -125,8 +125,8 @@ fn a_run_follows_the_refined_plan_and_verifies() {
 }
 
 /// Robots as wide as a cell: the refinement replans four robots at a time
-/// (`lacam::NEIGHBOURHOOD_WIDE`), and with the same A* expansions lowers the sum of costs
-/// further than with eight (issue 10, session 6).
+/// (`lacam::NEIGHBOURHOOD_WIDE`), over safe intervals since session 8, and lowers the sum of
+/// costs by a fifth at least.
 #[test]
 fn at_separation_one_the_refinement_lowers_random_32_32_10_with_200_robots_by_a_fifth() {
     let sc = on_map("random-32-32-10", 200, 4, 1.0);
@@ -147,4 +147,38 @@ fn at_separation_one_the_refinement_lowers_random_32_32_10_with_200_robots_by_a_
         info.rounds, info.kept
     );
     assert!(after * 100 <= before * 80, "{before} -> {after}");
+}
+
+/// Robots as wide as a cell in warehouse-10-20-10-2-1's one-cell aisles: the plan untied knot by
+/// knot is long (its robots wait while other knots are untied: some 1,400 steps) and the
+/// space-time A* hit its expansion cap on most robots there (`catswarm run`, scen 1: 58,083 →
+/// 45,740 in 1.25 M expansions). Over safe intervals a wait is one transition: the refinement
+/// at least halves the sum of costs (issue 10, session 8: 58,083 → 22,156).
+#[test]
+fn at_separation_one_the_refinement_halves_an_untied_warehouse_plan_over_safe_intervals() {
+    let sc = on_map("warehouse-10-20-10-2-1", 250, 4, 1.0);
+    let ws = Workspace::for_scenario(&sc);
+    let (starts, goals) = nodes(&ws, &sc);
+    let fleet = Fleet::new(&ws, &goals, 1.0);
+    let budget = Budget {
+        robot_moves: 20_000 * 250,
+        ..BUDGET
+    };
+    let (Outcome::Solved(plan), _, _) = fleet.solve_or_nearest(&starts, 1, budget) else {
+        panic!("no plan");
+    };
+    let before = cost(&plan, &goals);
+    let budget = Refine {
+        expansions: 1_000_000,
+        stop: None,
+    };
+    let (better, info) = fleet.refine(plan, 1, budget);
+    let after = cost(&better, &goals);
+    eprintln!(
+        "first {before}, refined {after}, rounds {}, kept {}",
+        info.rounds, info.kept
+    );
+    assert_eq!(better.last().map(Vec::as_slice), Some(&goals[..]));
+    assert_safe(&ws, &better, 1.0);
+    assert!(after * 2 <= before, "{before} -> {after}");
 }

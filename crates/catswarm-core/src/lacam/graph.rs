@@ -82,6 +82,11 @@ impl<'w> Graph<'w> {
         }
     }
 
+    /// [`waits_by_node`] for this grid and separation.
+    pub fn waits_by_node(&self) -> bool {
+        waits_by_node(self.ws, self.sep, self.reach)
+    }
+
     #[inline]
     pub fn neighbors(&self, n: u32) -> &[u32] {
         &self.adj[self.start[n as usize] as usize..self.start[n as usize + 1] as usize]
@@ -205,6 +210,17 @@ fn node_rule(ws: &Workspace, sep: f64, reach: i64) -> bool {
     unit_move_pairs(ws, reach, |o, a1, b1, d| {
         let shared = o == (0, 0) || a1 == b1 || (a1 == o && b1 == (0, 0));
         shared || d >= sep + crate::geometry::MARGIN
+    })
+}
+
+/// Whether a robot waiting on a node conflicts with another's one-cell move (or wait) only when
+/// that one starts or ends on the node, tried on the unit pattern within `reach`: true with axis
+/// moves up to separation 1.0 (a robot passing beside one that waits keeps a cell from it), not
+/// with diagonal moves (one cutting a corner passes half a diagonal from it). The refinement's
+/// search over safe intervals ([`super::sipp`]) needs it.
+pub(super) fn waits_by_node(ws: &Workspace, sep: f64, reach: i64) -> bool {
+    unit_move_pairs(ws, reach, |o, a1, b1, d| {
+        a1 != (0, 0) || o == (0, 0) || b1 == (0, 0) || d >= sep + crate::geometry::MARGIN
     })
 }
 

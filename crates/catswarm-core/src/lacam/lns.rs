@@ -6,7 +6,10 @@
 //! (the robots in a late robot's way, the robots through a crossing of the map, robots at
 //! random), each chosen as often as it has paid lately. The plan is never worse and always keeps
 //! the contract's rule (the table's, checked once more whole at the end). Seeded; a wall-clock
-//! stop ends it early (then, and only then, the plan depends on the machine).
+//! stop ends it early (then, and only then, the plan depends on the machine). With robots as
+//! wide as a cell and no blocks each robot is planned over safe intervals instead
+//! ([`super::sipp`]: as short a path, where the untied plans' long waits made the space-time A*
+//! hit its cap).
 //!
 //! Among moving blocks ([`AmongBlocks`], beyond MAPF-LNS) the A* also keeps every move the
 //! blocks' table allows at its step and rests a robot on its goal only where the table lets it
@@ -36,7 +39,10 @@ pub const NEIGHBOURHOOD: usize = 8;
 /// the same expansions four robots lowered the sum of costs further than eight on each instance
 /// tried (random-32-32-10, empty-32-32, warehouse-10-20-10-2-1 × 200: 4–8%), and on
 /// bench/reference.toml at 1.0 the median ratio to LaCAM3 too (docs/benchmarks.md, "Session 6,
-/// wide"); at 0.7 eight did as well or better on the 32 × 32 maps, so it stays.
+/// wide"); at 0.7 eight did as well or better on the 32 × 32 maps, so it stays. Over safe
+/// intervals ([`super::sipp`], session 8) two did better than four within a fixed budget on the
+/// dense instances but worse within the bench's 10 s on the small ones (room-32-32-4 × 100,
+/// empty-32-32 × 200: the small rounds stall), so four stays.
 pub const NEIGHBOURHOOD_WIDE: usize = 4;
 /// Nodes one A* may expand before it gives up (the neighbourhood is then left as it was).
 pub(super) const SEARCH_EXPANSIONS: u64 = 20_000;
@@ -128,6 +134,8 @@ pub(crate) fn refine(
         } else {
             NEIGHBOURHOOD
         },
+        intervals: blocks.is_none() && g.straight_only && g.waits_by_node(),
+        cache: super::sipp::Intervals::new(g.ws.len()),
     };
     s.rng.set_stream(7);
     let mut rounds = 0;
@@ -229,6 +237,10 @@ struct Search<'a, 'g> {
     seen: Seen,
     /// Robots per neighbourhood.
     size: usize,
+    /// Each robot replanned over safe intervals ([`super::sipp`]) rather than by space-time A*.
+    intervals: bool,
+    /// The safe intervals' cache of [`super::sipp`].
+    cache: super::sipp::Intervals,
 }
 
 impl Search<'_, '_> {
@@ -367,15 +379,22 @@ impl Search<'_, '_> {
                 break;
             };
             let left = budget.saturating_sub(self.spent).min(SEARCH_EXPANSIONS);
-            let (path, spent) = space_time_astar(
-                &self.table,
-                self.dist,
-                (i, (0, start(k)), self.goals[i as usize]),
-                limit,
-                left,
-                self.blocks,
-                &mut self.seen,
-            );
+            let goal = self.goals[i as usize];
+            let (path, spent) = if self.intervals {
+                let d = &self.dist[i as usize];
+                let at = (i, start(k), goal);
+                super::sipp::path(&self.table, d, at, limit, left, &mut self.cache)
+            } else {
+                space_time_astar(
+                    &self.table,
+                    self.dist,
+                    (i, (0, start(k)), goal),
+                    limit,
+                    left,
+                    self.blocks,
+                    &mut self.seen,
+                )
+            };
             self.spent += spent;
             let Some(path) = path else {
                 break;

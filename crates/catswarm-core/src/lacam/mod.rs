@@ -19,6 +19,7 @@ mod pibt;
 mod reserve;
 mod scatter;
 mod seen;
+mod sipp;
 mod table;
 mod untie;
 

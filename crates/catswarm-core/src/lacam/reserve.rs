@@ -121,8 +121,10 @@ impl<'g> Reservations<'g> {
         path
     }
 
-    /// The robot on node `v` at step `t`, if any.
-    #[inline]
+    /// The robot on node `v` at step `t`, if any. Always inlined: called from two searches
+    /// (the space-time A* and [`super::sipp`]) the compiler stopped inlining it, and the A*
+    /// took 35% more time at separation 1.0 with 8 moves.
+    #[inline(always)]
     pub fn who(&self, v: u32, t: u32) -> u32 {
         let moving = match &self.dense {
             Some(d) => d
@@ -152,6 +154,37 @@ impl<'g> Reservations<'g> {
         r
     }
 
+    /// The safe intervals of node `v` for robot `i` ([`super::sipp`]): the maximal runs of
+    /// steps (first, last; the last run open, `u32::MAX`, unless a robot rests there for good)
+    /// at which no other robot stands on `v`, in order, into `out`.
+    pub fn safe_intervals(&self, i: u32, v: u32, out: &mut Vec<(u32, u32)>) {
+        let mut taken: Vec<u32> = self.visits[v as usize]
+            .iter()
+            .filter(|&&(_, j)| j != i)
+            .map(|&(t, _)| t)
+            .collect();
+        taken.sort_unstable();
+        out.clear();
+        let parked = self.parked[v as usize];
+        let until = if parked != NONE && parked != i {
+            self.parked_from[v as usize]
+        } else {
+            u32::MAX
+        };
+        let mut from = 0u32;
+        for t in taken.into_iter().filter(|&t| t < until) {
+            if t > from {
+                out.push((from, t - 1));
+            }
+            from = from.max(t + 1);
+        }
+        if until == u32::MAX {
+            out.push((from, u32::MAX));
+        } else if until > from {
+            out.push((from, until - 1));
+        }
+    }
+
     /// Robot `j`'s node at step `t`.
     #[inline]
     pub fn node(&self, j: u32, t: u32) -> u32 {
@@ -161,6 +194,7 @@ impl<'g> Reservations<'g> {
 
     /// Whether robot `i`'s move `u`→`v` over step `t` (from `t` to `t + 1`) keeps the rule with
     /// every robot in the table.
+    #[inline]
     pub fn move_ok(&self, i: u32, t: u32, u: u32, v: u32) -> bool {
         if self.grid_rule {
             let j = self.who(v, t + 1);
