@@ -160,6 +160,11 @@ fn _bench<'py>(
         d.set_item("offline_seconds", r.offline_seconds)?;
         d.set_item("online_seconds", r.online_seconds)?;
         d.set_item("peak_rss_mb", r.peak_rss_mb)?;
+        d.set_item("first_sum_of_costs", r.first_sum_of_costs)?;
+        d.set_item("first_seconds", r.first_seconds)?;
+        d.set_item("surrounded", r.surrounded)?;
+        d.set_item("crowded", r.crowded)?;
+        d.set_item("unavoidable", r.unavoidable)?;
         d.set_item("impossible", r.impossible)?;
         rows.append(d)?;
     }

@@ -239,7 +239,12 @@ def test_bench_gives_one_row_per_instance(tmp_path):
         rows = rows.to_dict("records")
     assert [(r["map"], r["robots"], r["moves"]) for r in rows] == [("empty-8-8", 3, 8), ("empty-8-8", 3, 4)]
     assert all(r["status"] == "solved" and r["violations"] == 0 for r in rows)
-    assert (tmp_path / "b" / "results.csv").read_text().count("\n") == 3
+    csv_lines = (tmp_path / "b" / "results.csv").read_text().splitlines()
+    assert len(csv_lines) == 3
+    # A row carries every column of results.csv, by the same name.
+    missing = set(csv_lines[0].split(",")) - set(rows[0])
+    assert not missing, missing
+    assert all(r["impossible"] is False and r["unavoidable"] == 0 for r in rows)
     with pytest.raises(catswarm.ScenarioError, match="nowhere"):
         catswarm.bench(suite, data=tmp_path / "nowhere")
     with pytest.raises(TypeError):
