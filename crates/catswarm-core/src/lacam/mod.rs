@@ -29,6 +29,7 @@ pub use online::{Cornered, Reason};
 pub use table::{BlockTable, MAX_HORIZON};
 
 use std::collections::{HashMap, VecDeque};
+use std::hash::{BuildHasherDefault, Hasher};
 use std::rc::Rc;
 
 use rand::seq::SliceRandom;
@@ -476,7 +477,7 @@ fn search(
     let until = among.map_or(Until::Home, |a| a.until);
     let mut visits: Vec<Visit> = Vec::new();
     let mut constraints: Vec<Constraint> = vec![Constraint::ROOT];
-    let mut seen: HashMap<Rc<[u32]>, u32> = HashMap::new();
+    let mut seen: HashMap<Rc<[u32]>, u32, BuildHasherDefault<Words>> = HashMap::default();
 
     let priority: Vec<f32> = match among.and_then(|a| a.priority) {
         Some(p) => p.to_vec(),
@@ -746,10 +747,15 @@ fn visit(
     priority: Vec<f32>,
     (table, escape, local): (Option<&BlockTable>, &[Vec<u32>], Option<&untie::Local>),
 ) -> Visit {
-    let mut order: Vec<u32> = (0..config.len() as u32)
+    // Highest priority first, of equals the lower index: each robot's key packed above its
+    // index, so an unstable sort of the words gives the stable sort's order (a search spent
+    // about a tenth of its instructions sorting 400 robots by their priorities).
+    let mut keyed: Vec<u64> = (0..config.len() as u32)
         .filter(|&i| local.is_none_or(|l| l.moves[i as usize]))
+        .map(|i| (!ordered_bits(priority[i as usize]) as u64) << 32 | i as u64)
         .collect();
-    order.sort_by(|&a, &b| priority[b as usize].total_cmp(&priority[a as usize]));
+    keyed.sort_unstable();
+    let mut order: Vec<u32> = keyed.into_iter().map(|k| k as u32).collect();
     if let Some(t) = table {
         // A stable sort: among the robots that must leave, and among the rest, priority decides.
         // Robots a block comes near over the next few steps next: the constraints LaCAM grows
@@ -771,6 +777,40 @@ fn visit(
         order,
         tree: VecDeque::from([0]),
         fails: 0,
+    }
+}
+
+/// `x`'s bits as an unsigned word in [`f32::total_cmp`]'s order.
+#[inline]
+fn ordered_bits(x: f32) -> u32 {
+    let b = x.to_bits();
+    if b >> 31 == 1 {
+        !b
+    } else {
+        b | 1 << 31
+    }
+}
+
+/// A hash of the search's configurations (a robot's node per word) eight bytes at a time: std's
+/// SipHash took about a twentieth of a search's instructions, and the keys are no attacker's.
+#[derive(Default)]
+struct Words(u64);
+
+impl Hasher for Words {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        let mut chunks = bytes.chunks_exact(8);
+        for c in &mut chunks {
+            self.write_u64(u64::from_le_bytes(c.try_into().expect("eight bytes")));
+        }
+        for &b in chunks.remainder() {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
     }
 }
 

@@ -231,12 +231,21 @@ impl<'g> Pibt<'g> {
                 }
             }
         } else {
-            cands.sort_by_key(|&v| {
-                (
-                    d[v as usize],
-                    (occ[v as usize] != NONE && occ[v as usize] != i) as u8,
-                )
-            });
+            // By distance, then a free node first; of equals, the shuffled order (the place
+            // packed last: an unstable sort of the words gives the stable sort's order, in a
+            // fraction of its instructions).
+            let mut keyed = [0u64; 9];
+            for (k, (slot, &v)) in keyed.iter_mut().zip(cands.iter()).enumerate() {
+                let occupied = occ[v as usize] != NONE && occ[v as usize] != i;
+                *slot = (d[v as usize] as u64) << 5 | (occupied as u64) << 4 | k as u64;
+            }
+            let keyed = &mut keyed[..cands.len()];
+            keyed.sort_unstable();
+            let mut was = [0u32; 9];
+            was[..cands.len()].copy_from_slice(cands);
+            for (c, &w) in cands.iter_mut().zip(keyed.iter()) {
+                *c = was[(w & 15) as usize];
+            }
             // On its scattered path, the robot's next node on it before all others (LaCAM3's
             // rule: the path is at most a few steps longer, and keeps flows apart).
             let on = self.scatter.and_then(|s| s.next(i, here));
@@ -499,6 +508,35 @@ impl<'g> Pibt<'g> {
     /// the moves already chosen, and from where the others still to choose stand (so each of
     /// them can always stay), except the one on `to`, which is asked to move.
     fn compatible(&self, i: u32, from: u32, to: u32) -> bool {
+        if self.g.node_rule {
+            let fast = self.compatible_by_nodes(i, from, to);
+            debug_assert_eq!(
+                fast,
+                self.compatible_by_scan(i, from, to),
+                "{i}: {from}->{to}"
+            );
+            return fast;
+        }
+        self.compatible_by_scan(i, from, to)
+    }
+
+    /// [`Self::compatible`] under MAPF's rule ([`Graph::node_rule`]): two moves conflict only by
+    /// ending on one node or by a swap (the robots still to choose stay, on nodes of their own),
+    /// so two look-ups answer what the scan of the robots around does. Every robot that has
+    /// chosen holds its end node in `occ_next` (the scan's answer is the same: checked in debug
+    /// builds at every call).
+    #[inline]
+    fn compatible_by_nodes(&self, i: u32, from: u32, to: u32) -> bool {
+        let k = self.occ_next[to as usize];
+        if k != NONE && k != i {
+            return false;
+        }
+        let j = self.occ_now[to as usize];
+        j == NONE || j == i || self.next[j as usize] != from
+    }
+
+    /// [`Self::compatible`] by asking every robot near enough to conflict.
+    fn compatible_by_scan(&self, i: u32, from: u32, to: u32) -> bool {
         let mut r = self.g.reach;
         if self.g.near < r {
             // The robot bound for `to` (the one that has taken it), then only the robots near
@@ -527,6 +565,29 @@ impl<'g> Pibt<'g> {
     /// Every pair of moves of the configuration keeps the separation: the generator's checks
     /// made again, whole, so that no plan ever holds an unsafe step.
     fn valid(&self) -> bool {
+        if self.g.node_rule && self.blocks.is_none() && !self.next.contains(&NONE) {
+            let fast = self.valid_by_nodes();
+            debug_assert_eq!(fast, self.valid_by_scan());
+            return fast;
+        }
+        self.valid_by_scan()
+    }
+
+    /// [`Self::valid`] under MAPF's rule ([`Graph::node_rule`]) without blocks: every robot on a
+    /// node of its own now and next, and no two trading places (the pairs the scan finds in
+    /// conflict, found in one pass over the robots).
+    fn valid_by_nodes(&self) -> bool {
+        (0..self.cur.len()).all(|i| {
+            let (a0, a1) = (self.cur[i], self.next[i]);
+            let j = self.occ_now[a1 as usize];
+            self.occ_now[a0 as usize] == i as u32
+                && self.occ_next[a1 as usize] == i as u32
+                && (j == NONE || j == i as u32 || self.next[j as usize] != a0)
+        })
+    }
+
+    /// [`Self::valid`] by asking, for every robot, every robot within reach.
+    fn valid_by_scan(&self) -> bool {
         (0..self.cur.len()).all(|i| {
             let (a0, a1) = (self.cur[i], self.next[i]);
             (self.soft || self.clear_of_blocks(a0, a1))

@@ -13,7 +13,7 @@
 //! order each round, not a random one (no random draw at all), and at most [`ROUNDS`] rounds.
 
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::BinaryHeap;
 use std::time::Instant;
 
 use super::graph::{Graph, FAR};
@@ -32,7 +32,7 @@ const FEW: u64 = 20;
 
 /// Every robot's next node along its scattered path, by the node it stands on.
 pub(crate) struct Scatter {
-    next: Vec<HashMap<u32, u32>>,
+    next: Vec<FxMap<u32, u32>>,
 }
 
 impl Scatter {
@@ -45,7 +45,14 @@ impl Scatter {
         deadline: Option<Instant>,
     ) -> Scatter {
         let n = starts.len();
-        let mut table = Collisions::default();
+        // Every path's steps stay within its robot's distance plus the margin.
+        let horizon = (0..n)
+            .filter_map(|i| Some(dist[i][starts[i] as usize]).filter(|&d| d != FAR))
+            .max()
+            .unwrap_or(0) as usize
+            + MARGIN as usize
+            + 2;
+        let mut table = Collisions::new(g.ws.len(), horizon);
         let mut paths: Vec<Vec<u32>> = vec![Vec::new(); n];
         let mut search = Search::new(g.ws.len());
         let mut last = u64::MAX;
@@ -152,23 +159,84 @@ impl Search {
 
 /// The others' paths, step by step: who enters a node at a step, who takes an edge, and when
 /// robots come to rest on their goals.
-#[derive(Default)]
 struct Collisions {
-    at: FxMap<u64, u32>,
+    /// Robots entering each node at each step: dense (`step * nodes + node`) while nodes ×
+    /// steps stay under [`DENSE_ENTRIES`], else by key; both give the same counts.
+    at: Entries,
     moves: FxMap<u64, u32>,
     /// Per goal node: the steps robots' paths end there (they rest there from then on).
-    rest: FxMap<u32, Vec<u32>>,
+    rest: Vec<Vec<u32>>,
+}
+
+/// Node × step entries below which the table of robots entering nodes is a plain array (32 × 32
+/// or warehouse-10-20-10-2-1 at a few hundred steps; not Berlin_1_256's 65,536 nodes).
+const DENSE_ENTRIES: usize = 8 << 20;
+
+enum Entries {
+    Dense { nodes: usize, count: Vec<u32> },
+    Keyed(FxMap<u64, u32>),
+}
+
+impl Entries {
+    #[inline]
+    fn get(&self, t: u32, v: u32) -> u32 {
+        match self {
+            Entries::Dense { nodes, count } => count
+                .get(t as usize * nodes + v as usize)
+                .copied()
+                .unwrap_or(0),
+            Entries::Keyed(m) => m.get(&node_key(t, v)).copied().unwrap_or(0),
+        }
+    }
+
+    fn bump(&mut self, t: u32, v: u32, by: i32) {
+        let c = match self {
+            Entries::Dense { nodes, count } => {
+                let k = t as usize * *nodes + v as usize;
+                if k >= count.len() {
+                    count.resize(k + 1, 0);
+                }
+                &mut count[k]
+            }
+            Entries::Keyed(m) => m.entry(node_key(t, v)).or_insert(0),
+        };
+        *c = c.wrapping_add_signed(by);
+    }
 }
 
 impl Collisions {
+    /// An empty table for paths on `nodes` nodes of at most `horizon` steps.
+    fn new(nodes: usize, horizon: usize) -> Collisions {
+        let at = if nodes.saturating_mul(horizon) <= DENSE_ENTRIES {
+            Entries::Dense {
+                nodes,
+                count: vec![0; nodes * horizon],
+            }
+        } else {
+            Entries::Keyed(FxMap::default())
+        };
+        Collisions {
+            at,
+            moves: FxMap::default(),
+            rest: vec![Vec::new(); nodes],
+        }
+    }
+
     /// The collisions of a move `from`→`to` at step `t` (to `t + 1`) with the paths enrolled.
+    #[inline]
     fn cost(&self, from: u32, to: u32, t: u32) -> u32 {
-        let get = |m: &FxMap<u64, u32>, k| m.get(&k).copied().unwrap_or(0);
-        let resting = self
-            .rest
-            .get(&to)
-            .map_or(0, |r| r.iter().filter(|&&end| t + 1 > end).count() as u32);
-        get(&self.at, node_key(t + 1, to)) + get(&self.moves, move_key(t, to, from)) + resting
+        let resting = self.rest[to as usize]
+            .iter()
+            .filter(|&&end| t + 1 > end)
+            .count() as u32;
+        // A robot taking the edge the other way stands on `to` at step `t`: from step 1 on, the
+        // table of nodes entered says whether any does (most moves), before the edges are asked.
+        let swaps = if t == 0 || self.at.get(t, to) > 0 {
+            self.moves.get(&move_key(t, to, from)).copied().unwrap_or(0)
+        } else {
+            0
+        };
+        self.at.get(t + 1, to) + swaps + resting
     }
 
     /// The collisions along `path` with the paths enrolled (its own included, where counted).
@@ -184,16 +252,16 @@ impl Collisions {
         let Some(&end) = path.last() else {
             return;
         };
-        let bump = |m: &mut FxMap<u64, u32>, k| {
-            let c = m.entry(k).or_insert(0);
-            *c = c.wrapping_add_signed(by);
-        };
         for (t, w) in path.windows(2).enumerate() {
-            bump(&mut self.at, node_key(t as u32 + 1, w[1]));
-            bump(&mut self.moves, move_key(t as u32, w[0], w[1]));
+            self.at.bump(t as u32 + 1, w[1], by);
+            let c = self
+                .moves
+                .entry(move_key(t as u32, w[0], w[1]))
+                .or_insert(0);
+            *c = c.wrapping_add_signed(by);
         }
         let steps = path.len() as u32 - 1;
-        let r = self.rest.entry(end).or_default();
+        let r = &mut self.rest[end as usize];
         if by > 0 {
             r.push(steps);
         } else if let Some(k) = r.iter().position(|&s| s == steps) {
