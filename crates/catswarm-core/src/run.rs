@@ -133,8 +133,11 @@ pub struct Run {
 /// refinement ([`crate::lacam::Fleet::refine`]) made of it.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct JointPlan {
-    /// Seconds from the search's start to its first solution (with the retries).
+    /// Seconds from the search's start to its first solution: the first plan found, before
+    /// the retries with other draws (with them where robots are as wide as a cell, whose
+    /// searches untie knots: [`crate::lacam::Fleet::solve_timed`]).
     pub first_seconds: f64,
+    /// That plan's sum of costs.
     pub first_sum_of_costs: u64,
     /// After the refinement.
     pub sum_of_costs: u64,

@@ -105,6 +105,29 @@ fn more_draws_never_make_the_first_step_dearer() {
     }
 }
 
+/// The first solution a solve reports is its first search's plan (the one a solve without
+/// retries returns), found before the retries; the plan it returns is never dearer.
+#[test]
+fn the_first_solution_is_the_first_search_before_its_retries() {
+    let sc = on_map("random-32-32-10", 100, 4, 0.7);
+    let ws = Workspace::for_scenario(&sc);
+    let (starts, goals) = nodes(&ws, &sc);
+    let fleet = Fleet::new(&ws, &goals, 0.7);
+    let began = std::time::Instant::now();
+    let with = Budget {
+        retries: 8,
+        ..BUDGET
+    };
+    let (outcome, _, _, found) = fleet.solve_timed(&starts, 5, with);
+    let Outcome::Solved(best) = outcome else {
+        panic!("{outcome:?}")
+    };
+    let found = found.expect("a first plan at separation 0.7");
+    assert_eq!(found.cost, cost(&first_plan(&fleet, &starts, 5), &goals));
+    assert!(cost(&best, &goals) <= found.cost);
+    assert!(found.at >= began && found.at <= std::time::Instant::now());
+}
+
 /// The refined plan as the run follows it: every robot home, the verifier finds nothing, and
 /// the report's figures agree with the plan's.
 #[test]

@@ -53,6 +53,14 @@ pub struct Budget {
     pub deadline: Option<std::time::Instant>,
 }
 
+/// The first plan a solve found, before its retries with other draws: when, and its sum of
+/// costs (LaCAM3's "initial solution").
+#[derive(Debug, Clone, Copy)]
+pub struct FirstPlan {
+    pub at: std::time::Instant,
+    pub cost: u64,
+}
+
 /// How a search ended.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Outcome {
@@ -257,14 +265,29 @@ impl<'w> Fleet<'w> {
         seed: u64,
         budget: Budget,
     ) -> (Outcome, u64, Option<Vec<Vec<Node>>>) {
+        let (outcome, spent, nearest, _) = self.solve_timed(starts, seed, budget);
+        (outcome, spent, nearest)
+    }
+
+    /// [`Self::solve_or_nearest`], with the first plan the search found before its retries
+    /// (when it found one from `starts` in one search: not after knots untied at separation 1.0).
+    pub fn solve_timed(
+        &self,
+        starts: &[Node],
+        seed: u64,
+        budget: Budget,
+    ) -> (Outcome, u64, Option<Vec<Vec<Node>>>, Option<FirstPlan>) {
         let mut nearest = None;
         if !self.g.straight_only {
             let want = Partials::nearest(&mut nearest);
-            let (outcome, spent) = self.solve_with(starts, seed, budget, None, Some(want));
-            return (outcome, spent, nearest);
+            let mut first = None;
+            let (outcome, spent) =
+                self.solve_first(starts, seed, budget, (None, Some(want)), &mut first);
+            return (outcome, spent, nearest, first);
         }
         // Robots as wide as a cell: the knots a search leaves are untied one by one.
-        untie::solve(self, starts, seed, budget)
+        let (outcome, spent, nearest) = untie::solve(self, starts, seed, budget);
+        (outcome, spent, nearest, None)
     }
 
     /// Each robot's escape from `cur` among the blocks of `table`, for the robots a trap
@@ -312,6 +335,19 @@ impl<'w> Fleet<'w> {
         among: Option<Among<'_>>,
         nearest: Option<Partials<'_>>,
     ) -> (Outcome, u64) {
+        self.solve_first(starts, seed, budget, (among, nearest), &mut None)
+    }
+
+    /// [`Self::solve_with`], writing to `found` when and at what cost the first search found
+    /// its plan.
+    fn solve_first(
+        &self,
+        starts: &[Node],
+        seed: u64,
+        budget: Budget,
+        (among, nearest): (Option<Among<'_>>, Option<Partials<'_>>),
+        found: &mut Option<FirstPlan>,
+    ) -> (Outcome, u64) {
         let goals = &self.goals[..];
         let mut spent: u64 = 0;
         // Scattered once for all the retries: the paths depend on the starts alone. Under a
@@ -344,6 +380,10 @@ impl<'w> Fleet<'w> {
         let retries = budget.retries.min(RETRIES) as u64;
         let cap = spent + (retries * once).min(RETRY_BUDGET);
         let mut best_cost = cost(&best, goals);
+        *found = Some(FirstPlan {
+            at: std::time::Instant::now(),
+            cost: best_cost,
+        });
         for k in 0..retries {
             if spent + once > cap.min(budget.robot_moves) {
                 break;

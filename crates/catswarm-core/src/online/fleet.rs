@@ -256,10 +256,15 @@ impl<'w> Planner<'w> {
         };
         let seed = lacam::mix_seed(sc.seed, t as u64);
         let began = std::time::Instant::now();
-        let (mut outcome, spent, nearest) = fleet.solve_or_nearest(&starts, seed, budget);
+        let (mut outcome, spent, nearest, found) = fleet.solve_timed(&starts, seed, budget);
         self.left = self.left.saturating_sub(spent);
         if let Outcome::Solved(plan) = &mut outcome {
-            let first = began.elapsed().as_secs_f64();
+            // The first solution is the first plan found (LaCAM3's initial solution), before the
+            // retries with other draws; where the solve does not tell (knots untied at 1.0), the
+            // plan after them.
+            let first = found
+                .map_or(began.elapsed(), |f| f.at - began)
+                .as_secs_f64();
             let steps = plan.len();
             let (better, done) = fleet.refine(
                 std::mem::take(plan),
@@ -273,7 +278,7 @@ impl<'w> Planner<'w> {
             if t == 1 {
                 self.refined.get_or_insert(JointPlan {
                     first_seconds: first,
-                    first_sum_of_costs: done.first_cost,
+                    first_sum_of_costs: found.map_or(done.first_cost, |f| f.cost),
                     sum_of_costs: done.cost,
                     seconds: began.elapsed().as_secs_f64(),
                     rounds: done.rounds,
