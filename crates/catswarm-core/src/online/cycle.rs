@@ -12,7 +12,6 @@
 
 use std::collections::HashMap;
 
-use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::obstacles::{robot_block_distance, Blocks};
@@ -58,8 +57,7 @@ impl Cycle {
             return None;
         }
         let mut blocks = Blocks::new(&sc.moving);
-        let mut rng = ChaCha8Rng::seed_from_u64(sc.seed);
-        rng.set_stream(1);
+        let mut rng = Blocks::stream(sc.seed);
         let mut seen = HashMap::new();
         let mut centers = Vec::new();
         for t in 0..=MAX_STEPS.min(MAX_BLOCK_STEPS / sc.moving.len()) {
@@ -155,8 +153,7 @@ pub fn never_all_home(sc: &Scenario, ws: &Workspace, steps: usize) -> Option<Nev
     // within this of the block's swept box (a way onto a goal is one move long at most).
     let reach = clear + ws.resolution * std::f64::consts::SQRT_2 + 1e-6;
     let mut blocks = Blocks::new(&sc.moving);
-    let mut rng = ChaCha8Rng::seed_from_u64(sc.seed);
-    rng.set_stream(1);
+    let mut rng = Blocks::stream(sc.seed);
     let mut covered = vec![0; sc.robots.len()];
     let mut near: Vec<(usize, usize)> = Vec::new();
     let mut group = Vec::new();

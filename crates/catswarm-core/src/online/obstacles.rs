@@ -2,7 +2,7 @@
 //! never turn for robots, and change direction at the workspace's edge, a static obstacle or
 //! another block.
 
-use rand::Rng;
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::geometry::Point;
@@ -18,6 +18,16 @@ pub struct Blocks {
 }
 
 impl Blocks {
+    /// The blocks' own random stream for a scenario seeded `seed` (stream 1 of ChaCha8, apart
+    /// from the robots' draws): the simulator draws from it, and so does whatever runs the blocks
+    /// ahead as it will (their cycle, the proof that no plan can finish). The verifier spells
+    /// its own, to stay independent.
+    pub fn stream(seed: u64) -> ChaCha8Rng {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(1);
+        rng
+    }
+
     pub fn new(blocks: &[MovingBlock]) -> Blocks {
         Blocks {
             centers: blocks.iter().map(|b| b.center).collect(),

@@ -88,8 +88,7 @@ impl<'a> Online<'a> {
             .map(|((r, p), &rank)| Bot::at_start(r.start, r.goal, rank, p.points.clone()))
             .collect();
         let mut blocks = Blocks::new(&sc.moving);
-        let mut block_rng = ChaCha8Rng::seed_from_u64(sc.seed);
-        block_rng.set_stream(1);
+        let mut block_rng = Blocks::stream(sc.seed);
         let mut future = VecDeque::new();
         future.push_back(blocks.centers.clone());
         // The paper's robots know the blocks' next positions only (Algorithm 2).
