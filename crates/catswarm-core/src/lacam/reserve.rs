@@ -283,7 +283,7 @@ impl<'g> Reservations<'g> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::lacam::{Budget, Outcome};
     use crate::workspace::{Node, Workspace};
@@ -294,8 +294,9 @@ mod tests {
     }
 
     /// The free nodes of `ws`, and a joint plan at separation `sep` of up to `robots` robots
-    /// spread over them, each bound for the free node `shift` places on from its start.
-    fn joint_plan(
+    /// spread over them, each bound for the free node `shift` places on from its start (the
+    /// refinement's tests in lacam/sipp.rs too).
+    pub(in crate::lacam) fn joint_plan(
         ws: &Workspace,
         robots: usize,
         shift: usize,

@@ -192,27 +192,15 @@ mod tests {
     use super::*;
     use crate::lacam::graph::Graph;
     use crate::lacam::lns::{robot_path, space_time_astar};
+    use crate::lacam::reserve::tests::joint_plan;
     use crate::lacam::seen::Seen;
-    use crate::lacam::{Budget, Outcome};
     use crate::workspace::{Node, Workspace};
 
     /// A joint plan at separation 1.0 of `k` robots spread over the paper's grid (4 moves),
-    /// each bound for the free node `shift` places on, with its goals.
+    /// each bound for the free node `shift` places on, with its goals (the plan's last step).
     fn plan_at_one(ws: &Workspace, k: usize, shift: usize) -> (Vec<u32>, Vec<Vec<Node>>) {
-        let free: Vec<usize> = (0..ws.len()).filter(|&n| ws.free.data[n]).collect();
-        let starts: Vec<usize> = (0..k).map(|i| free[i * free.len() / k]).collect();
-        let goals: Vec<usize> = (0..k)
-            .map(|i| free[(i * free.len() / k + shift) % free.len()])
-            .collect();
-        let budget = Budget {
-            robot_moves: 4_000_000,
-            retries: 0,
-            deadline: None,
-        };
-        let (Outcome::Solved(plan), _) = crate::lacam::solve(ws, &starts, &goals, 1.0, 1, budget)
-        else {
-            panic!("no plan");
-        };
+        let (_, plan) = joint_plan(ws, k, shift, 1.0);
+        let goals = plan.last().expect("a plan has steps");
         (goals.iter().map(|&v| v as u32).collect(), plan)
     }
 
