@@ -170,10 +170,13 @@ pub(super) fn reasons(
     if away && on_grid && end == End::MaxSteps && out_of_reach.iter().all(Option::is_none) {
         if let Some(p) = super::cycle::never_all_home(sc, ws, t) {
             for (i, o) in out_of_reach.iter_mut().enumerate() {
+                let own = match p.covered[i] {
+                    0 => "never this one's".to_string(),
+                    n => format!("this one's at {n} of them"),
+                };
                 *o = Some(format!(
                     "no plan on the grid has every robot home by step {t}: at each step some \
-                     goal is covered by a block (this one's at {} of them)",
-                    p.covered[i]
+                     goal is covered by a block ({own})"
                 ));
             }
         }
