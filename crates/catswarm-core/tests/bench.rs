@@ -10,7 +10,7 @@ use catswarm_core::bench::{
 };
 use catswarm_core::offline::plan_all;
 use catswarm_core::online::navigate::GoalField;
-use catswarm_core::online::{never_all_home, simulate, simulate_until};
+use catswarm_core::online::{doomed_at_start, never_all_home, simulate, simulate_until};
 use catswarm_core::{Point, Scenario, Workspace};
 
 fn data(name: &str) -> String {
@@ -124,6 +124,46 @@ fn a_placement_no_plan_could_finish_is_drawn_again() {
         ok.moving,
         place_blocks(ok.map().unwrap(), &starts, 10, 3).unwrap()
     );
+}
+
+#[test]
+fn a_placement_that_dooms_a_robot_from_its_start_is_drawn_again() {
+    // maze-32-32-2 × 50 with 10 blocks, scen 1: under the first draw some robot has no path
+    // from its start that keeps clear of the blocks, alone on the grid (session 8 proved such
+    // hits unavoidable after the run). The bench draws again and keeps a placement with no
+    // robot doomed that can still be finished.
+    let inst = instance("maze-32-32-2", 50, 10, 8, 1);
+    let sc = scenario(&inst);
+    let ws = Workspace::for_scenario(&sc);
+    let starts: Vec<Point> = sc.robots.iter().map(|r| r.start).collect();
+    let mut first = sc.clone();
+    first.moving = place_blocks(sc.map().unwrap(), &starts, 10, 1).unwrap();
+    let doomed = doomed_at_start(&first, &ws);
+    assert!(!doomed.is_empty(), "the first draw dooms a robot");
+    // The doom is real: run the first draw over the table's horizon, and each doomed robot is
+    // hit whatever the planner did.
+    first.sim.max_steps = 64;
+    let run = simulate(
+        &first,
+        &ws,
+        &plan_all(&ws, &first.robots, &first.apf).unwrap(),
+    );
+    let verdict =
+        catswarm_core::verify::verify(&first, &catswarm_core::report::trajectories(&first, &run));
+    for &i in &doomed {
+        let name = &first.robots[i].name;
+        assert!(
+            verdict
+                .violations
+                .iter()
+                .any(|v| v.kind.as_str() == "robot-moving-obstacle"
+                    && v.agents.first() == Some(name)),
+            "{name} doomed but not hit"
+        );
+    }
+    assert_ne!(sc.moving, first.moving, "drawn again");
+    assert_eq!(doomed_at_start(&sc, &ws), Vec::<usize>::new());
+    assert_eq!(never_all_home(&sc, &ws, 2000), None);
 }
 
 #[test]

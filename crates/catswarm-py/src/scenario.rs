@@ -113,7 +113,7 @@ impl Scenario {
     /// A MovingAI instance: the map, the first ``count`` agents of the ``.scen`` (named a0, a1,
     /// ...), ``moves`` 8 or 4, the robots' separation in cells, and ``blocks`` moving 1x1 blocks
     /// placed from ``seed`` as ``catswarm bench`` places them (a placement no plan could finish
-    /// within ``max_steps`` is drawn again).
+    /// within ``max_steps``, or that dooms a robot from its start, is drawn again).
     #[staticmethod]
     #[pyo3(signature = (map_path, scen_path, count, moves = 8, separation = 1.0, blocks = 0, seed = 1))]
     fn from_movingai(

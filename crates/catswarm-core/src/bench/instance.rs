@@ -11,7 +11,7 @@ use rand_chacha::ChaCha8Rng;
 use super::Instance;
 use crate::geometry::Point;
 use crate::mapf::GridMap;
-use crate::online::never_all_home;
+use crate::online::{doomed_at_start, never_all_home};
 use crate::scenario::{Format, InputError, MovingBlock, Robot, Scenario, Source};
 use crate::workspace::{Node, Workspace, DIRS};
 
@@ -74,10 +74,7 @@ pub fn scenario_toml_at(inst: &Instance, blocks: &[MovingBlock], map: &str, scen
 }
 
 /// Builds and validates an instance's scenario: the map, the first `robots` agents of the
-/// `.scen`, `[sim] moves`, and `blocks` moving blocks drawn as [`place_blocks`] draws them. A
-/// placement under which no plan could finish within `max_steps` ([`never_all_home`]: at every
-/// step some goal is covered by a block) is drawn again from the same stream, up to
-/// [`BLOCK_DRAWS`] times: such an instance measures no planner (issue 9's rooms and mazes).
+/// `.scen`, `[sim] moves`, and `blocks` moving blocks placed by [`place_finishable_blocks`].
 pub fn build_scenario(inst: &Instance, files: Files<'_>) -> Result<Scenario, InputError> {
     let (map_file, scen_file) = (inst.map_file(), inst.scen_file());
     let label = format!("bench instance {}", inst.name());
@@ -115,10 +112,12 @@ pub fn build_scenario(inst: &Instance, files: Files<'_>) -> Result<Scenario, Inp
 }
 
 /// The blocks `catswarm bench` places for `sc` (a scenario on a map, its blocks ignored):
-/// [`place_blocks`]'s draw, drawn again from the same stream while no plan could finish within
-/// `sc.sim.max_steps` under it ([`never_all_home`]: at every step some goal is covered by a
-/// block), up to [`BLOCK_DRAWS`] draws: such an instance measures no planner (issue 9's rooms
-/// and mazes). Fails as [`place_blocks`] does.
+/// [`place_blocks`]'s draw, drawn again from the same stream, up to [`BLOCK_DRAWS`] draws, while
+/// no plan could finish within `sc.sim.max_steps` under it ([`never_all_home`]: at every step
+/// some goal is covered by a block) or some robot must be hit whatever it does
+/// ([`doomed_at_start`]: every path from its start is cut over the blocks' first steps). Either
+/// instance measures no planner (issue 9's rooms and mazes). When no draw avoids both, the
+/// first that can be finished is kept, else the last. Fails as [`place_blocks`] does.
 pub fn place_finishable_blocks(
     sc: &Scenario,
     count: usize,
@@ -136,18 +135,25 @@ pub fn place_finishable_blocks(
     let steps = sc.sim.max_steps as usize;
     let mut rng = blocks_rng(seed);
     let mut drawn = sc.clone();
-    for draw in 1.. {
+    // The first draw that can be finished, kept when no draw is also free of doomed robots.
+    let mut finishable = None;
+    for _ in 0..BLOCK_DRAWS {
         drawn.moving = draw_blocks(cells.clone(), count, &mut rng);
-        if draw == BLOCK_DRAWS || never_all_home(&drawn, &ws, steps).is_none() {
-            break;
+        let doomed = !doomed_at_start(&drawn, &ws).is_empty();
+        if (finishable.is_none() || !doomed) && never_all_home(&drawn, &ws, steps).is_none() {
+            if !doomed {
+                return Ok(drawn.moving);
+            }
+            finishable = Some(drawn.moving.clone());
         }
     }
-    Ok(drawn.moving)
+    Ok(finishable.unwrap_or(drawn.moving))
 }
 
-/// Placements drawn for one instance, at most: the first that is not provably impossible is
-/// kept (almost always the first draw; room-32-32-4 and maze-32-32-2 with many blocks need more,
-/// and some keep none: the last draw is then kept, and `results.csv` says `impossible`).
+/// Placements drawn for one instance, at most: the first that is neither provably impossible
+/// nor dooms a robot is kept (almost always the first draw; room-32-32-4 and maze-32-32-2 with
+/// many blocks need more, and some find none: see [`place_finishable_blocks`]; `results.csv`
+/// then says `impossible` or `unavoidable`).
 pub const BLOCK_DRAWS: usize = 20;
 
 /// The stream the placements are drawn from: stream 1 of ChaCha8 from the seed, so the draws

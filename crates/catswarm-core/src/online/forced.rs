@@ -12,9 +12,11 @@
 //! plan, or of the crowd around it (robots in one trap with one way out), which this does not
 //! try to prove.
 
+use super::obstacles::Blocks;
 use crate::geometry::Point;
-use crate::lacam::BlockTable;
+use crate::lacam::{BlockTable, MAX_HORIZON};
 use crate::run::CorneredAt;
+use crate::scenario::Scenario;
 use crate::workspace::{Node, Workspace};
 
 /// Node-steps the check may look at (robots named × steps × nodes), so that a large map with a
@@ -98,6 +100,36 @@ pub(super) fn unavoidable(
         }
     }
     out
+}
+
+/// The robots of `sc` that no path keeps clear of the blocks from their start, alone on the
+/// grid, over the blocks' first [`MAX_HORIZON`] steps (the planner's table: a lone robot's
+/// doomed nodes at step 0), in scenario order: each will be hit at least once, whatever any
+/// planner does. `catswarm bench` draws such a placement again (issue 9: session 8 found 34 of
+/// the hits on maze and room forced this way, at steps 2-39). Robots off the grid's nodes are
+/// not judged.
+pub fn doomed_at_start(sc: &Scenario, ws: &Workspace) -> Vec<usize> {
+    if sc.moving.is_empty() {
+        return Vec::new();
+    }
+    let mut blocks = Blocks::new(&sc.moving);
+    let mut rng = Blocks::stream(sc.seed);
+    let steps = (sc.sim.max_steps as usize).min(MAX_HORIZON);
+    let mut future = vec![blocks.centers.clone()];
+    for _ in 0..steps {
+        blocks.advance(&sc.world, &mut rng);
+        future.push(blocks.centers.clone());
+    }
+    let table = BlockTable::new(ws, &future, &blocks.half, sc.sim.obstacle_clearance);
+    sc.robots
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| {
+            ws.node_at(r.start)
+                .is_some_and(|v| !table.alive(0, v as u32))
+        })
+        .map(|(i, _)| i)
+        .collect()
 }
 
 /// One step of the programme: `next[w]` is the fewest cut steps of a path on `w` after step `s`

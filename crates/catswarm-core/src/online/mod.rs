@@ -33,6 +33,7 @@ use crate::scenario::Scenario;
 use crate::workspace::Workspace;
 pub use cycle::{never_all_home, NeverAllHome};
 pub use end::SETTLE_STEPS;
+pub use forced::doomed_at_start;
 use state::Online;
 
 /// Steps a robot foresees a block keeping its velocity.
