@@ -111,6 +111,9 @@ struct Visit {
     tree: VecDeque<u32>,
     /// Constraints tried from here that gave no configuration.
     fails: u32,
+    /// Robots as wide as a cell, without blocks: the steps each robot has stood still off its
+    /// goal up to here (empty otherwise).
+    stays: Vec<u16>,
 }
 
 /// One constraint: robot `who` goes to `node`, on top of its parent's constraints.
@@ -578,6 +581,8 @@ fn search(
         let order = std::mem::take(&mut visits[top as usize].order);
         let depth = visits[top as usize].depth;
         pibt.step = depth as usize + 1;
+        pibt.stays.clear();
+        pibt.stays.extend_from_slice(&visits[top as usize].stays);
         // Among blocks one draw: the searches there are many and short (a step's safe plan).
         let draws = if table.is_some() { 1 } else { fleet.draws };
         let (next, made) = monte_carlo::best_of(
@@ -607,6 +612,11 @@ fn search(
             continue;
         }
         let priority = child_priority(&visits[top as usize].priority, &next, &goal);
+        let stays = if g.straight_only && table.is_none() {
+            child_stays(&visits[top as usize], &next, &goal)
+        } else {
+            Vec::new()
+        };
         let id = visits.len() as u32;
         if let Some(near) = near.as_mut() {
             near.offer(&next, id, depth + 1, dist);
@@ -618,6 +628,7 @@ fn search(
             priority,
             (table, pibt.escape, local),
         ));
+        visits[id as usize].stays = stays;
         seen.insert(next_key, id);
         open.push(id);
     }
@@ -786,6 +797,22 @@ fn fixed_by(constraints: &[Constraint], c: u32, fixed: &mut Vec<(u32, u32)>) {
     }
 }
 
+/// A child's steps stood still off the goal ([`Visit::stays`]): one more for a robot that stays
+/// off its goal, none for the others.
+fn child_stays(parent: &Visit, next: &[u32], goal: &[u32]) -> Vec<u16> {
+    (0..next.len())
+        .map(|i| {
+            let before = parent.stays.get(i).copied().unwrap_or(0);
+            let still = next[i] == parent.config[i] && next[i] != goal[i];
+            if still {
+                before.saturating_add(1)
+            } else {
+                0
+            }
+        })
+        .collect()
+}
+
 /// A child's priorities: a robot on its goal keeps only the fraction (its tie-break), every other
 /// robot gains one (PIBT's rule).
 fn child_priority(parent: &[f32], next: &[u32], goal: &[u32]) -> Vec<f32> {
@@ -836,6 +863,7 @@ fn visit(
         order,
         tree: VecDeque::from([0]),
         fails: 0,
+        stays: Vec::new(),
     }
 }
 
