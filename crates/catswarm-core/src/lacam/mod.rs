@@ -544,7 +544,8 @@ fn search(
         None => fleet.first_priority(starts),
     };
     seen.insert(key(&start, 0), 0);
-    visits.push(visit(start, ROOT, 0, priority, (table, pibt.escape, local)));
+    let first = (priority, Vec::new());
+    visits.push(visit(start, ROOT, 0, first, (table, pibt.escape, local)));
     let mut open: Vec<u32> = vec![0];
     let mut fixed: Vec<(u32, u32)> = Vec::new();
     let mut rounds: u64 = 0;
@@ -581,8 +582,7 @@ fn search(
         let order = std::mem::take(&mut visits[top as usize].order);
         let depth = visits[top as usize].depth;
         pibt.step = depth as usize + 1;
-        pibt.stays.clear();
-        pibt.stays.extend_from_slice(&visits[top as usize].stays);
+        pibt.stays.clone_from(&visits[top as usize].stays);
         // Among blocks one draw: the searches there are many and short (a step's safe plan).
         let draws = if table.is_some() { 1 } else { fleet.draws };
         let (next, made) = monte_carlo::best_of(
@@ -612,11 +612,7 @@ fn search(
             continue;
         }
         let priority = child_priority(&visits[top as usize].priority, &next, &goal);
-        let stays = if g.straight_only && table.is_none() {
-            child_stays(&visits[top as usize], &next, &goal)
-        } else {
-            Vec::new()
-        };
+        let stays = child_stays(&pibt, &visits[top as usize], &next, &goal);
         let id = visits.len() as u32;
         if let Some(near) = near.as_mut() {
             near.offer(&next, id, depth + 1, dist);
@@ -625,10 +621,9 @@ fn search(
             next,
             top,
             depth + 1,
-            priority,
+            (priority, stays),
             (table, pibt.escape, local),
         ));
-        visits[id as usize].stays = stays;
         seen.insert(next_key, id);
         open.push(id);
     }
@@ -798,8 +793,12 @@ fn fixed_by(constraints: &[Constraint], c: u32, fixed: &mut Vec<(u32, u32)>) {
 }
 
 /// A child's steps stood still off the goal ([`Visit::stays`]): one more for a robot that stays
-/// off its goal, none for the others.
-fn child_stays(parent: &Visit, next: &[u32], goal: &[u32]) -> Vec<u16> {
+/// off its goal, none for the others; none counted unless `pibt` reads them
+/// ([`Pibt::counts_stays`]).
+fn child_stays(pibt: &Pibt<'_>, parent: &Visit, next: &[u32], goal: &[u32]) -> Vec<u16> {
+    if !pibt.counts_stays() {
+        return Vec::new();
+    }
     (0..next.len())
         .map(|i| {
             let before = parent.stays.get(i).copied().unwrap_or(0);
@@ -830,7 +829,7 @@ fn visit(
     config: Rc<[u32]>,
     parent: u32,
     depth: u32,
-    priority: Vec<f32>,
+    (priority, stays): (Vec<f32>, Vec<u16>),
     (table, escape, local): (Option<&BlockTable>, &[Vec<u32>], Option<&untie::Local>),
 ) -> Visit {
     // Highest priority first, of equals the lower index: each robot's key packed above its
@@ -863,7 +862,7 @@ fn visit(
         order,
         tree: VecDeque::from([0]),
         fails: 0,
-        stays: Vec::new(),
+        stays,
     }
 }
 

@@ -269,6 +269,12 @@ impl<'g> Pibt<'g> {
         cands
     }
 
+    /// Whether the search should count the steps each robot stands still for this generator
+    /// ([`Self::stays`]): robots as wide as a cell, without blocks.
+    pub fn counts_stays(&self) -> bool {
+        self.g.straight_only && self.blocks.is_none()
+    }
+
     /// Whether robot `i` has stood still off its goal long enough to step aside to a free node
     /// rather than stay again.
     #[inline]
