@@ -541,3 +541,82 @@ fn a_goal_that_a_block_bouncing_across_it_leaves_is_reached_behind_it() {
     let sc = load(text, Some(map));
     home_clean_by(&sc, 40);
 }
+
+/// The fewest hits a lone robot on node `v`, `s` steps ahead, must take up to the horizon: by
+/// brute force over every node and step (no doomed table, no band), backwards from the horizon.
+fn brute_fewest_hits(
+    ws: &Workspace,
+    future: &[Vec<Point>],
+    half: &[Point],
+    h: usize,
+) -> Vec<Vec<u32>> {
+    let mut cost = vec![vec![0u32; ws.len()]; h + 1];
+    for s in (0..h).rev() {
+        for v in (0..ws.len()).filter(|&n| ws.free.data[n]) {
+            cost[s][v] = ws
+                .neighbors(v)
+                .map(|(w, _)| w)
+                .chain([v])
+                .map(|w| u32::from(!brute_clear(ws, future, half, s + 1, v, w)) + cost[s + 1][w])
+                .min()
+                .unwrap();
+        }
+    }
+    cost
+}
+
+/// A robot the blocks have trapped takes the way with the fewest hits, so the table's count of
+/// them must be exact: 0 exactly where the robot is alive, and on a doomed node the fewest
+/// brute force finds, also after the table has moved on a step at a time.
+#[test]
+fn the_fewest_hits_ahead_of_a_trapped_robot_are_what_brute_force_finds() {
+    let sc = random_map_with_blocks(50, 20);
+    let ws = Workspace::for_scenario(&sc);
+    let (longer, half) = foresee(&sc, 12 + 10);
+    let mut table = BlockTable::new(&ws, &longer[..=12], &half, 0.5);
+    let mut doomed = 0;
+    for k in 0..=10 {
+        if k > 0 {
+            table.shift(&ws, &longer[12 + k]);
+        }
+        let want = brute_fewest_hits(&ws, &longer[k..=12 + k], &half, 12);
+        for (s, want) in want.iter().enumerate().take(12) {
+            for v in (0..ws.len()).filter(|&n| ws.free.data[n]) {
+                let got = table.hits_ahead(s, v as u32);
+                assert_eq!(got, want[v], "shift {k}, step {s}, node {v}");
+                assert_eq!(got == 0, table.alive(s, v as u32));
+                doomed += (got > 0) as usize;
+            }
+        }
+    }
+    assert!(
+        doomed > 50,
+        "{doomed} doomed (node, step)s: the test tests nothing"
+    );
+}
+
+/// Issue 9 (session 8: a robot rode inside a block along an aisle for 9 steps): a robot alone
+/// that the blocks have trapped, wherever it stands, takes in the last resort a move that
+/// leaves it the fewest hits ahead, not the move nearest its goal or the longest clear.
+#[test]
+fn a_trapped_robot_leaves_the_blocks_way_by_the_move_with_the_fewest_hits_ahead() {
+    let sc = random_map_with_blocks(50, 20);
+    let ws = Workspace::for_scenario(&sc);
+    let (future, half) = foresee(&sc, 12);
+    let table = BlockTable::new(&ws, &future, &half, 0.5);
+    let goal = ws.node_at(sc.robots[0].goal).unwrap();
+    let fleet = Fleet::new(&ws, &[goal], 0.7);
+    let mut trapped = 0;
+    for v in (0..ws.len() as u32).filter(|&n| ws.free.data[n as usize] && !table.alive(0, n)) {
+        let next = fleet.cornered_step(&[v as Node], &table, &[0.0], 1)[0] as u32;
+        let fewest = table.fewest_hits(1, v);
+        assert_eq!(table.hits_after(1, v, next), fewest, "node {v} -> {next}");
+        // The trap's way out, when it costs a hit now, is taken (the search allows it).
+        assert!(table.allowed(1, v, next));
+        trapped += 1;
+    }
+    assert!(
+        trapped > 5,
+        "{trapped} trapped nodes: the test tests nothing"
+    );
+}

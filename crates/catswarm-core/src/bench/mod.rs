@@ -217,7 +217,8 @@ pub struct Row {
     pub first_seconds: Option<f64>,
     /// Robot–block hits the grid planner named (report.json's `cornered`), by reason:
     /// `surrounded` (no move open to the robot was clear) and `crowded` (clear moves were held
-    /// by other robots: a defect of the plan).
+    /// by other robots: a defect of the plan); a `trapped` robot (it took a hit that spared it
+    /// more ahead, see [`crate::lacam::Reason::Trapped`]) is counted in neither.
     pub surrounded: usize,
     pub crowded: usize,
     /// Of those, the hits no plan could have avoided (report.json's `cornered[].unavoidable`).

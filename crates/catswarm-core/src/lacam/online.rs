@@ -20,6 +20,10 @@ pub enum Reason {
     /// Some move was clear of the blocks, but robots (which keep the separation from it) held
     /// each such node or crossed each such move.
     Crowded,
+    /// Some move was clear of the blocks now, but every such move led to more hits ahead than
+    /// the one taken (the robot alone, over the table's horizon): it crossed a block's path at
+    /// the cost of a hit rather than wait where the block would hit it more often.
+    Trapped,
 }
 
 impl Reason {
@@ -28,6 +32,7 @@ impl Reason {
         match self {
             Reason::Surrounded => "surrounded: every move open to the robot (staying too) comes within the clearance of a block",
             Reason::Crowded => "crowded: the moves clear of the blocks were held by other robots",
+            Reason::Trapped => "trapped: every move clear of the blocks now led to more hits ahead than this one, the robot alone",
         }
     }
 }
@@ -129,20 +134,17 @@ impl Fleet<'_> {
             .filter(|&i| !table.clear(1, cur[i], next[i]))
             .map(|i| {
                 let v = cur[i];
-                let open = self
-                    .g
-                    .neighbors(v)
-                    .iter()
-                    .chain([&v])
-                    .any(|&w| table.clear(1, v, w));
-                Cornered {
-                    robot: i,
-                    reason: if open {
-                        Reason::Crowded
-                    } else {
-                        Reason::Surrounded
-                    },
-                }
+                let open = self.g.neighbors(v).iter().chain([&v]);
+                let fewest_clear = open
+                    .filter(|&&w| table.clear(1, v, w))
+                    .map(|&w| table.hits_after(1, v, w))
+                    .min();
+                let reason = match fewest_clear {
+                    None => Reason::Surrounded,
+                    Some(h) if table.hits_after(1, v, next[i]) < h => Reason::Trapped,
+                    Some(_) => Reason::Crowded,
+                };
+                Cornered { robot: i, reason }
             })
             .collect()
     }

@@ -196,21 +196,32 @@ impl<'g> Pibt<'g> {
         let d = &self.dist[i as usize];
         let occ = &self.occ_now;
         if let Some(t) = self.blocks {
-            // Moves that leave no way out of the blocks' way last, and of those the ones a
+            // Moves that leave no way out of the blocks' way last, and of those, for a robot
+            // doomed where it stands, the ones with the fewest hits ahead first (it leaves the
+            // blocks' way by the shortest way instead of riding with a block); then the ones a
             // block's sweep cuts now after the others; then nodes a block takes the step after
-            // (a robot there would have to leave at once); then as without blocks.
+            // (a robot there would have to leave at once); then as without blocks. (Ordering a
+            // robot that can still be saved by its hits ahead too, in the last resort, cost
+            // robots home at separation 1.0: docs/benchmarks.md, *Session 9, trap*.)
             // Each key is computed once and packed in a word with the candidate's place last:
             // an unstable sort of the words gives the order a stable sort by the keys would.
             let s = self.step;
+            let trapped = !t.alive(s - 1, here);
             let mut keyed = [0u64; 9];
             for (k, (slot, &v)) in keyed.iter_mut().zip(cands.iter()).enumerate() {
                 let clear = t.clear(s, here, v);
                 let unsafe_move = !(clear && t.alive(s, v));
+                let ahead = if unsafe_move && trapped {
+                    t.hits_after(s, here, v).min(255)
+                } else {
+                    0
+                };
                 let taken_next = t.near(s + 1, v) && !t.clear(s + 1, v, v);
                 let occupied = occ[v as usize] != NONE && occ[v as usize] != i;
                 *slot = (unsafe_move as u64) << 63
-                    | (!clear as u64) << 62
-                    | (taken_next as u64) << 61
+                    | (ahead as u64) << 55
+                    | (!clear as u64) << 54
+                    | (taken_next as u64) << 53
                     | (d[v as usize] as u64) << 5
                     | (occupied as u64) << 4
                     | k as u64;

@@ -39,6 +39,10 @@ pub struct BlockTable {
     /// Bit `s` set: a robot on the node `s` steps ahead cannot stay clear of the blocks up to the
     /// horizon, whatever it does (alone on the grid).
     doomed: Vec<u64>,
+    /// `hits[s * nodes + n]`, for a node doomed `s` steps ahead: the fewest moves a block's sweep
+    /// cuts on any way from it up to the horizon, a lone robot's (see [`Self::hits_ahead`]);
+    /// left stale elsewhere, where it is 0.
+    hits: Vec<u8>,
     /// The cut masks of one block's motion by offset from its cell, computed once per motion
     /// (see [`Memo`]).
     memo: Vec<Memo>,
@@ -77,6 +81,7 @@ impl BlockTable {
             slots: horizon.max(1),
             near: vec![0; ws.len()],
             doomed: vec![0; ws.len()],
+            hits: vec![0; horizon.max(1) * ws.len()],
             memo: Vec::new(),
             open: (0..ws.len())
                 .map(|v| {
@@ -269,6 +274,36 @@ impl BlockTable {
                 break;
             }
         }
+        self.find_hits(ws, &band);
+    }
+
+    /// [`Self::hits_ahead`] for every doomed node and step, backwards from the horizon: a doomed
+    /// node's fewest is the least, over its moves, of the move's cut (0 or 1) and the fewest
+    /// from where the move ends (0 where a robot is alive). Only doomed (node, step)s are
+    /// written; the band holds every doomed node.
+    fn find_hits(&mut self, ws: &Workspace, band: &[u32]) {
+        let (n, nx) = (self.near.len(), self.nx as i64);
+        for s in (0..self.horizon()).rev() {
+            for &v in band {
+                if self.doomed[v as usize] & (1 << s) == 0 {
+                    continue;
+                }
+                let cut = self.cut_mask(s + 1, v);
+                let best = ws
+                    .neighbors(v as Node)
+                    .map(|(w, _)| w as u32)
+                    .chain([v])
+                    .map(|w| {
+                        let (dx, dy) =
+                            (w as i64 % nx - v as i64 % nx, w as i64 / nx - v as i64 / nx);
+                        let c = (cut >> ((dy + 1) * 3 + (dx + 1))) & 1;
+                        c as u32 + self.hits_ahead(s + 1, w)
+                    })
+                    .min()
+                    .unwrap_or(1);
+                self.hits[s * n + v as usize] = best.min(u8::MAX as u32) as u8;
+            }
+        }
     }
 
     /// The moves a block's sweep cuts from node `n` over step `s` (a mask as in [`MOVES`]).
@@ -322,6 +357,26 @@ impl BlockTable {
         s > self.horizon() || self.doomed[n as usize] & (1 << s) == 0
     }
 
+    /// The fewest steps, from node `n` `s` steps ahead up to the horizon, at which a block's
+    /// sweep cuts a lone robot's move, whichever way it goes: 0 when it is alive there (see
+    /// [`Self::alive`]), and at least 1 on a doomed node. What a robot the blocks have trapped
+    /// minimizes, so that it leaves a block's way by the shortest way rather than ride with it.
+    #[inline]
+    pub fn hits_ahead(&self, s: usize, n: u32) -> u32 {
+        if self.alive(s, n) {
+            0
+        } else {
+            u32::from(self.hits[s * self.near.len() + n as usize])
+        }
+    }
+
+    /// The fewest hits a lone robot moving `from`→`to` over step `s` takes from there to the
+    /// horizon: the move's own cut and [`Self::hits_ahead`] where it ends (0 for a safe move).
+    #[inline]
+    pub fn hits_after(&self, s: usize, from: u32, to: u32) -> u32 {
+        u32::from(!self.clear(s, from, to)) + self.hits_ahead(s, to)
+    }
+
     /// Steps (at most `cap`) a robot on `n`, `s` steps ahead, could stay there and still keep
     /// clear of the blocks afterwards, alone: 0 when it must leave at once (or is doomed).
     pub fn slack(&self, s: usize, n: u32, cap: usize) -> usize {
@@ -343,10 +398,32 @@ impl BlockTable {
     /// and the others are still planned around it; and once no move at all is clear for it
     /// ([`Self::surrounded`]), any move: no plan can save it, and a search that failed on it
     /// would leave every other robot unplanned too.
+    ///
+    /// A doomed robot may also take a cut move that leaves it the fewest hits ahead of all its
+    /// moves ([`Self::hits_after`]): crossing a block's path now at the cost of one hit rather
+    /// than wait, clear for one more step, where the block will then hit it again and again.
     #[inline]
     pub fn allowed(&self, s: usize, from: u32, to: u32) -> bool {
         self.safe(s, from, to)
-            || (!self.alive(s - 1, from) && (self.clear(s, from, to) || self.surrounded(s, from)))
+            || (!self.alive(s - 1, from)
+                && (self.clear(s, from, to)
+                    || self.surrounded(s, from)
+                    || self.hits_after(s, from, to) <= self.fewest_hits(s, from)))
+    }
+
+    /// The least [`Self::hits_after`] over the moves open to a robot on `from` over step `s`.
+    pub fn fewest_hits(&self, s: usize, from: u32) -> u32 {
+        let (open, nx) = (self.open[from as usize], self.nx as i64);
+        MOVES
+            .iter()
+            .enumerate()
+            .filter(|&(bit, _)| open & (1 << bit) != 0)
+            .map(|(_, &(dx, dy))| {
+                let to = (from as i64 + dx + dy * nx) as u32;
+                self.hits_after(s, from, to)
+            })
+            .min()
+            .unwrap_or(0)
     }
 
     /// [`Self::allowed`], and no block's sweep cuts the move: not the any-move a robot the
