@@ -620,3 +620,36 @@ fn a_trapped_robot_leaves_the_blocks_way_by_the_move_with_the_fewest_hits_ahead(
         "{trapped} trapped nodes: the test tests nothing"
     );
 }
+
+/// Among robots as wide as a cell the crossing jammed a maze (docs/method.md), so the online
+/// phase turns it off there: a trapped robot then takes a cut move only when every move is cut,
+/// as before session 9.
+#[test]
+fn without_crossing_a_trapped_robot_takes_a_cut_move_only_when_surrounded() {
+    let sc = random_map_with_blocks(50, 20);
+    let ws = Workspace::for_scenario(&sc);
+    let (future, half) = foresee(&sc, 12);
+    let mut table = BlockTable::new(&ws, &future, &half, 0.5);
+    table.set_crossing(false);
+    let mut cut_allowed_with = 0;
+    let trapped: Vec<u32> = (0..ws.len() as u32)
+        .filter(|&n| ws.free.data[n as usize] && !table.alive(0, n))
+        .collect();
+    for v in trapped {
+        for (w, _) in ws.neighbors(v as Node) {
+            let w = w as u32;
+            if !table.clear(1, v, w) {
+                assert_eq!(table.allowed(1, v, w), table.surrounded(1, v), "{v} -> {w}");
+                table.set_crossing(true);
+                cut_allowed_with += table.allowed(1, v, w) as usize;
+                table.set_crossing(false);
+            }
+        }
+    }
+    assert!(
+        cut_allowed_with > 0,
+        "crossing on allows some cut move: the test tests nothing"
+    );
+    assert!(catswarm_core::lacam::straight_only(&ws, 1.0));
+    assert!(!catswarm_core::lacam::straight_only(&ws, 0.7));
+}

@@ -39,6 +39,20 @@ pub(crate) struct Graph<'w> {
     near_conflict: Option<Vec<bool>>,
 }
 
+/// Whether robots `sep` apart on `ws`'s grid may follow one another only straight on: the
+/// closest two robots come when one follows the other into its node while that one turns at
+/// right angles, half a diagonal (separation 1.0 on a unit grid; not MAPF's 0.7).
+pub fn straight_only(ws: &Workspace, sep: f64) -> bool {
+    let h = ws.resolution;
+    let turn = closest_approach(
+        Point::new(0.0, 0.0),
+        Point::new(h, 0.0),
+        Point::new(h, 0.0),
+        Point::new(h, h),
+    );
+    turn < sep + crate::geometry::MARGIN
+}
+
 /// The offsets (cells, on either axis) between two robots the conflict table covers.
 const CONFLICT_SPAN: i32 = 4;
 
@@ -56,15 +70,6 @@ impl<'w> Graph<'w> {
         // Two robots `k` cells apart on an axis, each moving at most one cell per axis, stay at
         // least `k - 2` cells apart on it: safe once `(k - 2) * resolution >= sep`.
         let reach = ((sep / ws.resolution + 2.0 - 1e-9).ceil() as i64 - 1).max(1);
-        // The closest two robots come when one follows the other into its node while that one
-        // turns at right angles: half a diagonal.
-        let h = ws.resolution;
-        let turn = closest_approach(
-            Point::new(0.0, 0.0),
-            Point::new(h, 0.0),
-            Point::new(h, 0.0),
-            Point::new(h, h),
-        );
         let cell = (0..ws.len())
             .map(|n| [(n % ws.nx) as i32, (n / ws.nx) as i32])
             .collect();
@@ -75,10 +80,10 @@ impl<'w> Graph<'w> {
             sep,
             reach,
             near: near_reach(ws, sep, reach),
-            straight_only: turn < sep + crate::geometry::MARGIN,
+            straight_only: straight_only(ws, sep),
             node_rule: node_rule(ws, sep, reach),
             cell,
-            near_conflict: conflict_table(h, sep),
+            near_conflict: conflict_table(ws.resolution, sep),
         }
     }
 

@@ -24,6 +24,7 @@ mod table;
 mod untie;
 
 pub use escape::MARGIN as ESCAPE_MARGIN;
+pub use graph::straight_only;
 pub use lns::{Refine, Refined, NEIGHBOURHOOD, NEIGHBOURHOOD_WIDE};
 pub use monte_carlo::DRAWS;
 pub use online::{Cornered, Reason};

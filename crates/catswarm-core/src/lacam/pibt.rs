@@ -213,7 +213,7 @@ impl<'g> Pibt<'g> {
             // Each key is computed once and packed in a word with the candidate's place last:
             // an unstable sort of the words gives the order a stable sort by the keys would.
             let s = self.step;
-            let trapped = !t.alive(s - 1, here);
+            let trapped = t.crossing() && !t.alive(s - 1, here);
             let mut keyed = [0u64; 9];
             for (k, (slot, &v)) in keyed.iter_mut().zip(cands.iter()).enumerate() {
                 let clear = t.clear(s, here, v);

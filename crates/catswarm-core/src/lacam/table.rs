@@ -43,6 +43,9 @@ pub struct BlockTable {
     /// cuts on any way from it up to the horizon, a lone robot's (see [`Self::hits_ahead`]);
     /// left stale elsewhere, where it is 0.
     hits: Vec<u8>,
+    /// Whether a doomed robot may cross a block's path for fewer hits ahead ([`Self::allowed`],
+    /// and PIBT's order): on unless [`Self::set_crossing`] turns it off.
+    crossing: bool,
     /// The cut masks of one block's motion by offset from its cell, computed once per motion
     /// (see [`Memo`]).
     memo: Vec<Memo>,
@@ -82,6 +85,7 @@ impl BlockTable {
             near: vec![0; ws.len()],
             doomed: vec![0; ws.len()],
             hits: vec![0; horizon.max(1) * ws.len()],
+            crossing: true,
             memo: Vec::new(),
             open: (0..ws.len())
                 .map(|v| {
@@ -408,7 +412,21 @@ impl BlockTable {
             || (!self.alive(s - 1, from)
                 && (self.clear(s, from, to)
                     || self.surrounded(s, from)
-                    || self.hits_after(s, from, to) <= self.fewest_hits(s, from)))
+                    || (self.crossing
+                        && self.hits_after(s, from, to) <= self.fewest_hits(s, from))))
+    }
+
+    /// Turns the crossing of a block's path for fewer hits ahead on or off (see
+    /// [`Self::allowed`]). Off, a doomed robot moves as before session 9: among robots as wide
+    /// as a cell the crossing jammed maze-32-32-2 × 100 + 20 (2,535 → 5,771 hits; docs/method.md).
+    pub fn set_crossing(&mut self, on: bool) {
+        self.crossing = on;
+    }
+
+    /// Whether a doomed robot may cross a block's path for fewer hits ahead.
+    #[inline]
+    pub fn crossing(&self) -> bool {
+        self.crossing
     }
 
     /// The least [`Self::hits_after`] over the moves open to a robot on `from` over step `s`.

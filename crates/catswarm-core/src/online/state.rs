@@ -241,7 +241,8 @@ impl<'a> Online<'a> {
             }
             None => {
                 let future: Vec<Vec<Point>> = self.future.iter().cloned().collect();
-                let tb = BlockTable::new(self.ws, &future, &self.half, self.clear);
+                let mut tb = BlockTable::new(self.ws, &future, &self.half, self.clear);
+                tb.set_crossing(!crate::lacam::straight_only(self.ws, self.sep));
                 self.table.insert(tb)
             }
         };
