@@ -138,11 +138,12 @@ fn a_placement_that_dooms_a_robot_from_its_start_is_drawn_again() {
     let starts: Vec<Point> = sc.robots.iter().map(|r| r.start).collect();
     let mut first = sc.clone();
     first.moving = place_blocks(sc.map().unwrap(), &starts, 10, 1).unwrap();
-    let doomed = doomed_at_start(&first, &ws);
+    let steps = bench::farthest_goal(&ws, &sc.robots);
+    let doomed = doomed_at_start(&first, &ws, steps);
     assert!(!doomed.is_empty(), "the first draw dooms a robot");
-    // The doom is real: run the first draw over the table's horizon, and each doomed robot is
-    // hit whatever the planner did.
-    first.sim.max_steps = 64;
+    // The doom is real: run the first draw, and each doomed robot is hit whatever the planner
+    // did, by the step the farthest robot could be home (the run cannot end sooner).
+    first.sim.max_steps = steps.min(63) as u32;
     let run = simulate(
         &first,
         &ws,
@@ -162,7 +163,7 @@ fn a_placement_that_dooms_a_robot_from_its_start_is_drawn_again() {
         );
     }
     assert_ne!(sc.moving, first.moving, "drawn again");
-    assert_eq!(doomed_at_start(&sc, &ws), Vec::<usize>::new());
+    assert_eq!(doomed_at_start(&sc, &ws, steps), Vec::<usize>::new());
     assert_eq!(never_all_home(&sc, &ws, 2000), None);
 }
 

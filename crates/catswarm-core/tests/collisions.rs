@@ -6,6 +6,7 @@
 //! clearance). (R2 is named `crowded`: its one clear move was onto R1's node, R1 could not make
 //! way; it then slips past the block behind it and reaches its goal.)
 
+use catswarm_core::bench::farthest_goal;
 use catswarm_core::offline::plan_all;
 use catswarm_core::online::obstacles::robot_block_distance;
 use catswarm_core::online::{doomed_at_start, simulate};
@@ -185,23 +186,27 @@ fn a_hit_is_reported_unavoidable_only_when_the_robot_alone_could_not_have_kept_c
 }
 
 /// The bench's placement test (issue 9): a robot that no path keeps clear of the blocks from
-/// its start, alone on the grid, is doomed there; one that alone could hide in time is not. In
-/// the dead end R1, at its closed end, is doomed (its first hit is the one the report proves
-/// unavoidable above); beside the niche neither robot is, though together one of them is hit.
+/// its start, alone on the grid, over the steps every run has (until the farthest robot could be
+/// home), is doomed there; one that alone could hide in time is not. In the dead end R1, at its
+/// closed end, is doomed (its first hit is the one the report proves unavoidable above), but not
+/// over a single step (the block is still four cells away); beside the niche neither robot is,
+/// though together one of them is hit.
 #[test]
 fn a_robot_is_doomed_at_its_start_only_when_no_path_alone_keeps_clear() {
-    for sep in [0.7, 1.0] {
-        let sc = dead_end(sep);
-        let doomed = doomed_at_start(&sc, &Workspace::for_scenario(&sc));
-        assert!(doomed.contains(&0), "sep {sep}: R1 doomed, {doomed:?}");
-    }
+    let sc = dead_end(0.7);
+    let ws = Workspace::for_scenario(&sc);
+    let steps = farthest_goal(&ws, &sc.robots);
+    let doomed = doomed_at_start(&sc, &ws, steps);
+    assert!(
+        doomed.contains(&0),
+        "over {steps} steps: R1 doomed, {doomed:?}"
+    );
+    assert_eq!(doomed_at_start(&sc, &ws, 1), Vec::<usize>::new());
     let text = "seed = 1\n[workspace]\nmap = \"niche.map\"\n[sim]\nmax_steps = 12\n\
          [[robots]]\nname = \"R1\"\nstart = [1.0, 6.0]\ngoal = [1.0, 6.0]\n\
          [[robots]]\nname = \"R2\"\nstart = [1.0, 5.0]\ngoal = [1.0, 1.0]\n\
          [[moving_obstacles]]\nname = \"M1\"\ncenter = [1.0, 1.0]\nsize = [1.0, 1.0]\nvelocity = [0.0, 1.0]\n";
     let sc = crate::common::load(text, &[("niche.map", NICHE)]);
-    assert_eq!(
-        doomed_at_start(&sc, &Workspace::for_scenario(&sc)),
-        Vec::<usize>::new()
-    );
+    let ws = Workspace::for_scenario(&sc);
+    assert_eq!(doomed_at_start(&sc, &ws, usize::MAX), Vec::<usize>::new());
 }

@@ -133,13 +133,16 @@ pub fn place_finishable_blocks(
     }
     let ws = Workspace::for_scenario(sc);
     let steps = sc.sim.max_steps as usize;
+    // A run lasts at least until the farthest robot could be home: a hit forced by then is
+    // certain.
+    let farthest = farthest_goal(&ws, &sc.robots);
     let mut rng = blocks_rng(seed);
     let mut drawn = sc.clone();
     // The first draw that can be finished, kept when no draw is also free of doomed robots.
     let mut finishable = None;
     for _ in 0..BLOCK_DRAWS {
         drawn.moving = draw_blocks(cells.clone(), count, &mut rng);
-        let doomed = !doomed_at_start(&drawn, &ws).is_empty();
+        let doomed = !doomed_at_start(&drawn, &ws, farthest).is_empty();
         if (finishable.is_none() || !doomed) && never_all_home(&drawn, &ws, steps).is_none() {
             if !doomed {
                 return Ok(drawn.moving);
@@ -279,6 +282,20 @@ impl Bfs {
         }
         None
     }
+}
+
+/// The most grid steps any robot needs to its goal (the makespan's lower bound; `usize::MAX`
+/// when some goal cannot be reached): no run of the fleet ends sooner.
+pub fn farthest_goal(ws: &Workspace, robots: &[Robot]) -> usize {
+    let mut bfs = Bfs::default();
+    robots
+        .iter()
+        .map(|r| {
+            bfs.steps(ws, ws.nearest_node(r.start), ws.nearest_node(r.goal))
+                .map_or(usize::MAX, |s| s as usize)
+        })
+        .max()
+        .unwrap_or(0)
 }
 
 /// The lower bound on the sum of costs: each robot's own fewest steps from start to goal under

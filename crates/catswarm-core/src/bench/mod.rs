@@ -27,8 +27,8 @@ use std::time::{Duration, Instant};
 
 pub use continuous::{continuous_scenario, continuous_toml, is_generated, DISC, RING, SQUARE};
 pub use instance::{
-    build_scenario, lower_bound, place_blocks, place_finishable_blocks, scenario_toml,
-    scenario_toml_at, Bfs, Files, BLOCK_START_DISTANCE,
+    build_scenario, farthest_goal, lower_bound, place_blocks, place_finishable_blocks,
+    scenario_toml, scenario_toml_at, Bfs, Files, BLOCK_START_DISTANCE,
 };
 pub use suite::{parse_list, Group, Suite};
 pub use table::{groups, median, results_csv, summary_md, Key, RunInfo, RESULTS_HEADER};

@@ -103,18 +103,19 @@ pub(super) fn unavoidable(
 }
 
 /// The robots of `sc` that no path keeps clear of the blocks from their start, alone on the
-/// grid, over the blocks' first [`MAX_HORIZON`] steps (the planner's table: a lone robot's
-/// doomed nodes at step 0), in scenario order: each will be hit at least once, whatever any
-/// planner does. `catswarm bench` draws such a placement again (issue 9: session 8 found 34 of
-/// the hits on maze and room forced this way, at steps 2-39). Robots off the grid's nodes are
-/// not judged.
-pub fn doomed_at_start(sc: &Scenario, ws: &Workspace) -> Vec<usize> {
-    if sc.moving.is_empty() {
+/// grid, over the blocks' first `steps` steps (at most [`MAX_HORIZON`] and `max_steps`; the
+/// planner's table: a lone robot's doomed nodes at step 0), in scenario order. A run lasts at
+/// least until the farthest robot could be home, so with `steps` no more than that each of them
+/// will be hit at least once, whatever any planner does. `catswarm bench` draws such a
+/// placement again (issue 9: session 8 found 34 of the hits on maze and room forced this way,
+/// at steps 2-39). Robots off the grid's nodes are not judged.
+pub fn doomed_at_start(sc: &Scenario, ws: &Workspace, steps: usize) -> Vec<usize> {
+    if sc.moving.is_empty() || steps == 0 {
         return Vec::new();
     }
     let mut blocks = Blocks::new(&sc.moving);
     let mut rng = Blocks::stream(sc.seed);
-    let steps = (sc.sim.max_steps as usize).min(MAX_HORIZON);
+    let steps = steps.min(sc.sim.max_steps as usize).min(MAX_HORIZON);
     let mut future = vec![blocks.centers.clone()];
     for _ in 0..steps {
         blocks.advance(&sc.world, &mut rng);
