@@ -18,6 +18,10 @@ pub(super) struct Ctx<'a> {
     path: &'a str,
     text: &'a str,
     format: Format,
+    /// Each table's `[[table]]` header lines in TOML, found on the first ask: one scan of the
+    /// text per table, not one per entry (the robots of a ring of 1,000 each scanned the whole
+    /// file: ~7% of the run's instructions, quadratic in the robots).
+    headers: std::cell::RefCell<Vec<(String, Vec<usize>)>>,
 }
 
 impl Ctx<'_> {
@@ -39,17 +43,24 @@ impl Ctx<'_> {
 
     /// The line of the `n`-th (0-based) `[[table]]` header in TOML, or of the key in JSON.
     fn table_line(&self, table: &str, n: usize) -> Option<usize> {
-        let header = format!("[[{table}]]");
-        match self.format {
-            Format::Toml => self
-                .text
-                .lines()
-                .enumerate()
-                .filter(|(_, l)| l.trim_start().starts_with(&header))
-                .nth(n)
-                .map(|(i, _)| i + 1),
-            Format::Json => self.key_line(table),
+        if self.format == Format::Json {
+            return self.key_line(table);
         }
+        let mut headers = self.headers.borrow_mut();
+        if let Some((_, lines)) = headers.iter().find(|(t, _)| t == table) {
+            return lines.get(n).copied();
+        }
+        let header = format!("[[{table}]]");
+        let lines: Vec<usize> = self
+            .text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| l.trim_start().starts_with(&header))
+            .map(|(i, _)| i + 1)
+            .collect();
+        let line = lines.get(n).copied();
+        headers.push((table.to_string(), lines));
+        line
     }
 
     /// The first line on which `key` appears as a key (`key =` or `"key":`).
@@ -93,6 +104,7 @@ pub(super) fn load(src: Source<'_>, resolve: &mut Resolver<'_>) -> Result<Scenar
         path: src.path,
         text,
         format: src.format,
+        headers: Default::default(),
     };
     if text.len() as u64 > limits::SCENARIO_BYTES {
         return Err(cx.err(
@@ -292,4 +304,37 @@ fn check_names(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The header lines found once per table are those a scan of the whole text for each entry
+    /// found (the error messages' lines): asked in any order, across tables, past the last entry.
+    #[test]
+    fn table_line_found_once_is_the_scan_for_each_entry() {
+        let text = "name = \"x\"\n[[robots]]\nname = \"a\"\n  [[robots]]\n[[moving_obstacles]]\n\
+                    [[robots_from_scen]]\n[[robots]] # c\n[[moving_obstacles]]\n";
+        let plain = |table: &str, n: usize| {
+            let header = format!("[[{table}]]");
+            text.lines()
+                .enumerate()
+                .filter(|(_, l)| l.trim_start().starts_with(&header))
+                .nth(n)
+                .map(|(i, _)| i + 1)
+        };
+        let cx = Ctx {
+            path: "t.toml",
+            text,
+            format: Format::Toml,
+            headers: Default::default(),
+        };
+        for n in [2, 0, 5, 1, 3, 0] {
+            for table in ["moving_obstacles", "robots", "obstacles"] {
+                assert_eq!(cx.table_line(table, n), plain(table, n), "{table} {n}");
+            }
+        }
+        assert_eq!(cx.table_line("robots", 2), Some(7));
+    }
 }
