@@ -131,7 +131,7 @@ impl Step<'_> {
             // In an open world a robot a block threatens outranks every robot it pushes: a
             // block never yields, so the robots around must make way (beyond the paper; on the
             // grid the age rule stands).
-            let threatened = !self.dodges.is_empty() && view!(self).danger(here) > 0.0;
+            let threatened = !self.dodges.is_empty() && self.danger(here) > 0.0;
             let priority = if threatened {
                 u64::MAX
             } else {
@@ -222,11 +222,25 @@ impl Step<'_> {
         b.arrived || b.next_point().distance(b.goal) <= crate::geometry::SAME_POINT
     }
 
+    /// [`StepView::danger`], making no view where no block comes near (most places; every
+    /// place in a world without blocks): the pushes ask it for each of their moves.
+    fn danger(&self, p: Point) -> f64 {
+        if self.near_blocks.at(p).is_empty() {
+            return 0.0;
+        }
+        view!(self).danger(p)
+    }
+
+    /// [`StepView::clear_of_blocks`] over this step, making no view where no block comes near.
+    fn clear_of_blocks(&self, from: Point, to: Point) -> bool {
+        self.near_blocks.at(from).is_empty() || view!(self).clear_of_blocks(from, to, 1)
+    }
+
     fn wants_push(&self, i: usize, requester: Option<usize>) -> bool {
         let b = &self.bots[i];
         self.sc.sim.method != crate::scenario::Method::Paper
             && b.script.is_empty()
-            && (requester.is_some() || b.stall >= PUSH_STALL || view!(self).danger(b.pos) > 0.0)
+            && (requester.is_some() || b.stall >= PUSH_STALL || self.danger(b.pos) > 0.0)
     }
 
     /// What robot `i` would rather be at: its field's length to the goal (or to its refuge), and
@@ -234,7 +248,7 @@ impl Step<'_> {
     fn preference(&mut self, i: usize, q: Point) -> f64 {
         let b = &self.bots[i];
         let (goal, pos) = (b.goal, b.pos);
-        let danger = view!(self).danger(q);
+        let danger = self.danger(q);
         let base = match &self.bots[i].evade {
             Some(e) => q.distance(e.refuge),
             None => self
@@ -324,7 +338,7 @@ impl Step<'_> {
         let here = self.bots[i].pos;
         let sep = self.sc.sim.robot_separation;
         let stay = self.preference(i, here);
-        let urgent = requester.is_some() || view!(self).danger(here) > 0.0;
+        let urgent = requester.is_some() || self.danger(here) > 0.0;
         // The robots any move from here could come too close to: the same for every move.
         // A buffer from the pool: the pushes below settle other robots, which take their own.
         let mut near = self.pool.pop().unwrap_or_default();
@@ -351,7 +365,7 @@ impl Step<'_> {
                 break;
             }
             if requester.is_some_and(|r| q.distance(self.pos[r]) < sep)
-                || !view!(self).clear_of_blocks(here, q, 1)
+                || !self.clear_of_blocks(here, q)
             {
                 continue;
             }
@@ -360,11 +374,14 @@ impl Step<'_> {
             // `hits` is `too_close` with exact bounds first (no robot it leaves out could come
             // too close): the same blockers, fewer closest-approach tests.
             let len = here.distance(q) + 1e-6;
+            // One view for the whole scan (made anew for each robot, it was ~2% of the ring's
+            // step): nobody commits until the blockers settle below.
+            let view = view!(self);
             for &j in near {
                 if j == i {
                     continue;
                 }
-                if view!(self).hits(j, here, q, len) {
+                if view.hits(j, here, q, len) {
                     let bj = &self.bots[j];
                     if self.busy[j]
                         || bj.priority() >= priority

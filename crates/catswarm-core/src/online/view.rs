@@ -83,11 +83,17 @@ impl StepView<'_> {
     /// robot farther than the separation and both cannot come too close, and one still to decide
     /// (it stands still) not when farther than the separation and `len`. Exact bounds, so only
     /// robots that cannot pass are left out before [`Self::too_close`].
+    ///
+    /// A robot that has committed to a move `m` long cannot come within `d - len - m` of the
+    /// move, `d` its distance from `from` (the gap between two points moving at once shrinks by
+    /// at most their two lengths): farther than the separation and both, it is left out too.
+    /// The bound is exact (`len` carries 1e-6 of slack, far above rounding), so no robot
+    /// `too_close` finds is left out; in the ring's crowd most committed neighbours are that far.
     #[inline]
     pub(crate) fn hits(&self, j: usize, from: Point, to: Point, len: f64) -> bool {
-        let still = (self.sep + len) * (self.sep + len);
-        (self.committed[j].is_some() || self.pos[j].distance_squared(from) <= still)
-            && self.too_close(j, from, to)
+        let (at, then) = (self.pos[j], self.committed[j]);
+        within_bound(at.distance_squared(from), self.sep + len, moved(at, then))
+            && self.too_close_at(at, then, from, to)
     }
 
     /// The robots other than `i` that a move from `from` could come too close to: those within
@@ -115,6 +121,7 @@ impl StepView<'_> {
             at: self.pos[j],
             then: self.committed[j],
             d2: self.pos[j].distance_squared(from),
+            moved: moved(self.pos[j], self.committed[j]),
         }));
     }
 
@@ -135,9 +142,9 @@ impl StepView<'_> {
         }
         let len = from.distance(to) + 1e-6;
         // `hits`, on the numbers read before.
-        let still = (self.sep + len) * (self.sep + len);
+        let reach = self.sep + len;
         let hit = |n: &Near| {
-            (n.then.is_some() || n.d2 <= still) && self.too_close_at(n.at, n.then, from, to)
+            within_bound(n.d2, reach, n.moved) && self.too_close_at(n.at, n.then, from, to)
         };
         if near.get(*last).is_some_and(hit) {
             return false;
@@ -191,7 +198,9 @@ impl StepView<'_> {
     }
 
     /// Whether the move `from`→`to` comes closer than the separation to robot `j`: to its
-    /// committed move, or, while it is still to decide, to where it stands.
+    /// committed move, or, while it is still to decide, to where it stands. (The step asks
+    /// [`Self::hits`]; this is its oracle in the tests.)
+    #[cfg(test)]
     pub fn too_close(&self, j: usize, from: Point, to: Point) -> bool {
         self.too_close_at(self.pos[j], self.committed[j], from, to)
     }
@@ -262,12 +271,29 @@ impl StepView<'_> {
     }
 }
 
+/// Whether a robot `d2` (squared) from a move's start that moves `moved` this step may come
+/// within the separation of that move: `reach` is the separation and the move's length (with its
+/// slack). See [`StepView::hits`].
+#[inline]
+fn within_bound(d2: f64, reach: f64, moved: f64) -> bool {
+    let r = reach + moved;
+    d2 <= r * r
+}
+
+/// How far a robot at `at` moves this step: its committed move's length, 0 while it is still to
+/// decide (it stands still; `reach + 0.0` is `reach` exactly, the bound the safety test had).
+#[inline]
+fn moved(at: Point, then: Option<Point>) -> f64 {
+    then.map_or(0.0, |nj| nj.distance(at))
+}
+
 /// A robot near a move's start, as [`StepView::around_near`] read it.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Near {
     at: Point,
     then: Option<Point>,
     d2: f64,
+    moved: f64,
 }
 
 /// The buffers of one decision's neighbour queries, kept from one decision to the next.
@@ -425,6 +451,60 @@ mod tests {
                 assert_eq!(cell_index(x, n), plain(x, n), "x = {x:?}, n = {n}");
             }
         }
+    }
+
+    /// `hits`' bound on a committed robot (its distance less both moves' lengths) leaves out no
+    /// robot `too_close` finds where it is tightest: head-on, each robot a hair either side of
+    /// the separation at the end of the step, for moves of every length up to the speed limit.
+    #[test]
+    fn hits_bound_keeps_a_head_on_robot_at_the_separation() {
+        let sc = crate::Scenario::paper();
+        let ws = Workspace::new(&sc.world);
+        let (sep, reach) = (1.0, ws.max_step());
+        let index = BlockIndex::new(Point::ZERO, Point::splat(8.0));
+        let future = vec![Vec::new(), Vec::new()];
+        let mut found = 0;
+        for k in 0..=20 {
+            let (l, m) = (
+                reach * f64::from(k) / 20.0,
+                reach * f64::from(20 - k) / 20.0,
+            );
+            for gap in [-1e-6, -1e-8, -2e-9, 0.0, 1e-12, 1e-8, 1e-6] {
+                let (from, to) = (Point::new(1.0, 4.0), Point::new(1.0 + l, 4.0));
+                let at = Point::new(1.0 + l + m + sep + gap, 4.0);
+                let pos = vec![from, at];
+                let committed = vec![None, Some(at - Point::new(m, 0.0))];
+                let mut hash = SpatialHash::new(sep + 2.0 * reach, Point::ZERO, Point::splat(8.0));
+                hash.rebuild(&pos);
+                let view = StepView {
+                    ws: &ws,
+                    sep,
+                    clear: 0.0,
+                    pos: &pos,
+                    committed: &committed,
+                    hash: &hash,
+                    future: &future,
+                    half: &[],
+                    near_blocks: &index,
+                    reach,
+                    dodges: &[],
+                };
+                let plain = view.too_close(1, from, to);
+                found += usize::from(plain);
+                assert_eq!(
+                    view.hits(1, from, to, l + 1e-6),
+                    plain,
+                    "l {l} m {m} gap {gap}"
+                );
+                let (mut ids, mut near) = (Vec::new(), Vec::new());
+                view.around_near(0, from, (&mut ids, &mut near));
+                assert_eq!(
+                    view.safe_near(from, to, &near, &mut 0),
+                    view.safe(0, from, to)
+                );
+            }
+        }
+        assert!(found > 0, "some robot is too close");
     }
 
     /// `hits`, the safety test's bound before `too_close`, leaves out no robot that
