@@ -109,6 +109,12 @@ impl StepView<'_> {
     /// [`Self::around`], each robot as the safety test of a move from `from` reads it (where it
     /// stands, its committed move, its squared distance from `from`): read once for all the
     /// moves tested from there, not once a move. Valid while no robot commits (one decision).
+    ///
+    /// Only the robots that [`Self::safe_near`] could find too close for some move it tests (at
+    /// most `reach` long, a hair more) are kept: the query's radius allows for a committed move
+    /// of the longest length, and most neighbours, standing still or moving less, are beyond the
+    /// bound of [`Self::hits`] for every move. Tested once here, not once per move (the seek
+    /// copies are eight moves from one place).
     pub(crate) fn around_near(
         &self,
         i: usize,
@@ -117,11 +123,18 @@ impl StepView<'_> {
     ) {
         self.around(i, from, ids);
         out.clear();
-        out.extend(ids.iter().map(|&j| Near {
-            at: self.pos[j],
-            then: self.committed[j],
-            d2: self.pos[j].distance_squared(from),
-            moved: moved(self.pos[j], self.committed[j]),
+        // Every move `safe_near` tests is at most `reach + 1e-9` long, so its `len` (1e-6 more)
+        // stays under `reach + 1e-5`.
+        let longest = self.sep + self.reach + 1e-5;
+        out.extend(ids.iter().filter_map(|&j| {
+            let (at, then) = (self.pos[j], self.committed[j]);
+            let near = Near {
+                at,
+                then,
+                d2: at.distance_squared(from),
+                moved: moved(at, then),
+            };
+            within_bound(near.d2, longest, near.moved).then_some(near)
         }));
     }
 
