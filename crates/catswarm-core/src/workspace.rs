@@ -311,11 +311,18 @@ impl Workspace {
 
     /// Whether the straight move `a`–`b` is free: both ends inside the (convex) boundary, no
     /// planning obstacle entered, no blocked cell touched.
+    #[inline]
     pub fn segment_free(&self, a: Point, b: Point) -> bool {
-        // Nothing inside a convex boundary: both ends inside is the whole answer.
+        // Nothing inside a convex boundary: both ends inside is the whole answer. Inlined: an
+        // open world's step asks it of every move it tests, millions a run.
         if self.planning.is_empty() && self.world.obstacles.is_empty() && self.world.map.is_none() {
             return self.world.inside(a) && self.world.inside(b);
         }
+        self.segment_free_among(a, b)
+    }
+
+    /// [`Self::segment_free`] with something inside the boundary.
+    fn segment_free_among(&self, a: Point, b: Point) -> bool {
         // Between two neighbouring grid nodes (every move of a robot on a map, most moves
         // elsewhere) the answer was computed once, exactly, when the workspace was prepared.
         if let (Some(n), Some(m)) = (self.node_at(a), self.node_at(b)) {

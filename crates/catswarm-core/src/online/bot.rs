@@ -91,7 +91,10 @@ impl Bot {
     }
 
     pub fn set_path(&mut self, path: Vec<Point>) {
-        let mut suffix = vec![0.0; path.len()];
+        // The suffix's buffer kept from plan to plan (a robot replans after every seek move).
+        let mut suffix = std::mem::take(&mut self.suffix);
+        suffix.clear();
+        suffix.resize(path.len(), 0.0);
         for k in (0..path.len().saturating_sub(1)).rev() {
             suffix[k] = suffix[k + 1] + path[k].distance(path[k + 1]);
         }
@@ -156,15 +159,20 @@ impl Bot {
     /// reached from there.
     pub(crate) fn replan(&mut self, i: usize, ws: &Workspace, fields: &mut GoalFields) -> bool {
         let (goal, pos) = (self.goal, self.pos);
-        match fields
-            .field(ws, i, goal, pos)
-            .and_then(|f| f.route_within(ws, pos, ROUTE_POINTS))
-        {
-            Some(route) => {
-                self.set_route(route);
+        let Some(f) = fields.field(ws, i, goal, pos) else {
+            return false;
+        };
+        // The plan's buffer reused for the new route.
+        let mut path = std::mem::take(&mut self.path);
+        match f.route_within_into(ws, pos, ROUTE_POINTS, &mut path) {
+            Some(tail) => {
+                self.set_route((path, tail));
                 true
             }
-            None => false,
+            None => {
+                self.path = path;
+                false
+            }
         }
     }
 }

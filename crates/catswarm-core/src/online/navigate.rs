@@ -397,6 +397,27 @@ impl GoalField {
         }
     }
 
+    /// [`Self::route_within`] written into `out` (its buffer reused: a robot replans after
+    /// every seek move), returning the rest's length; `out` is left as it was when there is no
+    /// route.
+    pub(crate) fn route_within_into(
+        &self,
+        ws: &Workspace,
+        p: Point,
+        max_points: usize,
+        out: &mut Vec<Point>,
+    ) -> Option<f64> {
+        if let Lengths::Straight = self.lengths {
+            if !ws.world.inside(p) {
+                return None;
+            }
+            return Some(straight_into(p, self.goal, hop(ws), max_points, out));
+        }
+        let (route, rest) = self.route_within(ws, p, max_points)?;
+        *out = route;
+        Some(rest)
+    }
+
     /// Where the shortest path from node `n` goes next: the goal itself, or a neighbour. Cached,
     /// so replanning along a known way costs one lookup a node.
     fn successor(&self, ws: &Workspace, n: Node) -> Option<Step> {
@@ -435,11 +456,19 @@ impl GoalField {
 /// The straight way from `p` to `goal` in equal moves of at most `hop`: its first `max_points`
 /// points (from `p`) and the length of the rest.
 fn straight(p: Point, goal: Point, hop: f64, max_points: usize) -> (Vec<Point>, f64) {
+    let mut out = Vec::new();
+    let rest = straight_into(p, goal, hop, max_points, &mut out);
+    (out, rest)
+}
+
+/// [`straight`] into `out` (cleared first), returning the rest's length.
+fn straight_into(p: Point, goal: Point, hop: f64, max_points: usize, out: &mut Vec<Point>) -> f64 {
     let d = p.distance(goal);
     // `hop` carries a hair of slack over the speed limit: stay under it.
     let moves = (d / (hop - 2e-9)).ceil().max(0.0) as usize;
     let take = moves.min(max_points.max(2) - 1);
-    let mut out = Vec::with_capacity(take + 1);
+    out.clear();
+    out.reserve(take + 1);
     out.push(p);
     for k in 1..=take {
         out.push(if k == moves {
@@ -448,12 +477,11 @@ fn straight(p: Point, goal: Point, hop: f64, max_points: usize) -> (Vec<Point>, 
             p + (goal - p) * (k as f64 / moves as f64)
         });
     }
-    let rest = if take == moves {
+    if take == moves {
         0.0
     } else {
         out[take].distance(goal)
-    };
-    (out, rest)
+    }
 }
 /// Every robot's distance-to-goal field, each made on first use (`Some(None)`: made, and the goal
 /// cannot be reached from where the robot stood).
