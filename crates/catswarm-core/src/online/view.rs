@@ -89,7 +89,9 @@ impl StepView<'_> {
     /// at most their two lengths): farther than the separation and both, it is left out too.
     /// The bound is exact (`len` carries 1e-6 of slack, far above rounding), so no robot
     /// `too_close` finds is left out; in the ring's crowd most committed neighbours are that far.
-    #[inline]
+    /// Always inlined: asked millions of times a run, mostly answered by the bound in a few
+    /// instructions, which the call cost as much as.
+    #[inline(always)]
     pub(crate) fn hits(&self, j: usize, from: Point, to: Point, len: f64) -> bool {
         let (at, then) = (self.pos[j], self.committed[j]);
         within_bound(at.distance_squared(from), self.sep + len, moved(at, then))
