@@ -65,17 +65,25 @@ impl StepView<'_> {
             // robot test would only find nothing, at the cost of a neighbour query.
             return self.clear_of_blocks(from, to, 1);
         }
-        if from != to && (from.distance(to) > self.reach + 1e-9 || !self.ws.segment_free(from, to))
-        {
+        let Some(len) = self.move_len(from, to) else {
             return false;
-        }
-        let len = from.distance(to) + 1e-6;
+        };
         let hit = self
             .hash
             .any_within(from, self.sep + self.reach + len, |j| {
                 j != i && j != except && self.hits(j, from, to, len)
             });
         !hit && self.clear_of_blocks(from, to, 1)
+    }
+
+    /// The length of the move `from`→`to` as the robot test takes it (a hair more, so that a
+    /// bound on it errs on the safe side), `None` when the move is over the speed limit or not
+    /// free of static obstacles: the checks both safety tests ([`Self::safe_except`] on the hash,
+    /// [`Self::safe_near`] on a neighbour list) make before asking the robots.
+    #[inline(always)]
+    fn move_len(&self, from: Point, to: Point) -> Option<f64> {
+        let d = from.distance(to);
+        (d <= self.reach + 1e-9 && self.ws.segment_free(from, to)).then_some(d + 1e-6)
     }
 
     /// Whether the move `from`→`to`, `len` long (a hair more), comes too close to robot `j`.
@@ -99,10 +107,10 @@ impl StepView<'_> {
     }
 
     /// The robots other than `i` that a move from `from` could come too close to: those within
-    /// the separation and two moves (for [`Self::safe_among`], when many moves from one place are
+    /// the separation and two moves (for [`Self::around_near`], when many moves from one place are
     /// tested), in no set order.
     pub fn around(&self, i: usize, from: Point, out: &mut Vec<usize>) {
-        // In no set order: every caller asks `safe_among`, an `any` over them.
+        // In no set order: every caller asks `safe_near`, an `any` over them.
         self.hash
             .within_unordered(from, self.sep + 2.0 * self.reach + 1e-6, out);
         out.retain(|&j| j != i);
@@ -140,8 +148,12 @@ impl StepView<'_> {
         }));
     }
 
-    /// [`Self::safe_among_from`] against the robots of [`Self::around_near`] (made for the same
-    /// robot and `from`, nobody having committed since): the same tests on the same numbers.
+    /// [`Self::safe`] against the robots of [`Self::around_near`] (made for the same robot and
+    /// `from`, nobody having committed since): the same tests on the same numbers, one neighbour
+    /// query for all the moves from one place. It asks first `near[*last]`, the robot that made
+    /// the last move tested unsafe (`*last` is set to whichever does now): the same answer, since
+    /// the test of each robot depends on nothing else, and moves from one place in a crowd are
+    /// mostly stopped by the same neighbour.
     pub(crate) fn safe_near(
         &self,
         from: Point,
@@ -152,10 +164,9 @@ impl StepView<'_> {
         if from == to {
             return self.clear_of_blocks(from, to, 1);
         }
-        if from.distance(to) > self.reach + 1e-9 || !self.ws.segment_free(from, to) {
+        let Some(len) = self.move_len(from, to) else {
             return false;
-        }
-        let len = from.distance(to) + 1e-6;
+        };
         // `hits`, on the numbers read before.
         let reach = self.sep + len;
         let hit = |n: &Near| {
@@ -165,45 +176,6 @@ impl StepView<'_> {
             return false;
         }
         match near.iter().position(hit) {
-            Some(k) => {
-                *last = k;
-                false
-            }
-            None => self.clear_of_blocks(from, to, 1),
-        }
-    }
-
-    /// [`Self::safe`] against the robots of [`Self::around`] (made for the same robot and `from`):
-    /// the same answer, one neighbour query for all the moves from one place.
-    pub fn safe_among(&self, from: Point, to: Point, around: &[usize]) -> bool {
-        self.safe_among_from(from, to, around, &mut 0)
-    }
-
-    /// [`Self::safe_among`] asking first `around[*last]`, the robot that made the last move
-    /// tested unsafe (`*last` is set to whichever does now): the same answer, since the test
-    /// of each robot depends on nothing else. Moves from one place in a crowd are mostly stopped
-    /// by the same neighbour, which the plain scan met only after the robots before it.
-    pub fn safe_among_from(
-        &self,
-        from: Point,
-        to: Point,
-        around: &[usize],
-        last: &mut usize,
-    ) -> bool {
-        if from == to {
-            return self.clear_of_blocks(from, to, 1);
-        }
-        if from.distance(to) > self.reach + 1e-9 || !self.ws.segment_free(from, to) {
-            return false;
-        }
-        let len = from.distance(to) + 1e-6;
-        if around
-            .get(*last)
-            .is_some_and(|&j| self.hits(j, from, to, len))
-        {
-            return false;
-        }
-        match around.iter().position(|&j| self.hits(j, from, to, len)) {
             Some(k) => {
                 *last = k;
                 false
@@ -576,7 +548,6 @@ mod tests {
                 }
                 for to in [to, from, from + (to - from) * 1.5] {
                     let plain = view.safe(0, from, to);
-                    assert_eq!(view.safe_among(from, to, &ids), plain);
                     assert_eq!(view.safe_near(from, to, &near, &mut last), plain);
                 }
             }
