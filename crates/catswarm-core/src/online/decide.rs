@@ -59,21 +59,33 @@ pub(super) fn decide(
     }
     let intent = b.next_point();
     let block_near = view.block_near(here, unit) || view.block_near(intent, unit);
-    let intent_ok = intent != here
-        && view.safe(i, here, intent)
-        && (view.danger(intent) == 0.0
-            || may_cross_lanes(b, view, i, unit, &mut scratch.ids)
-                && crate::online::escape::can_clear(i, intent, sc.sim.moves, view));
-    // Algorithm 2, asked only when its answer matters.
-    if !block_near && intent_ok && !collision(i, here, intent, bots, view, unit) {
-        return (intent, Mode::Path, false);
-    }
     // Algorithm 4. Evading robots keep to their way out (track mode) unless a block forces a dodge.
     let seek_mode = if b.evade.is_some() {
         false
     } else {
         flags[i] || block_near
     };
+    // A robot in seek mode follows its plan only when Algorithm 2 flags nothing and the move is
+    // safe, and seeks otherwise: the flag asked first (it stops at the first robot near, most
+    // often in its own cell) spares a flagged robot the move's safety test, a whole neighbour
+    // scan, for the same decision. Others need the safety test whatever the flag says.
+    let flagged = seek_mode.then(|| block_near || collision(i, here, intent, bots, view, unit));
+    if flagged == Some(true) {
+        return seek(i, b, view, sc, rng, fields, scratch, true);
+    }
+    let intent_ok = intent != here
+        && view.safe(i, here, intent)
+        && (view.danger(intent) == 0.0
+            || may_cross_lanes(b, view, i, unit, &mut scratch.ids)
+                && crate::online::escape::can_clear(i, intent, sc.sim.moves, view));
+    // Algorithm 2, asked only when its answer matters (and asked once).
+    let clear = match flagged {
+        Some(f) => !f,
+        None => !block_near && intent_ok && !collision(i, here, intent, bots, view, unit),
+    };
+    if clear && intent_ok {
+        return (intent, Mode::Path, false);
+    }
     if !seek_mode {
         if intent_ok {
             return (intent, Mode::Track, false);
