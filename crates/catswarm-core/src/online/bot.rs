@@ -91,8 +91,12 @@ impl Bot {
     }
 
     pub fn set_path(&mut self, path: Vec<Point>) {
-        // The suffix's buffer kept from plan to plan (a robot replans after every seek move).
+        // The suffix's buffer kept from plan to plan (a robot replans after every seek move),
+        // unless it is far longer than this plan needs (see `replan`).
         let mut suffix = std::mem::take(&mut self.suffix);
+        if suffix.capacity() > 2 * path.len().max(ROUTE_POINTS) {
+            suffix = Vec::new();
+        }
         suffix.clear();
         suffix.resize(path.len(), 0.0);
         for k in (0..path.len().saturating_sub(1)).rev() {
@@ -162,8 +166,13 @@ impl Bot {
         let Some(f) = fields.field(ws, i, goal, pos) else {
             return false;
         };
-        // The plan's buffer reused for the new route.
+        // The plan's buffer reused for the new route, unless it is far longer (the offline plan,
+        // or one extended many times): kept, it would hold that memory for the rest of the run
+        // (the ring of 1,000's peak grew from 93 to 100 MB).
         let mut path = std::mem::take(&mut self.path);
+        if path.capacity() > 2 * ROUTE_POINTS {
+            path = Vec::new();
+        }
         match f.route_within_into(ws, pos, ROUTE_POINTS, &mut path) {
             Some(tail) => {
                 self.set_route((path, tail));
