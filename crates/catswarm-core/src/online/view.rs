@@ -65,11 +65,9 @@ impl StepView<'_> {
             // robot test would only find nothing, at the cost of a neighbour query.
             return self.clear_of_blocks(from, to, 1);
         }
-        if from != to && (from.distance(to) > self.reach + 1e-9 || !self.ws.segment_free(from, to))
-        {
+        let Some(len) = self.move_len(from, to) else {
             return false;
-        }
-        let len = from.distance(to) + 1e-6;
+        };
         let hit = self
             .hash
             .any_within(from, self.sep + self.reach + len, |j| {
@@ -78,23 +76,41 @@ impl StepView<'_> {
         !hit && self.clear_of_blocks(from, to, 1)
     }
 
+    /// The length of the move `from`→`to` as the robot test takes it (a hair more, so that a
+    /// bound on it errs on the safe side), `None` when the move is over the speed limit or not
+    /// free of static obstacles: the checks both safety tests ([`Self::safe_except`] on the hash,
+    /// [`Self::safe_near`] on a neighbour list) make before asking the robots.
+    #[inline(always)]
+    fn move_len(&self, from: Point, to: Point) -> Option<f64> {
+        let d = from.distance(to);
+        (d <= self.reach + 1e-9 && self.ws.segment_free(from, to)).then_some(d + 1e-6)
+    }
+
     /// Whether the move `from`→`to`, `len` long (a hair more), comes too close to robot `j`.
     /// Robot j's move stays within `reach` of where it stands, ours within `len` of `from`: a
     /// robot farther than the separation and both cannot come too close, and one still to decide
     /// (it stands still) not when farther than the separation and `len`. Exact bounds, so only
     /// robots that cannot pass are left out before [`Self::too_close`].
-    #[inline]
+    ///
+    /// A robot that has committed to a move `m` long cannot come within `d - len - m` of the
+    /// move, `d` its distance from `from` (the gap between two points moving at once shrinks by
+    /// at most their two lengths): farther than the separation and both, it is left out too.
+    /// The bound is exact (`len` carries 1e-6 of slack, far above rounding), so no robot
+    /// `too_close` finds is left out; in the ring's crowd most committed neighbours are that far.
+    /// Always inlined: asked millions of times a run, mostly answered by the bound in a few
+    /// instructions, which the call cost as much as.
+    #[inline(always)]
     pub(crate) fn hits(&self, j: usize, from: Point, to: Point, len: f64) -> bool {
-        let still = (self.sep + len) * (self.sep + len);
-        (self.committed[j].is_some() || self.pos[j].distance_squared(from) <= still)
-            && self.too_close(j, from, to)
+        let (at, then) = (self.pos[j], self.committed[j]);
+        within_bound(at.distance_squared(from), self.sep + len, moved(at, then))
+            && self.too_close_at(at, then, from, to)
     }
 
     /// The robots other than `i` that a move from `from` could come too close to: those within
-    /// the separation and two moves (for [`Self::safe_among`], when many moves from one place are
+    /// the separation and two moves (for [`Self::around_near`], when many moves from one place are
     /// tested), in no set order.
     pub fn around(&self, i: usize, from: Point, out: &mut Vec<usize>) {
-        // In no set order: every caller asks `safe_among`, an `any` over them.
+        // In no set order: every caller asks `safe_near`, an `any` over them.
         self.hash
             .within_unordered(from, self.sep + 2.0 * self.reach + 1e-6, out);
         out.retain(|&j| j != i);
@@ -103,6 +119,12 @@ impl StepView<'_> {
     /// [`Self::around`], each robot as the safety test of a move from `from` reads it (where it
     /// stands, its committed move, its squared distance from `from`): read once for all the
     /// moves tested from there, not once a move. Valid while no robot commits (one decision).
+    ///
+    /// Only the robots that [`Self::safe_near`] could find too close for some move it tests (at
+    /// most `reach` long, a hair more) are kept: the query's radius allows for a committed move
+    /// of the longest length, and most neighbours, standing still or moving less, are beyond the
+    /// bound of [`Self::hits`] for every move. Tested once here, not once per move (the seek
+    /// copies are eight moves from one place).
     pub(crate) fn around_near(
         &self,
         i: usize,
@@ -111,15 +133,27 @@ impl StepView<'_> {
     ) {
         self.around(i, from, ids);
         out.clear();
-        out.extend(ids.iter().map(|&j| Near {
-            at: self.pos[j],
-            then: self.committed[j],
-            d2: self.pos[j].distance_squared(from),
+        // Every move `safe_near` tests is at most `reach + 1e-9` long, so its `len` (1e-6 more)
+        // stays under `reach + 1e-5`.
+        let longest = self.sep + self.reach + 1e-5;
+        out.extend(ids.iter().filter_map(|&j| {
+            let (at, then) = (self.pos[j], self.committed[j]);
+            let near = Near {
+                at,
+                then,
+                d2: at.distance_squared(from),
+                moved: moved(at, then),
+            };
+            within_bound(near.d2, longest, near.moved).then_some(near)
         }));
     }
 
-    /// [`Self::safe_among_from`] against the robots of [`Self::around_near`] (made for the same
-    /// robot and `from`, nobody having committed since): the same tests on the same numbers.
+    /// [`Self::safe`] against the robots of [`Self::around_near`] (made for the same robot and
+    /// `from`, nobody having committed since): the same tests on the same numbers, one neighbour
+    /// query for all the moves from one place. It asks first `near[*last]`, the robot that made
+    /// the last move tested unsafe (`*last` is set to whichever does now): the same answer, since
+    /// the test of each robot depends on nothing else, and moves from one place in a crowd are
+    /// mostly stopped by the same neighbour.
     pub(crate) fn safe_near(
         &self,
         from: Point,
@@ -130,14 +164,13 @@ impl StepView<'_> {
         if from == to {
             return self.clear_of_blocks(from, to, 1);
         }
-        if from.distance(to) > self.reach + 1e-9 || !self.ws.segment_free(from, to) {
+        let Some(len) = self.move_len(from, to) else {
             return false;
-        }
-        let len = from.distance(to) + 1e-6;
+        };
         // `hits`, on the numbers read before.
-        let still = (self.sep + len) * (self.sep + len);
+        let reach = self.sep + len;
         let hit = |n: &Near| {
-            (n.then.is_some() || n.d2 <= still) && self.too_close_at(n.at, n.then, from, to)
+            within_bound(n.d2, reach, n.moved) && self.too_close_at(n.at, n.then, from, to)
         };
         if near.get(*last).is_some_and(hit) {
             return false;
@@ -151,47 +184,10 @@ impl StepView<'_> {
         }
     }
 
-    /// [`Self::safe`] against the robots of [`Self::around`] (made for the same robot and `from`):
-    /// the same answer, one neighbour query for all the moves from one place.
-    pub fn safe_among(&self, from: Point, to: Point, around: &[usize]) -> bool {
-        self.safe_among_from(from, to, around, &mut 0)
-    }
-
-    /// [`Self::safe_among`] asking first `around[*last]`, the robot that made the last move
-    /// tested unsafe (`*last` is set to whichever does now): the same answer, since the test
-    /// of each robot depends on nothing else. Moves from one place in a crowd are mostly stopped
-    /// by the same neighbour, which the plain scan met only after the robots before it.
-    pub fn safe_among_from(
-        &self,
-        from: Point,
-        to: Point,
-        around: &[usize],
-        last: &mut usize,
-    ) -> bool {
-        if from == to {
-            return self.clear_of_blocks(from, to, 1);
-        }
-        if from.distance(to) > self.reach + 1e-9 || !self.ws.segment_free(from, to) {
-            return false;
-        }
-        let len = from.distance(to) + 1e-6;
-        if around
-            .get(*last)
-            .is_some_and(|&j| self.hits(j, from, to, len))
-        {
-            return false;
-        }
-        match around.iter().position(|&j| self.hits(j, from, to, len)) {
-            Some(k) => {
-                *last = k;
-                false
-            }
-            None => self.clear_of_blocks(from, to, 1),
-        }
-    }
-
     /// Whether the move `from`→`to` comes closer than the separation to robot `j`: to its
-    /// committed move, or, while it is still to decide, to where it stands.
+    /// committed move, or, while it is still to decide, to where it stands. (The step asks
+    /// [`Self::hits`]; this is its oracle in the tests.)
+    #[cfg(test)]
     pub fn too_close(&self, j: usize, from: Point, to: Point) -> bool {
         self.too_close_at(self.pos[j], self.committed[j], from, to)
     }
@@ -262,12 +258,29 @@ impl StepView<'_> {
     }
 }
 
+/// Whether a robot `d2` (squared) from a move's start that moves `moved` this step may come
+/// within the separation of that move: `reach` is the separation and the move's length (with its
+/// slack). See [`StepView::hits`].
+#[inline]
+fn within_bound(d2: f64, reach: f64, moved: f64) -> bool {
+    let r = reach + moved;
+    d2 <= r * r
+}
+
+/// How far a robot at `at` moves this step: its committed move's length, 0 while it is still to
+/// decide (it stands still; `reach + 0.0` is `reach` exactly, the bound the safety test had).
+#[inline]
+fn moved(at: Point, then: Option<Point>) -> f64 {
+    then.map_or(0.0, |nj| nj.distance(at))
+}
+
 /// A robot near a move's start, as [`StepView::around_near`] read it.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Near {
     at: Point,
     then: Option<Point>,
     d2: f64,
+    moved: f64,
 }
 
 /// The buffers of one decision's neighbour queries, kept from one decision to the next.
@@ -427,6 +440,60 @@ mod tests {
         }
     }
 
+    /// `hits`' bound on a committed robot (its distance less both moves' lengths) leaves out no
+    /// robot `too_close` finds where it is tightest: head-on, each robot a hair either side of
+    /// the separation at the end of the step, for moves of every length up to the speed limit.
+    #[test]
+    fn hits_bound_keeps_a_head_on_robot_at_the_separation() {
+        let sc = crate::Scenario::paper();
+        let ws = Workspace::new(&sc.world);
+        let (sep, reach) = (1.0, ws.max_step());
+        let index = BlockIndex::new(Point::ZERO, Point::splat(8.0));
+        let future = vec![Vec::new(), Vec::new()];
+        let mut found = 0;
+        for k in 0..=20 {
+            let (l, m) = (
+                reach * f64::from(k) / 20.0,
+                reach * f64::from(20 - k) / 20.0,
+            );
+            for gap in [-1e-6, -1e-8, -2e-9, 0.0, 1e-12, 1e-8, 1e-6] {
+                let (from, to) = (Point::new(1.0, 4.0), Point::new(1.0 + l, 4.0));
+                let at = Point::new(1.0 + l + m + sep + gap, 4.0);
+                let pos = vec![from, at];
+                let committed = vec![None, Some(at - Point::new(m, 0.0))];
+                let mut hash = SpatialHash::new(sep + 2.0 * reach, Point::ZERO, Point::splat(8.0));
+                hash.rebuild(&pos);
+                let view = StepView {
+                    ws: &ws,
+                    sep,
+                    clear: 0.0,
+                    pos: &pos,
+                    committed: &committed,
+                    hash: &hash,
+                    future: &future,
+                    half: &[],
+                    near_blocks: &index,
+                    reach,
+                    dodges: &[],
+                };
+                let plain = view.too_close(1, from, to);
+                found += usize::from(plain);
+                assert_eq!(
+                    view.hits(1, from, to, l + 1e-6),
+                    plain,
+                    "l {l} m {m} gap {gap}"
+                );
+                let (mut ids, mut near) = (Vec::new(), Vec::new());
+                view.around_near(0, from, (&mut ids, &mut near));
+                assert_eq!(
+                    view.safe_near(from, to, &near, &mut 0),
+                    view.safe(0, from, to)
+                );
+            }
+        }
+        assert!(found > 0, "some robot is too close");
+    }
+
     /// `hits`, the safety test's bound before `too_close`, leaves out no robot that
     /// `too_close` finds: the pushes ask it instead of `too_close`, with the same blockers.
     #[test]
@@ -481,7 +548,6 @@ mod tests {
                 }
                 for to in [to, from, from + (to - from) * 1.5] {
                     let plain = view.safe(0, from, to);
-                    assert_eq!(view.safe_among(from, to, &ids), plain);
                     assert_eq!(view.safe_near(from, to, &near, &mut last), plain);
                 }
             }
