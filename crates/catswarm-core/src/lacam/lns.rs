@@ -205,6 +205,57 @@ pub(super) fn configs(table: &Reservations<'_>) -> Vec<Vec<Node>> {
 /// Every move an edge (or a wait) and every pair of moves keeping the rule, at every step; among
 /// blocks, every move one the table allows.
 pub(super) fn valid(table: &Reservations<'_>, blocks: Option<AmongBlocks<'_>>) -> bool {
+    if table.g.node_rule && blocks.is_none() {
+        let fast = valid_by_nodes(table);
+        debug_assert_eq!(fast, valid_by_scan(table, blocks));
+        return fast;
+    }
+    valid_by_scan(table, blocks)
+}
+
+/// [`valid`] under MAPF's rule ([`Graph::node_rule`]) without blocks, read from the paths alone:
+/// at every step each robot on a node of its own, each move an edge or a wait, no two robots
+/// trading places. One pass over the robots a step, where the scan asks the table around every
+/// robot: on Berlin_1_256 × 1,000 (443 steps) the scan took 0.9 s under load, more than
+/// following the plan, and it runs after the refinement's stop (issue 10, session 9).
+fn valid_by_nodes(table: &Reservations<'_>) -> bool {
+    let g = table.g;
+    let n = table.paths.len() as u32;
+    let len = table.paths.iter().map(Vec::len).max().unwrap_or(1) as u32;
+    let mut now = vec![NONE; g.ws.len()];
+    let mut next = vec![NONE; g.ws.len()];
+    for i in 0..n {
+        let v = table.node(i, 0) as usize;
+        if now[v] != NONE {
+            return false;
+        }
+        now[v] = i;
+    }
+    for t in 0..len.saturating_sub(1) {
+        for i in 0..n {
+            let (u, v) = (table.node(i, t), table.node(i, t + 1));
+            if next[v as usize] != NONE || (u != v && !g.neighbors(u).contains(&v)) {
+                return false;
+            }
+            next[v as usize] = i;
+        }
+        for i in 0..n {
+            let (u, v) = (table.node(i, t), table.node(i, t + 1));
+            let j = now[v as usize];
+            if u != v && j != NONE && table.node(j, t + 1) == u {
+                return false;
+            }
+        }
+        for i in 0..n {
+            now[table.node(i, t) as usize] = NONE;
+        }
+        std::mem::swap(&mut now, &mut next);
+    }
+    true
+}
+
+/// [`valid`] by asking, for every robot at every step, every robot within reach.
+fn valid_by_scan(table: &Reservations<'_>, blocks: Option<AmongBlocks<'_>>) -> bool {
     let g = table.g;
     let len = table.paths.iter().map(Vec::len).max().unwrap_or(1) as u32;
     (0..len.saturating_sub(1)).all(|t| {
@@ -526,6 +577,44 @@ impl Open {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The refined plan's final check by nodes (MAPF's rule, separation 0.7 with four moves)
+    /// answers what the scan around every robot does: a joint plan and a robot following another
+    /// pass; a swap, two robots ending on one node, a move that is no edge, two starting on one
+    /// node fail.
+    #[test]
+    fn the_final_check_by_nodes_answers_what_the_scan_does() {
+        let ws = crate::workspace::Workspace::with_moves(&crate::Scenario::paper().world, 4);
+        let g = Graph::new(&ws, 0.7);
+        assert!(g.node_rule);
+        let check = |paths: &[Vec<u32>]| {
+            let mut t = Reservations::new(&g, paths.len());
+            for (i, p) in paths.iter().enumerate() {
+                t.insert(i as u32, p.clone());
+            }
+            let fast = valid_by_nodes(&t);
+            assert_eq!(fast, valid_by_scan(&t, None), "{paths:?}");
+            fast
+        };
+        let (_, plan) = super::super::reserve::tests::joint_plan(&ws, 40, 7, 0.7);
+        let paths: Vec<Vec<u32>> = (0..plan[0].len())
+            .map(|i| plan.iter().map(|c| c[i] as u32).collect())
+            .collect();
+        assert!(check(&paths));
+        // A crossing `b` with neighbours `a`, `c`, `d`, and a node `far` two steps or more away.
+        let b = (0..ws.len() as u32)
+            .find(|&v| g.neighbors(v).len() >= 3)
+            .unwrap();
+        let (a, c, d) = (g.neighbors(b)[0], g.neighbors(b)[1], g.neighbors(b)[2]);
+        let far = (0..ws.len() as u32)
+            .find(|&v| v != b && ws.free.data[v as usize] && !g.neighbors(b).contains(&v))
+            .unwrap();
+        assert!(check(&[vec![a, b], vec![b, d]]), "following");
+        assert!(!check(&[vec![a, b], vec![b, a]]), "a swap");
+        assert!(!check(&[vec![a, b], vec![c, b]]), "one node");
+        assert!(!check(&[vec![b, far], vec![a, a]]), "no edge");
+        assert!(!check(&[vec![b, a], vec![b, c]]), "one start");
+    }
 
     /// The packed open list pops what the tuple pops, in the same order (ties of `f` to the
     /// later step, then to the lower node), for entries up to the packing's bounds.

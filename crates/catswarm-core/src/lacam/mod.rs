@@ -184,6 +184,26 @@ impl<'w> Fleet<'w> {
             .collect()
     }
 
+    /// Whether moves conflict only by a shared node or a swap (MAPF's rule,
+    /// [`Graph::node_rule`]: separation 0.7 with four moves), so that a static plan's refinement
+    /// checks its result in one pass over the robots a step.
+    pub fn checks_by_node(&self) -> bool {
+        self.g.node_rule
+    }
+
+    /// Whether the first plan from `starts`, of sum of costs `cost`, is within
+    /// [`RETRY_EXCESS`] of the lower bound (the robots' distances summed): then retries with other
+    /// draws cannot win more than that, and the refinement gets their time. On Berlin_1_256 ×
+    /// 1,000 (first plans 1.4% above the bound) six retries ended within 0.2% of the first plan,
+    /// all dearer, and took 2 s of the 10 (issue 10, session 9); on warehouse-10-20-10-2-1 and
+    /// den312d, twice the bound, they win 4–10%.
+    fn near_the_bound(&self, starts: &[Node], cost: u64) -> bool {
+        let lb: u64 = (0..starts.len())
+            .map(|i| self.dist[i][starts[i]] as u64)
+            .sum();
+        cost * 100 <= lb * (100 + RETRY_EXCESS)
+    }
+
     /// The robots' goals.
     pub fn goals(&self) -> &[Node] {
         &self.goals
@@ -369,7 +389,9 @@ impl<'w> Fleet<'w> {
         let mut spent: u64 = 0;
         // Scattered once for all the retries: the paths depend on the starts alone. Under a
         // deadline the scattering may take a third of the search's time (then the robots not
-        // reached get no path: PIBT chooses for them as without).
+        // reached get no path: PIBT chooses for them as without). Half of it (LaCAM3 gives it
+        // half of all the time left) let Berlin_1_256 × 1,000's first search run out of time
+        // under load (issue 10, session 9).
         let c: Vec<u32> = starts.iter().map(|&v| v as u32).collect();
         let until = budget.deadline.map(|d| {
             let now = std::time::Instant::now();
@@ -394,9 +416,17 @@ impl<'w> Fleet<'w> {
         // spread by a few percent: search again with other draws, within a small share of the
         // budget, and keep the cheapest plan. Each retry gets at most what the first one spent.
         let once = spent;
-        let retries = budget.retries.min(RETRIES) as u64;
-        let cap = spent + (retries * once).min(RETRY_BUDGET);
         let mut best_cost = cost(&best, goals);
+        // Among blocks and off MAPF's rule as before: the new rules are measured on static
+        // searches at separation 0.7 only.
+        let large = among.is_none() && self.g.node_rule && starts.len() >= RETRY_LARGE;
+        let retries = if large && self.near_the_bound(starts, best_cost) {
+            0
+        } else {
+            budget.retries.min(RETRIES) as u64
+        };
+        let (slack, all) = retry_room(large, once);
+        let cap = spent + (retries * once).min(all);
         *found = Some(FirstPlan {
             at: std::time::Instant::now(),
             cost: best_cost,
@@ -406,7 +436,7 @@ impl<'w> Fleet<'w> {
                 break;
             }
             let retry = Budget {
-                robot_moves: spent + once,
+                robot_moves: (spent + once + slack).min(budget.robot_moves),
                 ..budget
             };
             let with = (among, spread, None);
@@ -451,6 +481,35 @@ const NEAR_STEPS: usize = 4;
 pub const RETRIES: usize = 8;
 /// Robot moves all retries of one solve may spend together.
 pub const RETRY_BUDGET: u64 = 1_000_000;
+
+/// Robots from which, without blocks and under MAPF's rule ([`Graph::node_rule`]), a retry may spend a third more than the first search
+/// ([`RETRY_SLACK`]), all the retries together [`RETRY_BUDGET_LARGE`], and a first plan near the
+/// lower bound is not retried ([`RETRY_EXCESS`]).
+pub const RETRY_LARGE: usize = 500;
+/// A retry of a large fleet may spend the first search's moves and `1 / RETRY_SLACK` of them
+/// more. A search of hundreds of robots hardly backtracks (warehouse-10-20-10-2-1 × 1,000: 433
+/// configurations for a plan 386 steps long), so a retry held to the first one's moves failed as
+/// soon as its plan was a step longer: on warehouse × 1,000 and Berlin_1_256 × 1,000 no retry
+/// ever ended (issue 10, session 9). With a third more they end, and on warehouse × 1,000 their
+/// plans spread by 4–7% (random-4: first plan 168,235, a retry's 156,835).
+pub const RETRY_SLACK: u64 = 3;
+/// Robot moves all retries of one solve of a large fleet may spend together (about four retries of
+/// 1,000 robots over 450 steps).
+pub const RETRY_BUDGET_LARGE: u64 = 2_500_000;
+
+/// Percent above the lower bound within which a large fleet's first plan is not retried
+/// ([`Fleet::near_the_bound`]).
+pub const RETRY_EXCESS: u64 = 5;
+
+/// A retry's moves beyond the first search's `once`, and all the retries' moves, for a static
+/// search of a `large` fleet ([`RETRY_LARGE`] robots or more) or any other.
+fn retry_room(large: bool, once: u64) -> (u64, u64) {
+    if large {
+        (once / RETRY_SLACK, RETRY_BUDGET_LARGE)
+    } else {
+        (0, RETRY_BUDGET)
+    }
+}
 
 /// A plan's sum of costs as the report counts it: each robot's arrival, the first step from
 /// which it stays on its goal.
@@ -882,4 +941,18 @@ fn backtrack(visits: &[Visit], mut at: u32) -> Vec<Vec<Node>> {
     }
     out.reverse();
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A retry of a large fleet may spend a third more than the first search (held to the same
+    /// moves, no retry of warehouse-10-20-10-2-1 × 1,000 ever ended), with more for all the
+    /// retries; a smaller fleet's retries are as before.
+    #[test]
+    fn a_retry_of_a_large_fleet_may_spend_more_than_the_first_search() {
+        assert_eq!(retry_room(false, 90_000), (0, RETRY_BUDGET));
+        assert_eq!(retry_room(true, 450_000), (150_000, RETRY_BUDGET_LARGE));
+    }
 }

@@ -57,19 +57,26 @@ pub(crate) const REFINE_SHARE: f64 = 0.7;
 /// from a den312d run whose figure included the reactive layer: then 1,000 robots × 300 steps
 /// left no time to refine at a 10 s limit.)
 pub(crate) const FOLLOW_SECONDS: f64 = 6e-6;
+/// [`FOLLOW_SECONDS`] under MAPF's rule ([`lacam::Fleet::checks_by_node`]), where the refined
+/// plan's final check is one pass over the robots a step: measured (issue 10, session 9, load
+/// about 7) 0.2–0.4 µs a robot-step to follow the plan on warehouse-10-20-10-2-1 and Berlin_1_256
+/// × 1,000, so this is five to ten times that (under load 11–16 those runs ended 0.3–0.6 s
+/// before a 10 s deadline with half of it). With the 6 µs the refinement of those stopped with
+/// 4.5–6.7 s of a 10 s limit left unused; the general rule's check still scans the robots
+/// around each (about 2 µs a robot-step under load), so it keeps [`FOLLOW_SECONDS`].
+pub(crate) const FOLLOW_SECONDS_BY_NODE: f64 = 2e-6;
 
-/// The refinement's budget for a plan of `robots` over `steps`: see [`REFINE_PER_ROBOT`] and
-/// [`FOLLOW_SECONDS`].
+/// The refinement's budget for a plan of `robots` over `steps`, each robot-step to be followed
+/// in `follow` seconds: see [`REFINE_PER_ROBOT`] and [`FOLLOW_SECONDS`].
 fn refine_budget(
-    robots: usize,
-    steps: usize,
+    (robots, steps): (usize, usize),
+    follow: f64,
     deadline: Option<std::time::Instant>,
 ) -> lacam::Refine {
     let now = std::time::Instant::now();
     match deadline {
         Some(d) => {
-            let follow =
-                std::time::Duration::from_secs_f64(2.0 * FOLLOW_SECONDS * (robots * steps) as f64);
+            let follow = std::time::Duration::from_secs_f64(2.0 * follow * (robots * steps) as f64);
             let share = now + d.saturating_duration_since(now).mul_f64(REFINE_SHARE);
             lacam::Refine {
                 expansions: u64::MAX,
@@ -80,6 +87,17 @@ fn refine_budget(
             expansions: (REFINE_PER_ROBOT * robots as u64).min(REFINE_EXPANSIONS),
             stop: None,
         },
+    }
+}
+
+/// Seconds to leave per robot-step of a static plan for the run to follow it after the
+/// refinement: [`FOLLOW_SECONDS_BY_NODE`] where the refined plan is checked by node, else
+/// [`FOLLOW_SECONDS`].
+fn follow_seconds(fleet: &Fleet<'_>) -> f64 {
+    if fleet.checks_by_node() {
+        FOLLOW_SECONDS_BY_NODE
+    } else {
+        FOLLOW_SECONDS
     }
 }
 
@@ -269,7 +287,7 @@ impl<'w> Planner<'w> {
             let (better, done) = fleet.refine(
                 std::mem::take(plan),
                 seed,
-                refine_budget(starts.len(), steps, deadline),
+                refine_budget((starts.len(), steps), follow_seconds(fleet), deadline),
             );
             *plan = better;
             // Only a plan from the run's start (step 1 is the first move) is the run's first
@@ -627,4 +645,31 @@ fn followable(plan: &[Vec<Node>], at: usize, table: &BlockTable) -> bool {
             .zip(&plan[at + s])
             .all(|(&a, &b)| table.allowed(s, a as u32, b as u32))
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::Duration;
+
+    /// Under MAPF's rule the refinement of 1,000 robots' plan of 450 steps, 10 s before the
+    /// deadline, runs to its share of the time (7 s), not to a reserve for following the plan
+    /// larger than following takes (at the general rule's 6 µs it stopped after 4.6 s, and runs
+    /// ended with half of the limit unused); the general rule keeps that reserve.
+    #[test]
+    fn a_large_fleets_refinement_under_mapfs_rule_runs_to_its_share_of_the_time() {
+        let now = Instant::now();
+        let deadline = now + Duration::from_secs(10);
+        let stop = |follow| {
+            let b = refine_budget((1_000, 450), follow, Some(deadline));
+            b.stop.unwrap().saturating_duration_since(now).as_secs_f64()
+        };
+        let by_node = stop(FOLLOW_SECONDS_BY_NODE);
+        assert!((6.95..=7.05).contains(&by_node), "{by_node}");
+        let general = stop(FOLLOW_SECONDS);
+        assert!((4.5..=4.7).contains(&general), "{general}");
+        // Without a deadline the budget is the expansions alone, as before.
+        let b = refine_budget((1_000, 450), FOLLOW_SECONDS_BY_NODE, None);
+        assert_eq!((b.expansions, b.stop), (REFINE_PER_ROBOT * 1_000, None));
+    }
 }
