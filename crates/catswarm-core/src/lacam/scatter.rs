@@ -52,7 +52,7 @@ impl Scatter {
             .unwrap_or(0) as usize
             + MARGIN as usize
             + 2;
-        let mut table = Collisions::new(g.ws.len(), horizon);
+        let mut table = Collisions::new(n, g.ws.len(), horizon);
         let mut paths: Vec<Vec<u32>> = vec![Vec::new(); n];
         let mut search = Search::new(g.ws.len());
         let mut last = u64::MAX;
@@ -168,12 +168,14 @@ struct Collisions {
     rest: Vec<Vec<u32>>,
 }
 
-/// Node × step entries below which the table of robots entering nodes is a plain array (32 × 32
-/// or warehouse-10-20-10-2-1 at a few hundred steps; not Berlin_1_256's 65,536 nodes).
-const DENSE_ENTRIES: usize = 8 << 20;
+/// Node × step entries below which the table of robots entering nodes is a plain array of 16-bit
+/// counts (at most one robot enters a node a step per robot: fewer than 65,536 robots). 32 M: 64
+/// MB, Berlin_1_256 (65,536 nodes) at 450 steps; its hash map took a third of the scattering's
+/// time there, the scattering 15% of a 10 s run (issue 10, session 9).
+const DENSE_ENTRIES: usize = 32 << 20;
 
 enum Entries {
-    Dense { nodes: usize, count: Vec<u32> },
+    Dense { nodes: usize, count: Vec<u16> },
     Keyed(FxMap<u64, u32>),
 }
 
@@ -183,31 +185,32 @@ impl Entries {
         match self {
             Entries::Dense { nodes, count } => count
                 .get(t as usize * nodes + v as usize)
-                .copied()
-                .unwrap_or(0),
+                .map_or(0, |&c| c as u32),
             Entries::Keyed(m) => m.get(&node_key(t, v)).copied().unwrap_or(0),
         }
     }
 
     fn bump(&mut self, t: u32, v: u32, by: i32) {
-        let c = match self {
+        match self {
             Entries::Dense { nodes, count } => {
                 let k = t as usize * *nodes + v as usize;
                 if k >= count.len() {
                     count.resize(k + 1, 0);
                 }
-                &mut count[k]
+                count[k] = count[k].wrapping_add_signed(by as i16);
             }
-            Entries::Keyed(m) => m.entry(node_key(t, v)).or_insert(0),
-        };
-        *c = c.wrapping_add_signed(by);
+            Entries::Keyed(m) => {
+                let c = m.entry(node_key(t, v)).or_insert(0);
+                *c = c.wrapping_add_signed(by);
+            }
+        }
     }
 }
 
 impl Collisions {
-    /// An empty table for paths on `nodes` nodes of at most `horizon` steps.
-    fn new(nodes: usize, horizon: usize) -> Collisions {
-        let at = if nodes.saturating_mul(horizon) <= DENSE_ENTRIES {
+    /// An empty table for the paths of `robots` on `nodes` nodes of at most `horizon` steps.
+    fn new(robots: usize, nodes: usize, horizon: usize) -> Collisions {
+        let at = if nodes.saturating_mul(horizon) <= DENSE_ENTRIES && robots <= u16::MAX as usize {
             Entries::Dense {
                 nodes,
                 count: vec![0; nodes * horizon],
@@ -276,4 +279,48 @@ fn node_key(t: u32, v: u32) -> u64 {
 
 fn move_key(t: u32, from: u32, to: u32) -> u64 {
     ((t as u64) << 44) ^ ((from as u64) << 22) ^ to as u64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// The dense table of 16-bit counts and the keyed one count the same collisions, for every
+    /// move at every step, with paths enrolled and some taken out again (the keyed table is the
+    /// one of 65,536 robots or more).
+    #[test]
+    fn the_dense_and_the_keyed_table_count_the_same_collisions() {
+        let (nodes, horizon) = (30, 12);
+        let mut dense = Collisions::new(100, nodes, horizon);
+        let mut keyed = Collisions::new(1 << 16, nodes, horizon);
+        assert!(matches!(dense.at, Entries::Dense { .. }));
+        assert!(matches!(keyed.at, Entries::Keyed(_)));
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let paths: Vec<Vec<u32>> = (0..60)
+            .map(|_| {
+                let len = rng.gen_range(1..horizon);
+                (0..len).map(|_| rng.gen_range(0..nodes as u32)).collect()
+            })
+            .collect();
+        for (k, p) in paths.iter().enumerate() {
+            for table in [&mut dense, &mut keyed] {
+                table.enroll(p, 1);
+                if k % 3 == 0 {
+                    table.enroll(&paths[k / 2], -1);
+                    table.enroll(&paths[k / 2], 1);
+                }
+            }
+        }
+        for t in 0..horizon as u32 {
+            for from in 0..nodes as u32 {
+                for to in 0..nodes as u32 {
+                    assert_eq!(dense.cost(from, to, t), keyed.cost(from, to, t));
+                }
+            }
+        }
+        let along = |c: &Collisions| paths.iter().map(|p| c.along(p)).sum::<u64>();
+        assert!(along(&dense) > 0);
+        assert_eq!(along(&dense), along(&keyed));
+    }
 }
