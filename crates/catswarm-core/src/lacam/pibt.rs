@@ -281,9 +281,11 @@ impl<'g> Pibt<'g> {
     }
 
     /// Whether the search should count the steps each robot stands still for this generator
-    /// ([`Self::stays`]): robots as wide as a cell, without blocks.
+    /// ([`Self::stays`]): robots as wide as a cell on a 4-move grid, without blocks. (With 8
+    /// moves a neighbour may be as near as the robot's own node, and stepping aside to it cost
+    /// the maze most of its robots: maze-32-32-2 × 100 at 1.0, scen 1, 97 → 31 home.)
     pub fn counts_stays(&self) -> bool {
-        self.g.straight_only && self.blocks.is_none()
+        self.g.straight_only && self.g.ws.moves() == 4 && self.blocks.is_none()
     }
 
     /// Whether robot `i` has stood still off its goal long enough to step aside to a free node
