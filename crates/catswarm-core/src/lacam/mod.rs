@@ -638,11 +638,7 @@ fn search(
         grow(&mut constraints, v, c, g, table, &mut rng);
         fixed_by(&constraints, c, &mut fixed);
         untie::fix(local, &visits[top as usize].config, &mut fixed);
-        let config = visits[top as usize].config.clone();
-        let order = std::mem::take(&mut visits[top as usize].order);
-        let depth = visits[top as usize].depth;
-        pibt.step = depth as usize + 1;
-        pibt.stays.clone_from(&visits[top as usize].stays);
+        let (config, order, depth) = expand(&mut pibt, &mut visits[top as usize]);
         // Among blocks one draw: the searches there are many and short (a step's safe plan).
         let draws = if table.is_some() { 1 } else { fleet.draws };
         let (next, made) = monte_carlo::best_of(
@@ -688,6 +684,15 @@ fn search(
         open.push(id);
     }
     near.map_or(Outcome::NoPlan, |n| n.exhausted(&visits))
+}
+
+/// What the generator needs of the visit `v` it expands from: its configuration, its order
+/// (taken, and put back after the draws), its depth; the generator is set to its next step and
+/// to the steps each robot has stood still there.
+fn expand(pibt: &mut Pibt<'_>, v: &mut Visit) -> (Rc<[u32]>, Vec<u32>, u32) {
+    pibt.step = v.depth as usize + 1;
+    pibt.stays.clone_from(&v.stays);
+    (v.config.clone(), std::mem::take(&mut v.order), v.depth)
 }
 
 /// The configuration generator of a search: among the blocks (with the escapes planned from
