@@ -39,10 +39,12 @@ pub struct BlockTable {
     /// Bit `s` set: a robot on the node `s` steps ahead cannot stay clear of the blocks up to the
     /// horizon, whatever it does (alone on the grid).
     doomed: Vec<u64>,
-    /// `hits[s * nodes + n]`, for a node doomed `s` steps ahead: the fewest moves a block's sweep
+    /// `hits[slot * nodes + n]`, for a node doomed `s` steps ahead (step `s` in slot
+    /// `(hits_head + s) % slots`, so that a shift moves no row): the fewest moves a block's sweep
     /// cuts on any way from it up to the horizon, a lone robot's (see [`Self::hits_ahead`]);
-    /// left stale elsewhere, where it is 0.
+    /// left stale elsewhere.
     hits: Vec<u8>,
+    hits_head: usize,
     /// Whether a doomed robot may cross a block's path for fewer hits ahead ([`Self::allowed`],
     /// and PIBT's order): on unless [`Self::set_crossing`] turns it off.
     crossing: bool,
@@ -85,6 +87,7 @@ impl BlockTable {
             near: vec![0; ws.len()],
             doomed: vec![0; ws.len()],
             hits: vec![0; horizon.max(1) * ws.len()],
+            hits_head: 0,
             crossing: true,
             memo: Vec::new(),
             open: (0..ws.len())
@@ -116,6 +119,7 @@ impl BlockTable {
             self.masks[base + n as usize] = 0;
         }
         self.head = (self.head + 1) % self.slots;
+        self.hits_head = (self.hits_head + 1) % self.slots;
         for b in &mut self.near {
             *b >>= 1;
         }
@@ -245,6 +249,7 @@ impl BlockTable {
             self.doomed[v as usize] = 0;
         }
         let h = self.horizon();
+        let mut settled = None;
         for s in (0..h).rev() {
             let mut same = true;
             for (k, &v) in band.iter().enumerate() {
@@ -275,19 +280,34 @@ impl BlockTable {
                     let below = (1u64 << s) - 1;
                     self.doomed[v as usize] |= old[k] & below;
                 }
+                settled = Some(s);
                 break;
             }
         }
-        self.find_hits(ws, &band);
+        self.find_hits(ws, &band, settled);
+    }
+
+    /// The slot of step `s`'s row in `hits`.
+    #[inline]
+    fn hits_slot(&self, s: usize) -> usize {
+        (self.hits_head + s) % self.slots
     }
 
     /// [`Self::hits_ahead`] for every doomed node and step, backwards from the horizon: a doomed
     /// node's fewest is the least, over its moves, of the move's cut (0 or 1) and the fewest
     /// from where the move ends (0 where a robot is alive). Only doomed (node, step)s are
     /// written; the band holds every doomed node.
-    fn find_hits(&mut self, ws: &Workspace, band: &[u32]) {
-        let (n, nx) = (self.near.len(), self.nx as i64);
-        for s in (0..self.horizon()).rev() {
+    ///
+    /// After a shift whose doomed nodes came out as the old ones moved on from step `settled`
+    /// down, a row that comes out as the old one (its slot still holds the old step `s + 1`)
+    /// at such a step, below the old horizon, leaves every row under it as it was: their
+    /// inputs (cuts, doomed nodes, the row above) are the old ones. The walk stops there, as
+    /// [`Self::find_doomed`]'s does.
+    fn find_hits(&mut self, ws: &Workspace, band: &[u32], settled: Option<usize>) {
+        let (n, nx, h) = (self.near.len(), self.nx as i64, self.horizon());
+        for s in (0..h).rev() {
+            let check = settled.is_some_and(|s0| s <= s0 && s + 1 < h);
+            let mut same = true;
             for &v in band {
                 if self.doomed[v as usize] & (1 << s) == 0 {
                     continue;
@@ -305,7 +325,13 @@ impl BlockTable {
                     })
                     .min()
                     .unwrap_or(1);
-                self.hits[s * n + v as usize] = best.min(u8::MAX as u32) as u8;
+                let at = self.hits_slot(s) * n + v as usize;
+                let best = best.min(u8::MAX as u32) as u8;
+                same &= !check || self.hits[at] == best;
+                self.hits[at] = best;
+            }
+            if check && same {
+                break;
             }
         }
     }
@@ -370,7 +396,7 @@ impl BlockTable {
         if self.alive(s, n) {
             0
         } else {
-            u32::from(self.hits[s * self.near.len() + n as usize])
+            u32::from(self.hits[self.hits_slot(s) * self.near.len() + n as usize])
         }
     }
 
