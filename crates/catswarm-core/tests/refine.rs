@@ -176,12 +176,9 @@ fn at_separation_one_the_refinement_lowers_random_32_32_10_with_200_robots_by_a_
 /// knot is long (its robots wait while other knots are untied: some 1,400 steps) and the
 /// space-time A* hit its expansion cap on most robots there (`catswarm run`, scen 1: 58,083 →
 /// 45,740 in 1.25 M expansions). Over safe intervals a wait is one transition: the refinement
-/// cuts the sum of costs by at least two fifths (issue 10, session 8: 58,083 → 22,156; since
-/// session 9, whose robots step aside once stuck, the first plan is cheaper: 38,878 → 21,997
-/// here, where the space-time A* took a fifth).
+/// at least halves the sum of costs (issue 10, session 8: 58,083 → 22,156).
 #[test]
-fn at_separation_one_the_refinement_cuts_an_untied_warehouse_plan_by_two_fifths_over_safe_intervals(
-) {
+fn at_separation_one_the_refinement_halves_an_untied_warehouse_plan_over_safe_intervals() {
     let sc = on_map("warehouse-10-20-10-2-1", 250, 4, 1.0);
     let ws = Workspace::for_scenario(&sc);
     let (starts, goals) = nodes(&ws, &sc);
@@ -206,5 +203,5 @@ fn at_separation_one_the_refinement_cuts_an_untied_warehouse_plan_by_two_fifths_
     );
     assert_eq!(better.last().map(Vec::as_slice), Some(&goals[..]));
     assert_safe(&ws, &better, 1.0);
-    assert!(after * 10 <= before * 6, "{before} -> {after}");
+    assert!(after * 2 <= before, "{before} -> {after}");
 }

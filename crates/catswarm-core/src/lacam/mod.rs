@@ -112,9 +112,6 @@ struct Visit {
     tree: VecDeque<u32>,
     /// Constraints tried from here that gave no configuration.
     fails: u32,
-    /// Robots as wide as a cell, without blocks: the steps each robot has stood still off its
-    /// goal up to here (empty otherwise).
-    stays: Vec<u16>,
 }
 
 /// One constraint: robot `who` goes to `node`, on top of its parent's constraints.
@@ -604,8 +601,7 @@ fn search(
         None => fleet.first_priority(starts),
     };
     seen.insert(key(&start, 0), 0);
-    let first = (priority, Vec::new());
-    visits.push(visit(start, ROOT, 0, first, (table, pibt.escape, local)));
+    visits.push(visit(start, ROOT, 0, priority, (table, pibt.escape, local)));
     let mut open: Vec<u32> = vec![0];
     let mut fixed: Vec<(u32, u32)> = Vec::new();
     let mut rounds: u64 = 0;
@@ -638,7 +634,10 @@ fn search(
         grow(&mut constraints, v, c, g, table, &mut rng);
         fixed_by(&constraints, c, &mut fixed);
         untie::fix(local, &visits[top as usize].config, &mut fixed);
-        let (config, order, depth) = expand(&mut pibt, &mut visits[top as usize]);
+        let config = visits[top as usize].config.clone();
+        let order = std::mem::take(&mut visits[top as usize].order);
+        let depth = visits[top as usize].depth;
+        pibt.step = depth as usize + 1;
         // Among blocks one draw: the searches there are many and short (a step's safe plan).
         let draws = if table.is_some() { 1 } else { fleet.draws };
         let (next, made) = monte_carlo::best_of(
@@ -668,7 +667,6 @@ fn search(
             continue;
         }
         let priority = child_priority(&visits[top as usize].priority, &next, &goal);
-        let stays = child_stays(&pibt, &visits[top as usize], &next, &goal);
         let id = visits.len() as u32;
         if let Some(near) = near.as_mut() {
             near.offer(&next, id, depth + 1, dist);
@@ -677,22 +675,13 @@ fn search(
             next,
             top,
             depth + 1,
-            (priority, stays),
+            priority,
             (table, pibt.escape, local),
         ));
         seen.insert(next_key, id);
         open.push(id);
     }
     near.map_or(Outcome::NoPlan, |n| n.exhausted(&visits))
-}
-
-/// What the generator needs of the visit `v` it expands from: its configuration, its order
-/// (taken, and put back after the draws), its depth; the generator is set to its next step and
-/// to the steps each robot has stood still there.
-fn expand(pibt: &mut Pibt<'_>, v: &mut Visit) -> (Rc<[u32]>, Vec<u32>, u32) {
-    pibt.step = v.depth as usize + 1;
-    pibt.stays.clone_from(&v.stays);
-    (v.config.clone(), std::mem::take(&mut v.order), v.depth)
 }
 
 /// The configuration generator of a search: among the blocks (with the escapes planned from
@@ -857,26 +846,6 @@ fn fixed_by(constraints: &[Constraint], c: u32, fixed: &mut Vec<(u32, u32)>) {
     }
 }
 
-/// A child's steps stood still off the goal ([`Visit::stays`]): one more for a robot that stays
-/// off its goal, none for the others; none counted unless `pibt` reads them
-/// ([`Pibt::counts_stays`]).
-fn child_stays(pibt: &Pibt<'_>, parent: &Visit, next: &[u32], goal: &[u32]) -> Vec<u16> {
-    if !pibt.counts_stays() {
-        return Vec::new();
-    }
-    (0..next.len())
-        .map(|i| {
-            let before = parent.stays.get(i).copied().unwrap_or(0);
-            let still = next[i] == parent.config[i] && next[i] != goal[i];
-            if still {
-                before.saturating_add(1)
-            } else {
-                0
-            }
-        })
-        .collect()
-}
-
 /// A child's priorities: a robot on its goal keeps only the fraction (its tie-break), every other
 /// robot gains one (PIBT's rule).
 fn child_priority(parent: &[f32], next: &[u32], goal: &[u32]) -> Vec<f32> {
@@ -894,7 +863,7 @@ fn visit(
     config: Rc<[u32]>,
     parent: u32,
     depth: u32,
-    (priority, stays): (Vec<f32>, Vec<u16>),
+    priority: Vec<f32>,
     (table, escape, local): (Option<&BlockTable>, &[Vec<u32>], Option<&untie::Local>),
 ) -> Visit {
     // Highest priority first, of equals the lower index: each robot's key packed above its
@@ -927,7 +896,6 @@ fn visit(
         order,
         tree: VecDeque::from([0]),
         fails: 0,
-        stays,
     }
 }
 

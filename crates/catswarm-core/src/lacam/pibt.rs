@@ -19,9 +19,6 @@ use super::table::BlockTable;
 const NONE: u32 = u32::MAX;
 /// Nodes a look-ahead along a train of robots to be pushed may visit.
 const FOLLOW_LOOKAHEAD: u32 = 64;
-/// Robots as wide as a cell: steps stood still off its goal after which a robot steps aside to a
-/// free node rather than stay once more (issue 10; measured on random-32-32-10 × 400 at 1.0).
-pub(crate) const STUCK: u16 = 4;
 /// PIBT passes again, late robots first, when one among blocks fails.
 const RETRIES_AMONG_BLOCKS: usize = 3;
 
@@ -45,9 +42,6 @@ pub(crate) struct Pibt<'g> {
     /// Among blocks: each threatened robot's escape from the search's start, node at each step
     /// (empty for the others; see [`super::escape`]): its next node on it is taken first.
     pub escape: &'g [Vec<u32>],
-    /// Robots as wide as a cell, without blocks: the steps each robot has stood still off its
-    /// goal before this configuration (empty: none counted).
-    pub stays: Vec<u16>,
 }
 
 impl<'g> Pibt<'g> {
@@ -65,7 +59,6 @@ impl<'g> Pibt<'g> {
             step: 1,
             soft: false,
             escape: &[],
-            stays: Vec::new(),
         }
     }
 
@@ -253,15 +246,9 @@ impl<'g> Pibt<'g> {
             // packed last: an unstable sort of the words gives the stable sort's order, in a
             // fraction of its instructions).
             let mut keyed = [0u64; 9];
-            let stuck = self.stuck(i);
             for (k, (slot, &v)) in keyed.iter_mut().zip(cands.iter()).enumerate() {
-                let mut occupied = occ[v as usize] != NONE && occ[v as usize] != i;
-                let mut dv = d[v as usize] as u64;
-                if stuck && v == here {
-                    dv += 1;
-                    occupied = true;
-                }
-                *slot = dv << 5 | (occupied as u64) << 4 | k as u64;
+                let occupied = occ[v as usize] != NONE && occ[v as usize] != i;
+                *slot = (d[v as usize] as u64) << 5 | (occupied as u64) << 4 | k as u64;
             }
             let keyed = &mut keyed[..cands.len()];
             keyed.sort_unstable();
@@ -278,21 +265,6 @@ impl<'g> Pibt<'g> {
             }
         }
         cands
-    }
-
-    /// Whether the search should count the steps each robot stands still for this generator
-    /// ([`Self::stays`]): robots as wide as a cell on a 4-move grid, without blocks. (With 8
-    /// moves a neighbour may be as near as the robot's own node, and stepping aside to it cost
-    /// the maze most of its robots: maze-32-32-2 × 100 at 1.0, scen 1, 97 → 31 home.)
-    pub fn counts_stays(&self) -> bool {
-        self.g.straight_only && self.g.ws.moves() == 4 && self.blocks.is_none()
-    }
-
-    /// Whether robot `i` has stood still off its goal long enough to step aside to a free node
-    /// rather than stay again.
-    #[inline]
-    fn stuck(&self, i: u32) -> bool {
-        self.stays.get(i as usize).is_some_and(|&k| k >= STUCK)
     }
 
     /// Robot `i` picks its next node; `pusher` is the robot that wants `i`'s node, `leave`: `i`
@@ -639,60 +611,5 @@ impl<'g> Pibt<'g> {
                             .conflict(a0, a1, self.cur[j as usize], self.next[j as usize])
                 })
         })
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::workspace::Workspace;
-    use rand::SeedableRng;
-
-    /// Robots as wide as a cell: robot 0 bound two nodes east, behind robot 1 resting on its
-    /// goal (deciding first, it stays). Robot 0 waits behind it, but once it has stood still
-    /// [`STUCK`] steps it steps aside to a free node instead (the way round), and the step it
-    /// takes is one the generator's own check accepts.
-    #[test]
-    fn at_separation_one_a_robot_stood_still_for_long_steps_aside_to_a_free_node() {
-        let ws = Workspace::with_moves(&crate::Scenario::paper().world, 4);
-        let g = Graph::new(&ws, 1.0);
-        assert!(g.straight_only);
-        let nx = ws.nx as u32;
-        let open = |v: u32| {
-            [
-                v,
-                v + 1,
-                v + 2,
-                v - 1,
-                v + nx,
-                v - nx,
-                v + 1 + nx,
-                v + 1 - nx,
-            ]
-            .iter()
-            .all(|&u| ws.free.data[u as usize])
-        };
-        let a = (nx + 1..ws.len() as u32 - nx - 2)
-            .find(|&v| open(v))
-            .expect("an open patch");
-        let (cur, goals) = ([a, a + 1], [a + 2, a + 1]);
-        let dist: Vec<Vec<u32>> = goals.iter().map(|&v| g.distances(v)).collect();
-        let mut pibt = Pibt::new(&g, &dist);
-        let mut rng = ChaCha8Rng::seed_from_u64(1);
-        for stood in 0..=STUCK {
-            pibt.stays = vec![stood, 0];
-            let next = pibt.generate(&cur, &[1, 0], &[], &mut rng).expect("valid");
-            assert_eq!(next[1], a + 1, "robot 1 rests on its goal");
-            if stood < STUCK {
-                assert_eq!(next[0], a, "after {stood} steps robot 0 still waits");
-            } else {
-                assert!(
-                    g.neighbors(a).contains(&next[0]) && next[0] != a + 1,
-                    "robot 0 steps aside: {} -> {}",
-                    a,
-                    next[0]
-                );
-            }
-        }
     }
 }
