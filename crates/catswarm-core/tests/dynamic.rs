@@ -595,19 +595,29 @@ fn the_fewest_hits_ahead_of_a_trapped_robot_are_what_brute_force_finds() {
     );
 }
 
+/// The random map with 50 robots among 20 blocks, its table over 12 steps (clearance 0.5), and
+/// the nodes a lone robot is doomed on now: the trapped robots' tests below.
+fn trapped_on_random_map() -> (Scenario, Workspace, BlockTable, Vec<u32>) {
+    let sc = random_map_with_blocks(50, 20);
+    let ws = Workspace::for_scenario(&sc);
+    let (future, half) = foresee(&sc, 12);
+    let table = BlockTable::new(&ws, &future, &half, 0.5);
+    let trapped = (0..ws.len() as u32)
+        .filter(|&n| ws.free.data[n as usize] && !table.alive(0, n))
+        .collect();
+    (sc, ws, table, trapped)
+}
+
 /// Issue 9 (session 8: a robot rode inside a block along an aisle for 9 steps): a robot alone
 /// that the blocks have trapped, wherever it stands, takes in the last resort a move that
 /// leaves it the fewest hits ahead, not the move nearest its goal or the longest clear.
 #[test]
 fn a_trapped_robot_leaves_the_blocks_way_by_the_move_with_the_fewest_hits_ahead() {
-    let sc = random_map_with_blocks(50, 20);
-    let ws = Workspace::for_scenario(&sc);
-    let (future, half) = foresee(&sc, 12);
-    let table = BlockTable::new(&ws, &future, &half, 0.5);
+    let (sc, ws, table, nodes) = trapped_on_random_map();
     let goal = ws.node_at(sc.robots[0].goal).unwrap();
     let fleet = Fleet::new(&ws, &[goal], 0.7);
     let mut trapped = 0;
-    for v in (0..ws.len() as u32).filter(|&n| ws.free.data[n as usize] && !table.alive(0, n)) {
+    for v in nodes {
         let next = fleet.cornered_step(&[v as Node], &table, &[0.0], 1)[0] as u32;
         let fewest = table.fewest_hits(1, v);
         assert_eq!(table.hits_after(1, v, next), fewest, "node {v} -> {next}");
@@ -626,15 +636,9 @@ fn a_trapped_robot_leaves_the_blocks_way_by_the_move_with_the_fewest_hits_ahead(
 /// as before session 9.
 #[test]
 fn without_crossing_a_trapped_robot_takes_a_cut_move_only_when_surrounded() {
-    let sc = random_map_with_blocks(50, 20);
-    let ws = Workspace::for_scenario(&sc);
-    let (future, half) = foresee(&sc, 12);
-    let mut table = BlockTable::new(&ws, &future, &half, 0.5);
+    let (_, ws, mut table, trapped) = trapped_on_random_map();
     table.set_crossing(false);
     let mut cut_allowed_with = 0;
-    let trapped: Vec<u32> = (0..ws.len() as u32)
-        .filter(|&n| ws.free.data[n as usize] && !table.alive(0, n))
-        .collect();
     for v in trapped {
         for (w, _) in ws.neighbors(v as Node) {
             let w = w as u32;

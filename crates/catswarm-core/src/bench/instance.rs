@@ -287,13 +287,9 @@ impl Bfs {
 /// The most grid steps any robot needs to its goal (the makespan's lower bound; `usize::MAX`
 /// when some goal cannot be reached): no run of the fleet ends sooner.
 pub fn farthest_goal(ws: &Workspace, robots: &[Robot]) -> usize {
-    let mut bfs = Bfs::default();
-    robots
-        .iter()
-        .map(|r| {
-            bfs.steps(ws, ws.nearest_node(r.start), ws.nearest_node(r.goal))
-                .map_or(usize::MAX, |s| s as usize)
-        })
+    goal_steps(ws, robots)
+        .into_iter()
+        .map(|s| s.map_or(usize::MAX, |s| s as usize))
         .max()
         .unwrap_or(0)
 }
@@ -303,12 +299,20 @@ pub fn farthest_goal(ws: &Workspace, robots: &[Robot]) -> usize {
 /// blocked corner; 4 moves: axis moves only), added up. `None` when some robot's goal cannot be
 /// reached. Robots are on nodes (a MovingAI map's cells).
 pub fn lower_bound(ws: &Workspace, robots: &[Robot]) -> Option<u64> {
+    goal_steps(ws, robots)
+        .into_iter()
+        .map(|s| s.map(u64::from))
+        .sum()
+}
+
+/// Each robot's fewest grid steps from start to goal under the workspace's move rule (`None`:
+/// unreachable), in robot order.
+fn goal_steps(ws: &Workspace, robots: &[Robot]) -> Vec<Option<u32>> {
     use rayon::prelude::*;
-    let steps: Vec<Option<u32>> = robots
+    robots
         .par_iter()
         .map_init(Bfs::default, |bfs, r| {
             bfs.steps(ws, ws.nearest_node(r.start), ws.nearest_node(r.goal))
         })
-        .collect();
-    steps.into_iter().map(|s| s.map(u64::from)).sum()
+        .collect()
 }

@@ -258,16 +258,11 @@ impl BlockTable {
                     continue;
                 }
                 let cut = self.cut_mask(s + 1, v);
-                let nx = self.nx as i64;
                 let escape = ws
                     .neighbors(v as Node)
                     .map(|(w, _)| w as u32)
                     .chain([v])
-                    .any(|w| {
-                        let (dx, dy) =
-                            (w as i64 % nx - v as i64 % nx, w as i64 / nx - v as i64 / nx);
-                        cut & (1 << ((dy + 1) * 3 + (dx + 1))) == 0 && self.alive(s + 1, w)
-                    });
+                    .any(|w| cut & (1 << self.move_bit(v, w)) == 0 && self.alive(s + 1, w));
                 if !escape {
                     self.doomed[v as usize] |= 1 << s;
                 }
@@ -304,7 +299,7 @@ impl BlockTable {
     /// inputs (cuts, doomed nodes, the row above) are the old ones. The walk stops there, as
     /// [`Self::find_doomed`]'s does.
     fn find_hits(&mut self, ws: &Workspace, band: &[u32], settled: Option<usize>) {
-        let (n, nx, h) = (self.near.len(), self.nx as i64, self.horizon());
+        let (n, h) = (self.near.len(), self.horizon());
         for s in (0..h).rev() {
             let check = settled.is_some_and(|s0| s <= s0 && s + 1 < h);
             let mut same = true;
@@ -317,12 +312,7 @@ impl BlockTable {
                     .neighbors(v as Node)
                     .map(|(w, _)| w as u32)
                     .chain([v])
-                    .map(|w| {
-                        let (dx, dy) =
-                            (w as i64 % nx - v as i64 % nx, w as i64 / nx - v as i64 / nx);
-                        let c = (cut >> ((dy + 1) * 3 + (dx + 1))) & 1;
-                        c as u32 + self.hits_ahead(s + 1, w)
-                    })
+                    .map(|w| ((cut >> self.move_bit(v, w)) & 1) as u32 + self.hits_ahead(s + 1, w))
                     .min()
                     .unwrap_or(1);
                 let at = self.hits_slot(s) * n + v as usize;
@@ -363,14 +353,17 @@ impl BlockTable {
     #[inline]
     pub fn clear(&self, s: usize, from: u32, to: u32) -> bool {
         let cut = self.cut_mask(s, from);
-        if cut == 0 {
-            return true;
-        }
+        cut == 0 || cut & (1 << self.move_bit(from, to)) == 0
+    }
+
+    /// The bit of the move `from`→`to` (a grid move or staying) in a cut mask:
+    /// `(dy + 1) * 3 + (dx + 1)`, as in [`MOVES`].
+    #[inline]
+    fn move_bit(&self, from: u32, to: u32) -> u32 {
         let nx = self.nx as i64;
         let (f, t) = (from as i64, to as i64);
         let (dx, dy) = (t % nx - f % nx, t / nx - f / nx);
-        let bit = (dy + 1) * 3 + (dx + 1);
-        cut & (1 << bit) == 0
+        ((dy + 1) * 3 + (dx + 1)) as u32
     }
 
     /// Whether a block's sweep comes near node `n` over step `s` (the cheap test before
