@@ -8,10 +8,13 @@ use crate::online::bot::Bot;
 use crate::online::decide::decide;
 use crate::online::detect::SpatialHash;
 use crate::online::navigate::GoalFields;
-use crate::online::view::{BlockIndex, Scratch, StepView};
+use crate::online::view::{BlockIndex, Near, Scratch, StepView};
 use crate::run::{Mode, Run};
 use crate::scenario::Scenario;
 use crate::workspace::Workspace;
+
+/// A push's buffers: the hash's answer, and the robots cut from it that its moves could meet.
+type PushBuffers = (Vec<usize>, Vec<(usize, Near)>);
 
 /// How many robots deep one robot may push others out of its way in a step.
 const PUSH_DEPTH: usize = 3;
@@ -41,8 +44,9 @@ pub(super) struct Step<'a> {
     pub(super) fields: &'a mut GoalFields,
     pub(super) rng: &'a mut ChaCha8Rng,
     pub(super) scratch: Scratch,
-    /// Buffers for the pushes' neighbours, one a level of the chain, kept for their memory.
-    pub(super) pool: Vec<Vec<usize>>,
+    /// Buffers for the pushes' neighbours (the hash's answer and the list cut from it), one
+    /// pair a level of the chain, kept for their memory.
+    pub(super) pool: Vec<PushBuffers>,
     pub(super) run: &'a mut Run,
 }
 
@@ -339,28 +343,45 @@ impl Step<'_> {
         let sep = self.sc.sim.robot_separation;
         let stay = self.preference(i, here);
         let urgent = requester.is_some() || self.danger(here) > 0.0;
-        // The robots any move from here could come too close to: the same for every move.
-        // A buffer from the pool: the pushes below settle other robots, which take their own.
-        let mut near = self.pool.pop().unwrap_or_default();
-        self.hash.within(here, sep + 2.0 * self.hop, &mut near);
-        let found = self.push_through(i, requester, depth, priority, (stay, urgent), &near);
-        self.pool.push(near);
+        // The robots any move from here could come too close to: the same for every move, in
+        // no set order (the blockers are sorted below).
+        // Buffers from the pool: the pushes below settle other robots, which take their own.
+        let (mut near, mut cut) = self.pool.pop().unwrap_or_default();
+        self.hash
+            .within_unordered(here, sep + 2.0 * self.hop, &mut near);
+        let found = self.push_through(
+            i,
+            (requester, depth, priority),
+            (stay, urgent),
+            (&near, &mut cut),
+        );
+        self.pool.push((near, cut));
         found
     }
 
-    /// [`Self::push`] over its moves, `near` the robots any of them could come too close to.
+    /// [`Self::push`] over its moves, `near` the robots any of them could come too close to,
+    /// `cut` the buffer for those some move of this push could (see [`StepView::near_list`]).
     fn push_through(
         &mut self,
         i: usize,
-        requester: Option<usize>,
-        depth: usize,
-        priority: u64,
+        (requester, depth, priority): (Option<usize>, usize, u64),
         (stay, urgent): (f64, bool),
-        near: &[usize],
+        (near, cut): (&[usize], &mut Vec<(usize, Near)>),
     ) -> Option<Point> {
         let here = self.bots[i].pos;
         let sep = self.sc.sim.robot_separation;
-        for (q, pref) in self.moves_by_preference(i, self.homing(i)) {
+        let moves = self.moves_by_preference(i, self.homing(i));
+        // `hits` is `too_close` with exact bounds first (no robot it leaves out could come
+        // too close): the same blockers, fewer closest-approach tests. Its bound grows with the
+        // move's length, so the robots beyond it for the longest move are read once and left
+        // out for all (most of the list in a crowd: it allows for two moves of the longest
+        // length), and read again only after the blockers of a move settle.
+        let longest = moves
+            .iter()
+            .map(|&(q, _)| here.distance(q) + 1e-6)
+            .fold(0.0, f64::max);
+        let mut stale = true;
+        for (q, pref) in moves {
             if !urgent && pref >= stay {
                 break;
             }
@@ -369,34 +390,35 @@ impl Step<'_> {
             {
                 continue;
             }
+            let len = here.distance(q) + 1e-6;
+            // One view for the whole scan: nobody commits until the blockers settle below.
+            let view = view!(self);
+            if stale {
+                view.near_list(i, here, longest, near, cut);
+                stale = false;
+            }
             let mut blockers = Vec::new();
             let mut fixed = false;
-            // `hits` is `too_close` with exact bounds first (no robot it leaves out could come
-            // too close): the same blockers, fewer closest-approach tests.
-            let len = here.distance(q) + 1e-6;
-            // One view for the whole scan (made anew for each robot, it was ~2% of the ring's
-            // step): nobody commits until the blockers settle below.
-            let view = view!(self);
-            for &j in near {
-                if j == i {
-                    continue;
-                }
-                if view.hits(j, here, q, len) {
-                    let bj = &self.bots[j];
-                    if self.busy[j]
+            for (j, n) in cut.iter() {
+                if view.hits_near(n, here, q, len) {
+                    let bj = &self.bots[*j];
+                    if self.busy[*j]
                         || bj.priority() >= priority
                         || bj.evade.is_some()
                         || !bj.script.is_empty()
                     {
                         fixed = true;
                     } else {
-                        blockers.push(j);
+                        blockers.push(*j);
                     }
                 }
             }
             if fixed || blockers.len() > 2 {
                 continue;
             }
+            // In index order, as the sorted neighbour list gave them.
+            blockers.sort_unstable();
+            stale |= !blockers.is_empty();
             for j in blockers {
                 self.settle(j, Some(i), depth + 1, priority);
             }

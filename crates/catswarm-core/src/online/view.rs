@@ -148,6 +148,42 @@ impl StepView<'_> {
         }));
     }
 
+    /// The robots of `ids` other than `i` that [`Self::hits`] could find too close to some move
+    /// from `from` at most `longest` long (its length as `hits` takes it, slack included), each
+    /// read as `hits` reads it (where it stands, its committed move, its squared distance from
+    /// `from`), in `ids`' order: read once for all of a push's moves, not once a move. Valid
+    /// while no robot commits. A robot left out is beyond `hits`' bound for every such move (the
+    /// bound grows with the length), so [`Self::hits_near`] over the list finds what `hits` over
+    /// `ids` finds.
+    pub(crate) fn near_list(
+        &self,
+        i: usize,
+        from: Point,
+        longest: f64,
+        ids: &[usize],
+        out: &mut Vec<(usize, Near)>,
+    ) {
+        out.clear();
+        let reach = self.sep + longest;
+        out.extend(ids.iter().filter(|&&j| j != i).filter_map(|&j| {
+            let (at, then) = (self.pos[j], self.committed[j]);
+            let near = Near {
+                at,
+                then,
+                d2: at.distance_squared(from),
+                moved: moved(at, then),
+            };
+            within_bound(near.d2, reach, near.moved).then_some((j, near))
+        }));
+    }
+
+    /// [`Self::hits`] on a robot as [`Self::near_list`] read it: the same numbers, the same
+    /// answer.
+    #[inline(always)]
+    pub(crate) fn hits_near(&self, n: &Near, from: Point, to: Point, len: f64) -> bool {
+        within_bound(n.d2, self.sep + len, n.moved) && self.too_close_at(n.at, n.then, from, to)
+    }
+
     /// [`Self::safe`] against the robots of [`Self::around_near`] (made for the same robot and
     /// `from`, nobody having committed since): the same tests on the same numbers, one neighbour
     /// query for all the moves from one place. It asks first `near[*last]`, the robot that made
@@ -497,7 +533,7 @@ mod tests {
     /// `hits`, the safety test's bound before `too_close`, leaves out no robot that
     /// `too_close` finds: the pushes ask it instead of `too_close`, with the same blockers.
     #[test]
-    fn hits_agrees_with_too_close_on_random_crowds() {
+    fn hits_and_the_push_list_agree_with_too_close_on_random_crowds() {
         let sc = crate::Scenario::paper();
         let ws = Workspace::new(&sc.world);
         let (sep, reach) = (1.0, ws.max_step());
@@ -550,6 +586,38 @@ mod tests {
                     let plain = view.safe(0, from, to);
                     assert_eq!(view.safe_near(from, to, &near, &mut last), plain);
                 }
+            }
+            // The push's list cut for its longest move: `hits_near` over it finds the robots
+            // `hits` finds over the hash's whole answer, in the same order, for every shorter
+            // move (robot 0 pushing, as `Step::push_through` asks).
+            let moves: Vec<Point> = (0..8)
+                .map(|_| {
+                    let a = rng.gen_range(0.0..std::f64::consts::TAU);
+                    from + Point::new(a.cos(), a.sin()) * rng.gen_range(0.0..reach)
+                })
+                .collect();
+            let longest = moves
+                .iter()
+                .map(|&q| from.distance(q) + 1e-6)
+                .fold(0.0, f64::max);
+            let mut all = Vec::new();
+            hash.within(from, sep + 2.0 * reach, &mut all);
+            let mut cut = Vec::new();
+            view.near_list(0, from, longest, &all, &mut cut);
+            assert!(cut.len() <= all.len());
+            for &to in &moves {
+                let len = from.distance(to) + 1e-6;
+                let plain: Vec<usize> = all
+                    .iter()
+                    .copied()
+                    .filter(|&j| j != 0 && view.hits(j, from, to, len))
+                    .collect();
+                let listed: Vec<usize> = cut
+                    .iter()
+                    .filter(|(_, n)| view.hits_near(n, from, to, len))
+                    .map(|&(j, _)| j)
+                    .collect();
+                assert_eq!(listed, plain);
             }
         }
     }
