@@ -286,6 +286,23 @@ impl Workspace {
         })
     }
 
+    /// [`Self::neighbors`]' nodes, each with its [`Self::node_point`] (the same point) made from
+    /// `n`'s coordinates and the move instead of a division and a remainder per neighbour: the
+    /// deadlock handling's refuge search asks it of every node it visits. (An edge bit is set
+    /// only for a neighbour inside the grid, so its coordinates are `n`'s plus the move's.)
+    #[inline]
+    pub fn neighbor_points(&self, n: Node) -> impl Iterator<Item = (Node, Point)> + '_ {
+        let mask = self.edges[n];
+        let nx = self.nx as i64;
+        let (x, y) = ((n % self.nx) as i64, (n / self.nx) as i64);
+        let res = self.resolution;
+        (0..8).filter(move |d| mask & (1 << d) != 0).map(move |d| {
+            let (dx, dy) = DIRS[d];
+            let m = (n as i64 + dx + dy * nx) as usize;
+            (m, Point::new((x + dx) as f64, (y + dy) as f64) * res)
+        })
+    }
+
     /// Whether `p` is free: inside the boundary, outside every planning obstacle and blocked cell.
     pub fn point_free(&self, p: Point) -> bool {
         self.point_free_with(p, &mut Vec::new())
@@ -425,5 +442,37 @@ impl Workspace {
                 f(d, q);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Workspace;
+
+    /// The refuge search's neighbours with their points are `neighbors` with `node_point`:
+    /// the same nodes in the same order, bit-identical points, over every node of the paper's
+    /// workspace (obstacles and the circular boundary clip the edges).
+    #[test]
+    fn neighbor_points_are_neighbors_with_node_point() {
+        let sc = crate::Scenario::paper();
+        let ws = Workspace::new(&sc.world);
+        let mut edges = 0;
+        for n in 0..ws.free.data.len() {
+            let plain: Vec<_> = ws
+                .neighbors(n)
+                .map(|(m, _)| (m, ws.node_point(m)))
+                .collect();
+            let fast: Vec<_> = ws.neighbor_points(n).collect();
+            assert_eq!(fast.len(), plain.len());
+            for ((m, p), (k, q)) in fast.iter().zip(&plain) {
+                assert_eq!(m, k);
+                assert_eq!(
+                    (p.x.to_bits(), p.y.to_bits()),
+                    (q.x.to_bits(), q.y.to_bits())
+                );
+            }
+            edges += fast.len();
+        }
+        assert!(edges > 0);
     }
 }

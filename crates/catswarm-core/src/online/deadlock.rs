@@ -200,14 +200,22 @@ fn blocker(
     let ahead: Vec<Point> = bots[a].ahead(3).to_vec();
     // In no set order: the nearest is chosen with ties broken by index.
     hash.near_unordered(bots[a].pos, sep + 4.0 * hop, near);
+    // A robot closer than `r` to a point ahead lies within `r` of it on each axis: the box
+    // around the points ahead, grown by `r` and a hair (far above rounding), leaves out only
+    // robots the distance test below would (most of the 5 × 5 cells asked, each robot read once
+    // instead of measured against three points).
+    let r = sep + hop * 0.5;
+    let gap = r + 1e-6;
+    let lo = ahead.iter().copied().fold(Point::INFINITY, Point::min) - Point::splat(gap);
+    let hi = ahead.iter().copied().fold(Point::NEG_INFINITY, Point::max) + Point::splat(gap);
     near.iter()
         .copied()
         .filter(|&j| j != a)
         .filter(|&j| {
-            ahead
-                .iter()
-                .any(|p| p.distance(bots[j].pos) < sep + hop * 0.5)
+            let q = bots[j].pos;
+            q.x >= lo.x && q.x <= hi.x && q.y >= lo.y && q.y <= hi.y
         })
+        .filter(|&j| ahead.iter().any(|p| p.distance(bots[j].pos) < r))
         .filter(|&j| bots[j].stall > 0 || bots[j].arrived || bots[j].evade.is_some())
         .min_by(|&x, &y| {
             bots[x]
@@ -336,8 +344,8 @@ fn refuge(
             way.dedup_by(|x, y| x.distance(*y) <= 1e-12);
             return Some(way);
         }
-        for (m, _) in ws.neighbors(n) {
-            if !marks.reached(m) && !blocked_by_served(ws.node_point(m)) {
+        for (m, p) in ws.neighbor_points(n) {
+            if !marks.reached(m) && !blocked_by_served(p) {
                 marks.reach(m, n as u32);
                 queue.push_back(m);
             }

@@ -205,7 +205,7 @@ fn seek(
     );
     let mut cands: Vec<(Point, f64)> = Vec::new();
     // The scratch buffers are free again (`may_cross_lanes` is done with them).
-    view.around_near(i, here, (&mut scratch.ids, &mut scratch.near));
+    view.around_near(i, here, &mut scratch.near);
     let around = &scratch.near;
     let mut last = 0;
     for c in copies {

@@ -253,6 +253,45 @@ impl SpatialHash {
         false
     }
 
+    /// [`Self::any_within`], `hit` told each id's point as the hash holds it and its squared
+    /// distance from `p` as the test measured it, so that the caller need not read and measure
+    /// again.
+    #[inline(always)]
+    pub fn any_within_at(
+        &self,
+        p: Point,
+        radius: f64,
+        mut hit: impl FnMut(usize, Point, f64) -> bool,
+    ) -> bool {
+        let r2 = (radius + 1e-9) * (radius + 1e-9);
+        for range in self.rows_over(p, radius) {
+            for k in range {
+                let q = self.pts[k];
+                let d2 = q.distance_squared(p);
+                if d2 <= r2 && hit(self.items[k] as usize, q, d2) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// [`Self::within_unordered`]'s ids, in its order, each given to `f` with its point as the
+    /// hash holds it and its squared distance from `p`.
+    #[inline]
+    pub fn for_each_within(&self, p: Point, radius: f64, mut f: impl FnMut(usize, Point, f64)) {
+        let r2 = (radius + 1e-9) * (radius + 1e-9);
+        for range in self.rows_over(p, radius) {
+            for k in range {
+                let q = self.pts[k];
+                let d2 = q.distance_squared(p);
+                if d2 <= r2 {
+                    f(self.items[k] as usize, q, d2);
+                }
+            }
+        }
+    }
+
     /// The ids in the cells within `radius` of `p`'s cell (a superset of the ids within
     /// `radius`), in increasing order.
     pub fn near(&self, p: Point, radius: f64, out: &mut Vec<usize>) {

@@ -65,7 +65,24 @@ impl std::hash::Hasher for PlaceHasher {
 type PlaceHash = std::hash::BuildHasherDefault<PlaceHasher>;
 
 fn key(p: Point) -> (i64, i64) {
-    ((p.x * 1e6).round() as i64, (p.y * 1e6).round() as i64)
+    (round_i64(p.x * 1e6), round_i64(p.y * 1e6))
+}
+
+/// `v.round() as i64` (half away from zero, saturating, NaN to 0) without the library call
+/// `round` is on the baseline x86-64 target (the watch asks it twice per robot and step). Below
+/// 2^53 the truncation is exact and so is the fraction left; above, `v` is whole and the fraction
+/// 0; beyond `i64`'s range the truncation saturates as the plain version does. Tested against it.
+#[inline]
+fn round_i64(v: f64) -> i64 {
+    let t = v as i64;
+    let f = v - t as f64;
+    if f >= 0.5 {
+        t.saturating_add(1)
+    } else if f <= -0.5 {
+        t.saturating_sub(1)
+    } else {
+        t
+    }
 }
 
 impl Watch {
@@ -323,4 +340,62 @@ fn shortest_way(ws: &Workspace, from: Node, to: Node, closed: &HashSet<Node>) ->
         }
     }
     None
+}
+
+#[cfg(test)]
+mod round_tests {
+    use super::round_i64;
+    use rand::{Rng, SeedableRng};
+
+    /// The watch's rounding gives `round() as i64`'s answer: halves either side of zero, a
+    /// hair around them, 2^52 to 2^64 and beyond, infinities, NaN, and random places scaled as
+    /// the watch scales them.
+    #[test]
+    fn round_i64_is_round_as_i64() {
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.5,
+            -1.5,
+            2.5,
+            -2.5,
+            0.49999999999999994,
+            -0.49999999999999994,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+        ];
+        for e in [52, 53, 62, 63, 64, 70] {
+            let v = 2f64.powi(e);
+            for x in [v, v + 0.5, v - 0.5, v + 1.0, v - 1.0, v * 1.5] {
+                xs.extend([
+                    x,
+                    -x,
+                    f64::from_bits(x.to_bits() + 1),
+                    f64::from_bits(x.to_bits() - 1),
+                ]);
+            }
+        }
+        for k in -20..=20 {
+            let h = f64::from(k) + 0.5;
+            xs.extend([
+                h,
+                f64::from_bits(h.to_bits() + 1),
+                f64::from_bits(h.to_bits() - 1),
+            ]);
+        }
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(10);
+        for _ in 0..100_000 {
+            xs.push(rng.gen_range(-5000.0..5000.0) * 1e6);
+            xs.push(rng.gen_range(-2.0..2.0));
+        }
+        for x in xs {
+            assert_eq!(round_i64(x), x.round() as i64, "{x:e}");
+        }
+    }
 }

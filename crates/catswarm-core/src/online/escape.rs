@@ -103,8 +103,8 @@ pub(crate) fn escape(
     view: &StepView<'_>,
 ) -> Option<Point> {
     // Near a block in an open world, finer first moves than the grid's (see `view::dodges`).
-    let (mut ids, mut around) = (Vec::new(), Vec::new());
-    view.around_near(i, here, (&mut ids, &mut around));
+    let mut around = Vec::new();
+    view.around_near(i, here, &mut around);
     let mut last = 0;
     let mut first: Vec<(Point, Point)> = std::iter::once(Point::ZERO)
         .chain(view.moves_at(here, moves))

@@ -313,7 +313,7 @@ impl Step<'_> {
         let fine = self.homing(i);
         let open = !self.dodges.is_empty();
         let mut around = std::mem::take(&mut self.scratch);
-        view!(self).around_near(i, here, (&mut around.ids, &mut around.near));
+        view!(self).around_near(i, here, &mut around.near);
         let mut out = (here, Mode::Wait, false);
         let mut last = 0;
         for (q, _) in self.moves_by_preference(i, fine) {

@@ -68,10 +68,12 @@ impl StepView<'_> {
         let Some(len) = self.move_len(from, to) else {
             return false;
         };
+        // `hits` on the hash's copy of where each robot stands and the squared distance it
+        // measured (the same numbers `hits` would read and compute again).
         let hit = self
             .hash
-            .any_within(from, self.sep + self.reach + len, |j| {
-                j != i && j != except && self.hits(j, from, to, len)
+            .any_within_at(from, self.sep + self.reach + len, |j, at, d2| {
+                j != i && j != except && self.hits_at(at, self.committed[j], d2, (from, to), len)
             });
         !hit && self.clear_of_blocks(from, to, 1)
     }
@@ -99,53 +101,68 @@ impl StepView<'_> {
     /// `too_close` finds is left out; in the ring's crowd most committed neighbours are that far.
     /// Always inlined: asked millions of times a run, mostly answered by the bound in a few
     /// instructions, which the call cost as much as.
-    #[inline(always)]
+    ///
+    /// The step asks it through [`Self::hits_at`] (the safety test, on the hash's numbers) and
+    /// [`Self::hits_near`] (the pushes, on numbers read once); this is their oracle in the tests.
+    #[cfg(test)]
     pub(crate) fn hits(&self, j: usize, from: Point, to: Point, len: f64) -> bool {
-        let (at, then) = (self.pos[j], self.committed[j]);
-        within_bound(at.distance_squared(from), self.sep + len, moved(at, then))
-            && self.too_close_at(at, then, from, to)
+        let at = self.pos[j];
+        self.hits_at(
+            at,
+            self.committed[j],
+            at.distance_squared(from),
+            (from, to),
+            len,
+        )
     }
 
-    /// The robots other than `i` that a move from `from` could come too close to: those within
-    /// the separation and two moves (for [`Self::around_near`], when many moves from one place are
-    /// tested), in no set order.
-    pub fn around(&self, i: usize, from: Point, out: &mut Vec<usize>) {
-        // In no set order: every caller asks `safe_near`, an `any` over them.
-        self.hash
-            .within_unordered(from, self.sep + 2.0 * self.reach + 1e-6, out);
-        out.retain(|&j| j != i);
+    /// [`Self::hits`] on a robot standing at `at`, `d2` (squared) from `from`, with the
+    /// committed move `then`.
+    #[inline(always)]
+    fn hits_at(
+        &self,
+        at: Point,
+        then: Option<Point>,
+        d2: f64,
+        (from, to): (Point, Point),
+        len: f64,
+    ) -> bool {
+        within_bound(d2, self.sep + len, moved(at, then)) && self.too_close_at(at, then, from, to)
     }
 
-    /// [`Self::around`], each robot as the safety test of a move from `from` reads it (where it
+    /// The robots other than `i` that a move from `from` could come too close to (those within
+    /// the separation and two moves, in no set order: every caller asks [`Self::safe_near`], an
+    /// `any` over them), each as the safety test of a move from `from` reads it (where it
     /// stands, its committed move, its squared distance from `from`): read once for all the
     /// moves tested from there, not once a move. Valid while no robot commits (one decision).
+    /// Where each stands and its distance are the hash's own copy and measure (the same numbers).
     ///
     /// Only the robots that [`Self::safe_near`] could find too close for some move it tests (at
     /// most `reach` long, a hair more) are kept: the query's radius allows for a committed move
     /// of the longest length, and most neighbours, standing still or moving less, are beyond the
     /// bound of [`Self::hits`] for every move. Tested once here, not once per move (the seek
     /// copies are eight moves from one place).
-    pub(crate) fn around_near(
-        &self,
-        i: usize,
-        from: Point,
-        (ids, out): (&mut Vec<usize>, &mut Vec<Near>),
-    ) {
-        self.around(i, from, ids);
+    pub(crate) fn around_near(&self, i: usize, from: Point, out: &mut Vec<Near>) {
         out.clear();
         // Every move `safe_near` tests is at most `reach + 1e-9` long, so its `len` (1e-6 more)
         // stays under `reach + 1e-5`.
         let longest = self.sep + self.reach + 1e-5;
-        out.extend(ids.iter().filter_map(|&j| {
-            let (at, then) = (self.pos[j], self.committed[j]);
-            let near = Near {
-                at,
-                then,
-                d2: at.distance_squared(from),
-                moved: moved(at, then),
-            };
-            within_bound(near.d2, longest, near.moved).then_some(near)
-        }));
+        self.hash
+            .for_each_within(from, self.sep + 2.0 * self.reach + 1e-6, |j, at, d2| {
+                if j == i {
+                    return;
+                }
+                let then = self.committed[j];
+                let near = Near {
+                    at,
+                    then,
+                    d2,
+                    moved: moved(at, then),
+                };
+                if within_bound(near.d2, longest, near.moved) {
+                    out.push(near);
+                }
+            });
     }
 
     /// The robots of `ids` other than `i` that [`Self::hits`] could find too close to some move
@@ -519,8 +536,8 @@ mod tests {
                     plain,
                     "l {l} m {m} gap {gap}"
                 );
-                let (mut ids, mut near) = (Vec::new(), Vec::new());
-                view.around_near(0, from, (&mut ids, &mut near));
+                let mut near = Vec::new();
+                view.around_near(0, from, &mut near);
                 assert_eq!(
                     view.safe_near(from, to, &near, &mut 0),
                     view.safe(0, from, to)
@@ -572,8 +589,8 @@ mod tests {
             let from = Point::new(rng.gen_range(2.0..6.0), rng.gen_range(2.0..6.0));
             // The seek copies' test on the neighbours read once gives the plain safety test's
             // answer (robot 0 deciding; moves over the speed limit and none at all too).
-            let (mut ids, mut near) = (Vec::new(), Vec::new());
-            view.around_near(0, from, (&mut ids, &mut near));
+            let mut near = Vec::new();
+            view.around_near(0, from, &mut near);
             let mut last = 0;
             for _ in 0..16 {
                 let a = rng.gen_range(0.0..std::f64::consts::TAU);
