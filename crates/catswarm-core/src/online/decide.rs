@@ -203,24 +203,44 @@ fn seek(
         sc.sim.robot_separation.max(ws.resolution),
         &mut scratch.ids,
     );
-    let mut cands: Vec<(Point, f64)> = Vec::new();
     // The scratch buffers are free again (`may_cross_lanes` is done with them).
     view.around_near(i, here, &mut scratch.near);
     let around = &scratch.near;
     let mut last = 0;
-    for c in copies {
-        if view.safe_near(here, c, around, &mut last) {
-            // A place a block will reach costs heavily, unless the robot may cross and can still
-            // get clear.
-            let danger = view.danger(c);
-            let cross = danger > 0.0
-                && may_cross
-                && crate::online::escape::can_clear(i, c, sc.sim.moves, view);
-            let threat = if cross { 0.0 } else { danger };
-            let fit = fitness(c) + 1e3 * threat;
-            if fit.is_finite() {
-                cands.push((c, fit));
-            }
+    // Every copy scored first (a place a block will reach costs heavily, unless the robot may
+    // cross and can still get clear), then tested for safety best score first, and only while
+    // a copy may still tie the best safe one: the same best copy and the same ties as testing
+    // them all (the safety test was most of seek mode), listed back in the copies' order.
+    // With the paper's fitness (a whole route a copy) the score costs more than the test: the
+    // unsafe copies are left out first, as before.
+    // Into buffers kept from one decision to the next (collected, `scored` grew a few times a
+    // decision).
+    let (scored, cands) = (&mut scratch.scored, &mut scratch.cands);
+    scored.clear();
+    scored.extend(
+        copies
+            .iter()
+            .enumerate()
+            .filter(|&(_, &c)| !points || view.safe_near(here, c, around, &mut last))
+            .filter_map(|(k, &c)| {
+                let danger = view.danger(c);
+                let cross = danger > 0.0
+                    && may_cross
+                    && crate::online::escape::can_clear(i, c, sc.sim.moves, view);
+                let threat = if cross { 0.0 } else { danger };
+                let fit = fitness(c) + 1e3 * threat;
+                fit.is_finite().then_some((fit, k, c))
+            }),
+    );
+    // Unstable is stable here: no two entries share a copy's index.
+    scored.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    cands.clear();
+    for &(fit, k, c) in scored.iter() {
+        if cands.first().is_some_and(|&(_, _, best)| fit > best + 1e-9) {
+            break;
+        }
+        if points || view.safe_near(here, c, around, &mut last) {
+            cands.push((k, c, fit));
         }
     }
     if cands.is_empty() {
@@ -244,12 +264,9 @@ fn seek(
         }
         return (here, Mode::Wait, false);
     }
-    let best_fit = cands.iter().map(|c| c.1).fold(f64::INFINITY, f64::min);
-    let ties: Vec<Point> = cands
-        .iter()
-        .filter(|c| c.1 <= best_fit + 1e-9)
-        .map(|c| c.0)
-        .collect();
+    // The first safe copy has the best score; those after it within 1e-9 tie it.
+    cands.sort_unstable_by_key(|&(k, _, _)| k);
+    let ties: Vec<Point> = cands.iter().map(|&(_, c, _)| c).collect();
     let choice = if ties.len() == 1 {
         ties[0]
     } else {

@@ -341,6 +341,9 @@ pub(crate) struct Near {
 pub(crate) struct Scratch {
     pub ids: Vec<usize>,
     pub near: Vec<Near>,
+    /// Seek mode's copies with their scores, and the safe ones that tie the best.
+    pub scored: Vec<(f64, usize, Point)>,
+    pub cands: Vec<(usize, Point, f64)>,
 }
 
 /// Directions of [`dodges`]: every 22.5°.
