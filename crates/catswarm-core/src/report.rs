@@ -457,7 +457,17 @@ fn pretty_flat(compact: &str) -> String {
                 out.push(c);
             }
             b',' if inline > 0 => out.extend_from_slice(b", "),
-            _ if inline > 0 => out.push(c),
+            _ if inline > 0 => {
+                // The bytes up to the next one the arms above take (in a flat array only those
+                // four change anything) are copied as they are, in one run: most of a report
+                // is numbers in flat arrays.
+                let end = b[i..]
+                    .iter()
+                    .position(|&c| matches!(c, b'"' | b'[' | b']' | b','))
+                    .map_or(b.len(), |k| i + k);
+                out.extend_from_slice(&b[i..end]);
+                i = end - 1;
+            }
             b'[' | b'{' => {
                 opened += usize::from(c == b'[');
                 out.push(c);
@@ -554,19 +564,34 @@ pub fn trajectories_csv(sc: &Scenario, run: &Run) -> String {
     let mut s = String::with_capacity(32 + rows * 48);
     s.push_str(CSV_HEADER);
     s.push('\n');
-    // Each row as `{t},{name},robot,{x},{y},{mode}` would write it, without `write!`.
-    let row = |s: &mut String, t: &str, name: &str, kind: &str, p: Point, mode: &str| {
+    // Each row as `{t},{name},robot,{x},{y},{mode}` would write it, without `write!`. Each
+    // object's `{x},{y}` text is kept from its last row and written again while its point keeps
+    // the same bits (the same text): robots waiting or home repeat their place for many steps.
+    let row = |s: &mut String,
+               t: &str,
+               name: &str,
+               kind: &str,
+               p: Point,
+               mode: &str,
+               last: &mut XyText| {
         s.push_str(t);
         s.push(',');
         s.push_str(name);
         s.push_str(kind);
-        push_f64(s, p.x);
-        s.push(',');
-        push_f64(s, p.y);
+        let bits = (p.x.to_bits(), p.y.to_bits());
+        if last.0 != Some(bits) {
+            last.1.clear();
+            push_f64(&mut last.1, p.x);
+            last.1.push(',');
+            push_f64(&mut last.1, p.y);
+            last.0 = Some(bits);
+        }
+        s.push_str(&last.1);
         s.push(',');
         s.push_str(mode);
         s.push('\n');
     };
+    let mut last: Vec<XyText> = vec![(None, String::new()); names.len() + blocks.len()];
     let mut t_text = String::new();
     for t in 0..=run.steps {
         t_text.clear();
@@ -579,7 +604,7 @@ pub fn trajectories_csv(sc: &Scenario, run: &Run) -> String {
             let mode = track
                 .and_then(|k| at(&k.modes, t))
                 .map_or("wait", |m| m.as_str());
-            row(&mut s, &t_text, name, ",robot,", p, mode);
+            row(&mut s, &t_text, name, ",robot,", p, mode, &mut last[i]);
         }
         for (i, name) in blocks.iter().enumerate() {
             let p = run
@@ -587,11 +612,15 @@ pub fn trajectories_csv(sc: &Scenario, run: &Run) -> String {
                 .get(i)
                 .and_then(|b| at(b, t))
                 .unwrap_or(sc.moving[i].center);
-            row(&mut s, &t_text, name, ",obstacle,", p, "moving");
+            let last = &mut last[names.len() + i];
+            row(&mut s, &t_text, name, ",obstacle,", p, "moving", last);
         }
     }
     s
 }
+
+/// A point's bits and its `{x},{y}` text in `trajectories.csv` (no point yet: `None`).
+type XyText = (Option<(u64, u64)>, String);
 
 fn at<T: Copy>(v: &[T], t: usize) -> Option<T> {
     v.get(t).or(v.last()).copied()
