@@ -7,10 +7,11 @@ use crate::geometry::{Point, SAME_POINT};
 use crate::online::bot::Bot;
 use crate::online::csa;
 use crate::online::detect::{classify, DistanceClass};
-use crate::online::navigate::GoalFields;
+use crate::online::navigate::{GoalField, GoalFields};
 use crate::online::view::{Scratch, StepView};
 use crate::run::Mode;
 use crate::scenario::{Fitness, Scenario};
+use crate::workspace::Workspace;
 
 /// Eq. 13 sums the distances between every pair of a copy's path points, O(N²): we score the
 /// first points of each path only, where tied copies differ (their ways soon merge).
@@ -267,29 +268,32 @@ fn seek(
     // The first safe copy has the best score; those after it within 1e-9 tie it.
     cands.sort_unstable_by_key(|&(k, _, _)| k);
     let ties: Vec<Point> = cands.iter().map(|&(_, c, _)| c).collect();
-    let choice = if ties.len() == 1 {
-        ties[0]
-    } else {
-        // Eq. 13: among equal path lengths, the smallest D / L of the copy's path.
-        // With the paper's fitness the whole path is scored; with ours its first points (eq. 13 is
-        // O(N²) in the points).
-        let whole = if points { usize::MAX } else { TIE_BREAK_POINTS };
-        let score = |p: Point| {
-            f.and_then(|f| f.route_within(ws, p, whole).map(|(r, _)| r))
-                .map_or(f64::INFINITY, |r| csa::tie_break_score(&r))
-        };
-        let mut best = (ties[0], score(ties[0]));
-        for &p in &ties[1..] {
-            let s = score(p);
-            if s < best.1 - 1e-12 {
-                best = (p, s);
-            }
-        }
-        best.0
-    };
+    let choice = tie_break(&ties, f, view.ws, points);
     if choice.distance(here) <= 1e-12 {
         (here, Mode::Wait, false)
     } else {
         (choice, Mode::Seek, replan)
     }
+}
+
+/// Eq. 13 among seek copies of equal path length (`ties`, at least one): the smallest D / L of
+/// the copy's path, the first of equal scores. With the paper's fitness the whole path is scored;
+/// with ours its first points (eq. 13 is O(N²) in the points).
+fn tie_break(ties: &[Point], f: Option<&GoalField>, ws: &Workspace, points: bool) -> Point {
+    if ties.len() == 1 {
+        return ties[0];
+    }
+    let whole = if points { usize::MAX } else { TIE_BREAK_POINTS };
+    let score = |p: Point| {
+        f.and_then(|f| f.route_within(ws, p, whole).map(|(r, _)| r))
+            .map_or(f64::INFINITY, |r| csa::tie_break_score(&r))
+    };
+    let mut best = (ties[0], score(ties[0]));
+    for &p in &ties[1..] {
+        let s = score(p);
+        if s < best.1 - 1e-12 {
+            best = (p, s);
+        }
+    }
+    best.0
 }
