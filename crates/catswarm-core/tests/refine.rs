@@ -205,3 +205,19 @@ fn at_separation_one_the_refinement_halves_an_untied_warehouse_plan_over_safe_in
     assert_safe(&ws, &better, 1.0);
     assert!(after * 2 <= before, "{before} -> {after}");
 }
+
+/// Robots as wide as a cell in warehouse-10-20-10-2-1's one-cell aisles: the run's plan is one
+/// made under MAPF's rule and run at 1.0 by delays (`lacam/delay.rs`, issue 10, session 10):
+/// its first sum of costs is 22,396 where the search at 1.0 (knots untied one by one) made
+/// 58,083; and the run that follows it, refined, passes the project's verifier with every robot
+/// home.
+#[test]
+fn at_separation_one_a_mapf_plan_run_by_delays_passes_the_verifier_in_warehouse_aisles() {
+    let sc = on_map("warehouse-10-20-10-2-1", 250, 4, 1.0);
+    let (run, v) = run(&sc);
+    assert!(v.violations.is_empty(), "{:?}", v.violations);
+    assert!(v.reached.iter().all(|&r| r));
+    let j = run.joint_plan.expect("a joint plan was made");
+    assert!(j.first_sum_of_costs < 30_000, "{}", j.first_sum_of_costs);
+    assert!(j.sum_of_costs <= j.first_sum_of_costs);
+}

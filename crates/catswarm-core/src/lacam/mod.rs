@@ -10,6 +10,7 @@
 //! finds a plan whenever one exists, given the budget. Seeded: the same input, the same plan.
 
 mod arrive;
+mod delay;
 mod escape;
 mod graph;
 mod lns;
@@ -139,12 +140,18 @@ impl Constraint {
 /// robots about a second of one core here, and 260 MB).
 pub struct Fleet<'w> {
     g: Graph<'w>,
-    dist: Vec<Vec<u32>>,
+    /// Shared with the fleet of the same robots under MAPF's rule ([`Self::narrow`]).
+    dist: std::sync::Arc<Vec<Vec<u32>>>,
     goals: Vec<Node>,
     /// PIBT draws per configuration in a search without blocks ([`monte_carlo`]).
     draws: usize,
     /// Whether a search without blocks scatters the robots' paths first ([`scatter`]).
     scatter: bool,
+    /// Whether PIBT rotates no cycle of robots (for a plan run wider by [`delay`]).
+    acyclic: bool,
+    /// Whether a static search at separation 1.0 with axis moves also runs a plan made under
+    /// MAPF's rule by delays ([`Self::delayed`]) and keeps the cheaper.
+    delays: bool,
 }
 
 impl<'w> Fleet<'w> {
@@ -157,10 +164,54 @@ impl<'w> Fleet<'w> {
         let dist = goals.par_iter().map(|&v| g.distances(v as u32)).collect();
         Fleet {
             g,
-            dist,
+            dist: std::sync::Arc::new(dist),
             goals: goals.to_vec(),
             draws: monte_carlo::DRAWS,
             scatter: true,
+            acyclic: false,
+            delays: false,
+        }
+    }
+
+    /// The same fleet, its static searches at separation 1.0 also trying a plan made under
+    /// MAPF's rule and delayed ([`Self::delayed`]), or not (the default).
+    pub fn with_delays(mut self, delays: bool) -> Fleet<'w> {
+        self.delays = delays;
+        self
+    }
+
+    /// The same robots under MAPF's rule (separation [`NARROW`]: following allowed whichever
+    /// way the robot ahead leaves), rotating no cycle: the fleet whose plans [`delay`] runs at
+    /// this one's separation. The distances are shared.
+    fn narrow(&self) -> Fleet<'w> {
+        Fleet {
+            g: Graph::new(self.g.ws, NARROW),
+            dist: self.dist.clone(),
+            goals: self.goals.clone(),
+            draws: self.draws,
+            scatter: self.scatter,
+            acyclic: true,
+            delays: false,
+        }
+    }
+
+    /// A plan from `starts` searched under MAPF's rule ([`Self::narrow`], no rotation) and run
+    /// at this fleet's separation by delays ([`delay`]), with that search's plan's sum of costs;
+    /// and the robot moves spent. The search has the whole `budget` (no retries): given a
+    /// quarter of its time, its scattering was cut short under load and warehouse-10-20-10-2-1 ×
+    /// 500's first plans came out 72–80 k instead of 59–63 k.
+    fn delayed(&self, starts: &[Node], seed: u64, budget: Budget) -> (Option<(Plan, u64)>, u64) {
+        let narrow = self.narrow();
+        let b = Budget {
+            retries: 0,
+            ..budget
+        };
+        match narrow.solve_first(starts, seed, b, (None, None), &mut None) {
+            (Outcome::Solved(plan), spent) => {
+                let c = cost(&plan, &self.goals);
+                (delay::delay(&self.g, &plan).map(|d| (d, c)), spent)
+            }
+            (_, spent) => (None, spent),
         }
     }
 
@@ -323,9 +374,46 @@ impl<'w> Fleet<'w> {
                 self.solve_first(starts, seed, budget, (None, Some(want)), &mut first);
             return (outcome, spent, nearest, first);
         }
-        // Robots as wide as a cell: the knots a search leaves are untied one by one.
+        // Robots as wide as a cell: the knots a search leaves are untied one by one; and without
+        // blocks, with axis moves, a plan under MAPF's rule is run at this width by delays. The
+        // cheaper of the two is kept; when the delayed plan is near the plan it delays
+        // ([`DELAY_ENOUGH`]) the search at 1.0 may only spend [`DELAY_CHECK`] times the moves
+        // the search under MAPF's rule spent (enough where it finds its plan straight away, as
+        // on Berlin_1_256; where it must untie knots, as in warehouse aisles, it stops early).
+        let began = std::time::Instant::now();
+        let tried = self.delays && self.g.waits_by_node() && starts.len() <= DELAY_ROBOTS;
+        let (delayed, before) = if tried {
+            self.delayed(starts, seed, budget)
+        } else {
+            (None, 0)
+        };
+        let (delayed, cap) = match delayed {
+            Some((d, narrow)) if cost(&d, &self.goals) * 100 <= narrow * DELAY_ENOUGH => {
+                (Some(d), before.saturating_mul(DELAY_CHECK))
+            }
+            d => (d.map(|(d, _)| d), u64::MAX),
+        };
+        // Otherwise the search at 1.0 keeps the time it had before the delays were tried (so it
+        // finds what it found without them); the refinement has that much less.
+        let budget = if tried {
+            Budget {
+                robot_moves: budget.robot_moves.min(cap),
+                deadline: budget.deadline.map(|d| d + began.elapsed()),
+                ..budget
+            }
+        } else {
+            budget
+        };
         let (outcome, spent, nearest) = untie::solve(self, starts, seed, budget);
-        (outcome, spent, nearest, None)
+        let spent = spent + before;
+        match (outcome, delayed) {
+            (Outcome::Solved(p), Some(d)) if cost(&d, &self.goals) < cost(&p, &self.goals) => {
+                (Outcome::Solved(d), spent, None, None)
+            }
+            (Outcome::Solved(p), _) => (Outcome::Solved(p), spent, None, None),
+            (_, Some(d)) => (Outcome::Solved(d), spent, None, None),
+            (outcome, None) => (outcome, spent, nearest, None),
+        }
     }
 
     /// Each robot's escape from `cur` among the blocks of `table`, for the robots a trap
@@ -469,6 +557,30 @@ pub fn solve(
 ) -> (Outcome, u64) {
     Fleet::new(ws, goals, sep).solve(starts, seed, budget)
 }
+
+/// The separation of the fleet under MAPF's rule whose plans are delayed for robots as wide as a
+/// cell ([`Fleet::narrow`]): the benchmark's 0.7, below half a diagonal, so that a robot may
+/// follow one that turns.
+pub const NARROW: f64 = 0.7;
+
+/// Percent of the sum of costs of the plan made under MAPF's rule within which its delayed run
+/// at separation 1.0 leaves the search at 1.0 only a short budget ([`DELAY_CHECK`],
+/// [`Fleet::solve_timed`]). On the reference instances (issue 10, session 10; `catswarm run`,
+/// scen 1–5) the delayed plans within 1.3 × their plan (warehouse-10-20-10-2-1 × 250 / 500
+/// 1.02–1.16, maze-32-32-2 × 50, random-32-32-10 × 100) were cheaper than the search at 1.0
+/// found (on warehouse × 500 2.2–3.1 × cheaper, and that search took 5–6 s of a 10 s limit),
+/// but on Berlin_1_256 × 1,000 (1.17 ×) the search at 1.0 found a plan 4% cheaper at once;
+/// beyond 1.3 × the search at 1.0 has its whole budget (den312d × 500: delayed 8–9 × its plan,
+/// the search at 1.0 about 1.8 ×).
+pub const DELAY_ENOUGH: u64 = 130;
+/// Robots up to which a static search at separation 1.0 tries the delayed plan (issue 10's
+/// target at 1.0 is up to 500 robots). On Berlin_1_256 × 1,000 the search at 1.0 finds a plan
+/// within 1.2 × the bound at once, and the search under MAPF's rule before it (its scattering
+/// alone takes seconds there) cost the bench's 10 s limit four of five instances under load.
+pub const DELAY_ROBOTS: usize = 500;
+/// Times the moves of the search under MAPF's rule that the search at 1.0 may spend when the
+/// delayed plan is within [`DELAY_ENOUGH`].
+pub const DELAY_CHECK: u64 = 2;
 
 /// Robots from which a search reads the clock at every configuration it generates.
 const LARGE_FLEET: usize = 100;
@@ -692,11 +804,13 @@ fn generator<'g>(
     spread: Option<&'g Scatter>,
 ) -> Pibt<'g> {
     let (g, dist) = (&fleet.g, &fleet.dist[..]);
-    match (among, spread) {
+    let mut pibt = match (among, spread) {
         (Some(a), _) => Pibt::among(g, dist, a.table).with_escapes(a.escape),
         (None, Some(s)) => Pibt::scattered(g, dist, s),
         (None, None) => Pibt::new(g, dist),
-    }
+    };
+    pibt.acyclic = fleet.acyclic;
+    pibt
 }
 
 /// Whether a search of `n` robots in its round `rounds` is past its deadline. The clock is read

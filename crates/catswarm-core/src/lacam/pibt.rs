@@ -42,6 +42,10 @@ pub(crate) struct Pibt<'g> {
     /// Among blocks: each threatened robot's escape from the search's start, node at each step
     /// (empty for the others; see [`super::escape`]): its next node on it is taken first.
     pub escape: &'g [Vec<u32>],
+    /// No cycle of robots moving together into one another's nodes (a rotation, which MAPF's
+    /// rule allows): for a plan to be run at separation 1.0 by delays ([`super::delay`]), where
+    /// no rotation can be.
+    pub acyclic: bool,
 }
 
 impl<'g> Pibt<'g> {
@@ -59,6 +63,7 @@ impl<'g> Pibt<'g> {
             step: 1,
             soft: false,
             escape: &[],
+            acyclic: false,
         }
     }
 
@@ -303,6 +308,7 @@ impl<'g> Pibt<'g> {
                 || (leave && v == here)
                 || !self.compatible(i, here, v)
                 || (!self.soft && !self.clear_of_blocks(here, v))
+                || (self.acyclic && self.closes_cycle(here, v))
             {
                 continue;
             }
@@ -573,9 +579,72 @@ impl<'g> Pibt<'g> {
         })
     }
 
+    /// Whether a move `here`→`v` closes a cycle of robots each moving into the next one's node:
+    /// the robot on `v` moves on, the one on its next node too, and so on back to `here`.
+    fn closes_cycle(&self, here: u32, mut v: u32) -> bool {
+        for _ in 0..self.cur.len() {
+            let k = self.occ_now[v as usize];
+            if k == NONE || v == here {
+                return false;
+            }
+            let w = self.next[k as usize];
+            if w == here {
+                return true;
+            }
+            if w == NONE || w == v {
+                return false;
+            }
+            v = w;
+        }
+        false
+    }
+
+    /// The robot whose node robot `i` moves into, if any.
+    fn enters(&self, i: usize) -> Option<usize> {
+        let v = self.next[i];
+        if v == NONE || v == self.cur[i] {
+            return None;
+        }
+        let k = self.occ_now[v as usize];
+        (k != NONE).then_some(k as usize)
+    }
+
+    /// Whether the configuration rotates a cycle of robots (each into the next one's node): a
+    /// walk from robot to the robot whose node it enters that comes back on itself.
+    fn rotates(&self) -> bool {
+        // 0: not seen; 1: on the walk from the current robot; 2: leads to no cycle.
+        let mut mark = vec![0u8; self.cur.len()];
+        for s in 0..self.cur.len() {
+            let mut i = s;
+            loop {
+                match mark[i] {
+                    1 => return true,
+                    2 => break,
+                    _ => mark[i] = 1,
+                }
+                match self.enters(i) {
+                    Some(k) => i = k,
+                    None => break,
+                }
+            }
+            let mut j = s;
+            while mark[j] == 1 {
+                mark[j] = 2;
+                match self.enters(j) {
+                    Some(k) => j = k,
+                    None => break,
+                }
+            }
+        }
+        false
+    }
+
     /// Every pair of moves of the configuration keeps the separation: the generator's checks
     /// made again, whole, so that no plan ever holds an unsafe step.
     fn valid(&self) -> bool {
+        if self.acyclic && self.rotates() {
+            return false;
+        }
         if self.g.node_rule && self.blocks.is_none() && !self.next.contains(&NONE) {
             let fast = self.valid_by_nodes();
             debug_assert_eq!(fast, self.valid_by_scan());

@@ -222,7 +222,10 @@ impl<'w> Planner<'w> {
                 self.enabled = false;
                 return None;
             };
-            self.fleet = Some(Fleet::new(ws, &goals, sc.sim.robot_separation));
+            // Without blocks a plan at separation 1.0 may be one made under MAPF's rule and
+            // delayed (lacam/delay.rs); among them the searches are as before.
+            let fleet = Fleet::new(ws, &goals, sc.sim.robot_separation);
+            self.fleet = Some(fleet.with_delays(sc.moving.is_empty()));
         }
         self.fleet.as_ref()
     }
