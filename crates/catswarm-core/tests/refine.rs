@@ -205,3 +205,34 @@ fn at_separation_one_the_refinement_halves_an_untied_warehouse_plan_over_safe_in
     assert_safe(&ws, &better, 1.0);
     assert!(after * 2 <= before, "{before} -> {after}");
 }
+
+/// Under MAPF's rule (separation 0.7, four moves) the refinement draws a fourth kind of
+/// neighbourhood (a robot kept off its goal with the robots passing there later) and breaks the
+/// A*'s ties anew in every search (issue 10, session 10): 1 M expansions bring random-32-32-10
+/// × 200 within 6.5% of the lower bound (1.0629; with the three ways and fixed ties, `catswarm
+/// run` with the same budget left scen 1–5 at 1.070–1.085).
+#[test]
+fn at_separation_0_7_the_refinement_brings_random_32_32_10_with_200_robots_within_6_5_percent_of_the_bound(
+) {
+    let sc = on_map("random-32-32-10", 200, 4, 0.7);
+    let ws = Workspace::for_scenario(&sc);
+    let (starts, goals) = nodes(&ws, &sc);
+    let fleet = Fleet::new(&ws, &goals, 0.7);
+    let lb: u64 = (0..starts.len())
+        .map(|i| fleet.distance(i, starts[i]) as u64)
+        .sum();
+    let plan = first_plan(&fleet, &starts, 1);
+    let budget = Refine {
+        expansions: 1_000_000,
+        stop: None,
+    };
+    let (better, info) = fleet.refine(plan, 1, budget);
+    assert_safe(&ws, &better, 0.7);
+    assert_eq!(better.last().map(Vec::as_slice), Some(&goals[..]));
+    let after = cost(&better, &goals);
+    eprintln!(
+        "bound {lb}, first {}, refined {after}, rounds {}, kept {}",
+        info.first_cost, info.rounds, info.kept
+    );
+    assert!(after * 1000 <= lb * 1065, "{lb} -> {after}");
+}

@@ -4,7 +4,9 @@
 //! new paths are kept when their sum of costs is no higher (equal sums too, unlike MAPF-LNS:
 //! a sideways step off a plateau). Neighbourhoods are drawn three ways
 //! (the robots in a late robot's way, the robots through a crossing of the map, robots at
-//! random), each chosen as often as it has paid lately. The plan is never worse and always keeps
+//! random), under MAPF's rule without blocks four (also a robot kept off its goal and the robots
+//! passing the goal later), each chosen as often as it has paid lately. Under MAPF's rule without
+//! blocks each A* also breaks ties among equal costs in a new random order. The plan is never worse and always keeps
 //! the contract's rule (the table's, checked once more whole at the end). Seeded; a wall-clock
 //! stop ends it early (then, and only then, the plan depends on the machine). With robots as
 //! wide as a cell and no blocks each robot is planned over safe intervals instead
@@ -50,6 +52,9 @@ pub(super) const SEARCH_EXPANSIONS: u64 = 20_000;
 const ROUND_AMONG_BLOCKS: u64 = 1_000;
 /// How fast a way of drawing neighbourhoods forgets what it paid.
 const REACTION: f64 = 0.1;
+/// Robots drawn to find one kept off its goal ([`Search::goal_busy`]): at the plateau about one
+/// robot in seven waits so (random-32-32-10 × 200), so sixteen draws nearly always find one.
+const GOAL_DRAWS: usize = 16;
 
 /// How much a refinement may do: A* expansions in all (deterministic), and a wall-clock stop.
 #[derive(Debug, Clone, Copy)]
@@ -116,28 +121,7 @@ pub(crate) fn refine(
     let lb: u64 = (0..n).map(|i| dist[i][plan[0][i]] as u64).sum();
     let first_cost = total(&table);
 
-    let mut s = Search {
-        table,
-        dist,
-        goals,
-        rng: ChaCha8Rng::seed_from_u64(seed),
-        weights: [1.0; 3],
-        crossings: (0..g.ws.len() as u32)
-            .filter(|&v| g.neighbors(v).len() >= 3)
-            .collect(),
-        spent: 0,
-        cost: first_cost,
-        blocks,
-        seen: Seen::new(g.ws.len()),
-        size: if blocks.is_none() && g.straight_only {
-            NEIGHBOURHOOD_WIDE
-        } else {
-            NEIGHBOURHOOD
-        },
-        intervals: blocks.is_none() && g.straight_only && g.waits_by_node(),
-        cache: super::sipp::Intervals::new(g.ws.len()),
-    };
-    s.rng.set_stream(7);
+    let mut s = Search::new(table, dist, goals, (seed, first_cost), blocks);
     let mut rounds = 0;
     let mut kept = 0;
     while s.cost > lb && s.spent < budget.expansions && n > 1 {
@@ -277,8 +261,13 @@ struct Search<'a, 'g> {
     dist: &'a [Vec<u32>],
     goals: &'a [u32],
     rng: ChaCha8Rng,
-    /// How well each way of drawing neighbourhoods paid lately (see [`Self::draw`]).
-    weights: [f64; 3],
+    /// How well each way of drawing neighbourhoods paid lately (see [`Self::round`]).
+    weights: [f64; 4],
+    /// The ways in use: the first three, or all four under MAPF's rule without blocks (the last,
+    /// [`Self::goal_busy`], never drawn otherwise, so those plans stay what they were).
+    ways: usize,
+    /// Each A* breaks ties among equal `f` and step in an order of its own ([`Seen::tie`]).
+    shuffle_ties: bool,
     /// Nodes with three ways or more, where map-based neighbourhoods are centred.
     crossings: Vec<u32>,
     spent: u64,
@@ -294,20 +283,64 @@ struct Search<'a, 'g> {
     cache: super::sipp::Intervals,
 }
 
+impl<'a, 'g> Search<'a, 'g> {
+    /// The search from `table` (every robot's path), its generator seeded by `seed`, at sum of
+    /// costs `cost`.
+    fn new(
+        table: Reservations<'g>,
+        dist: &'a [Vec<u32>],
+        goals: &'a [u32],
+        (seed, cost): (u64, u64),
+        blocks: Option<AmongBlocks<'a>>,
+    ) -> Search<'a, 'g> {
+        let g = table.g;
+        // Under MAPF's rule without blocks (separation 0.7, four moves) the two rules of issue
+        // 10, session 10: a fourth way of drawing a neighbourhood, and ties broken anew in every
+        // A*. Elsewhere the plans stay what they were.
+        let mapf = blocks.is_none() && g.node_rule;
+        let mut s = Search {
+            dist,
+            goals,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            weights: [1.0, 1.0, 1.0, if mapf { 1.0 } else { 0.0 }],
+            ways: if mapf { 4 } else { 3 },
+            shuffle_ties: mapf,
+            crossings: (0..g.ws.len() as u32)
+                .filter(|&v| g.neighbors(v).len() >= 3)
+                .collect(),
+            spent: 0,
+            cost,
+            blocks,
+            seen: Seen::new(g.ws.len()),
+            size: if blocks.is_none() && g.straight_only {
+                NEIGHBOURHOOD_WIDE
+            } else {
+                NEIGHBOURHOOD
+            },
+            intervals: blocks.is_none() && g.straight_only && g.waits_by_node(),
+            cache: super::sipp::Intervals::new(g.ws.len()),
+            table,
+        };
+        s.rng.set_stream(7);
+        s
+    }
+}
+
 impl Search<'_, '_> {
     /// One neighbourhood drawn, replanned and kept when cheaper; whether it was kept.
     fn round(&mut self, budget: u64) -> bool {
-        let total: f64 = self.weights.iter().sum();
+        let total: f64 = self.weights[..self.ways].iter().sum();
         let mut x = self.rng.gen::<f64>() * total;
         let mut way = 0;
-        while way < 2 && x >= self.weights[way] {
+        while way + 1 < self.ways && x >= self.weights[way] {
             x -= self.weights[way];
             way += 1;
         }
         let mut set = match way {
             0 => self.late_robot(),
             1 => self.crossing(),
-            _ => self.at_random(),
+            2 => self.at_random(),
+            _ => self.goal_busy(),
         };
         self.fill(&mut set);
         let gain = self.replan(&mut set, budget);
@@ -350,6 +383,49 @@ impl Search<'_, '_> {
                 if j != NONE && !set.contains(&j) && set.len() < self.size {
                     set.push(j);
                 }
+            }
+        }
+        set
+    }
+
+    /// A robot kept from resting on its goal by robots passing there after it could arrive (the
+    /// longest kept of [`GOAL_DRAWS`] drawn), and those robots, the earliest first. A plan
+    /// refined by the other three ways still owed half its delay to such waits
+    /// (random-32-32-10 × 200 random-4, 3 s: 142 of 288 steps, 28 robots), and a random
+    /// neighbourhood seldom holds the robot together with the ones that keep it waiting.
+    fn goal_busy(&mut self) -> Vec<u32> {
+        let n = self.goals.len() as u32;
+        let wait = |s: &Self, i: u32| {
+            let p = &s.table.paths[i as usize];
+            let d = s.dist[i as usize][p[0] as usize];
+            s.table.free_from(i, s.goals[i as usize]).saturating_sub(d)
+        };
+        let mut a = self.rng.gen_range(0..n);
+        let mut longest = wait(self, a);
+        for _ in 1..GOAL_DRAWS {
+            let b = self.rng.gen_range(0..n);
+            let w = wait(self, b);
+            if w > longest {
+                (a, longest) = (b, w);
+            }
+        }
+        let mut set = vec![a];
+        if longest == 0 {
+            return set;
+        }
+        let ia = a as usize;
+        let d = self.dist[ia][self.table.paths[ia][0] as usize];
+        let mut later: Vec<(u32, u32)> = self
+            .table
+            .visits_of(self.goals[ia])
+            .iter()
+            .copied()
+            .filter(|&(t, j)| j != a && t >= d)
+            .collect();
+        later.sort_unstable();
+        for (_, j) in later {
+            if !set.contains(&j) && set.len() < self.size {
+                set.push(j);
             }
         }
         set
@@ -436,6 +512,9 @@ impl Search<'_, '_> {
                 let at = (i, start(k), goal);
                 super::sipp::path(&self.table, d, at, limit, left, &mut self.cache)
             } else {
+                if self.shuffle_ties {
+                    self.seen.tie = self.rng.gen_range(0..=PACK_MAX as u32);
+                }
                 space_time_astar(
                     &self.table,
                     self.dist,
@@ -496,7 +575,7 @@ pub(super) fn space_time_astar(
     }
     let f = |v: u32, t: u32| (t + d[v as usize]).max(free);
     // (f, later step first, node); parent of (t, v) is the node at t - 1.
-    let mut open = Open::new(table.g.ws.len(), limit);
+    let mut open = Open::new(table.g.ws.len(), limit, seen.tie);
     seen.begin(limit);
     open.push(f(start, t0), t0, start);
     seen.reach(t0, start, NONE);
@@ -535,16 +614,19 @@ const PACK_MAX: u64 = (1 << PACK) - 1;
 /// node. Packed into one `u64` when nodes and steps fit in [`PACK`] bits (every grid and plan
 /// this project meets), else kept as the tuple: the same order either way, the packed one
 /// compared in one instruction (the tuple's comparisons were a fifth of a refinement's time).
+/// Packed, the node may be stored XOR a mask (`tie`, below [`PACK`] bits): then ties of `f`
+/// and step go in the order the mask makes (0: the lower node first).
 enum Open {
-    Packed(BinaryHeap<Reverse<u64>>),
+    Packed(BinaryHeap<Reverse<u64>>, u64),
     Tuple(BinaryHeap<Reverse<(u32, Reverse<u32>, u32)>>),
 }
 
 impl Open {
-    /// For a search over `nodes` nodes in which no `f` or step exceeds `limit`.
-    fn new(nodes: usize, limit: u32) -> Open {
+    /// For a search over `nodes` nodes in which no `f` or step exceeds `limit`, ties of both
+    /// broken by the node XOR `tie` (packed only; the tuple keeps the lower node first).
+    fn new(nodes: usize, limit: u32, tie: u32) -> Open {
         if nodes as u64 <= PACK_MAX && limit as u64 <= PACK_MAX {
-            Open::Packed(BinaryHeap::new())
+            Open::Packed(BinaryHeap::new(), tie as u64 & PACK_MAX)
         } else {
             Open::Tuple(BinaryHeap::new())
         }
@@ -553,8 +635,9 @@ impl Open {
     #[inline]
     fn push(&mut self, f: u32, t: u32, v: u32) {
         match self {
-            Open::Packed(h) => {
-                let key = (f as u64) << (2 * PACK) | (PACK_MAX - t as u64) << PACK | v as u64;
+            Open::Packed(h, tie) => {
+                let key =
+                    (f as u64) << (2 * PACK) | (PACK_MAX - t as u64) << PACK | (v as u64 ^ *tie);
                 h.push(Reverse(key));
             }
             Open::Tuple(h) => h.push(Reverse((f, Reverse(t), v))),
@@ -565,9 +648,9 @@ impl Open {
     #[inline]
     fn pop(&mut self) -> Option<(u32, u32)> {
         match self {
-            Open::Packed(h) => h.pop().map(|Reverse(k)| {
+            Open::Packed(h, tie) => h.pop().map(|Reverse(k)| {
                 let t = PACK_MAX - (k >> PACK & PACK_MAX);
-                (t as u32, (k & PACK_MAX) as u32)
+                (t as u32, ((k & PACK_MAX) ^ *tie) as u32)
             }),
             Open::Tuple(h) => h.pop().map(|Reverse((_, Reverse(t), v))| (t, v)),
         }
@@ -616,15 +699,98 @@ mod tests {
         assert!(!check(&[vec![b, a], vec![b, c]]), "one start");
     }
 
+    /// With a tie mask the packed open list pops what the tuple pops with every node XOR the
+    /// mask (the least `f`, then the later step, then the least node XOR mask), and gives the
+    /// node back as it was pushed.
+    #[test]
+    fn a_tie_mask_orders_equal_entries_by_the_node_xor_the_mask() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        for _ in 0..20 {
+            let mask = rng.gen_range(0..=PACK_MAX as u32);
+            let mut packed = Open::new(1_024, 100, mask);
+            let mut tuple = Open::new(PACK_MAX as usize + 1, 100, 0);
+            for _ in 0..500 {
+                let (f, t, v) = (
+                    rng.gen_range(0..3),
+                    rng.gen_range(0..3),
+                    rng.gen_range(0..1_024),
+                );
+                packed.push(f, t, v);
+                tuple.push(f, t, v ^ mask);
+            }
+            let mut order = Vec::new();
+            while let Some((t, v)) = tuple.pop() {
+                assert_eq!(packed.pop(), Some((t, v ^ mask)));
+                order.push(v ^ mask);
+            }
+            assert_eq!(packed.pop(), None);
+            // Ties really are reordered: not always the lower node first.
+            if mask > 0 {
+                assert!(order.windows(2).any(|w| w[0] > w[1]));
+            }
+        }
+    }
+
+    /// A robot that waits off its goal while another passes there later is drawn with that
+    /// robot (the only one kept off its goal among three); a fleet where no one waits so
+    /// draws a neighbourhood of one robot.
+    #[test]
+    fn a_robot_kept_off_its_goal_is_drawn_with_the_robots_passing_it_later() {
+        let ws = crate::workspace::Workspace::with_moves(&crate::Scenario::paper().world, 4);
+        let g = Graph::new(&ws, 0.7);
+        // A node `b` with neighbours `a`, `c`, `d`, and a node `far` away from them.
+        let b = (0..ws.len() as u32)
+            .find(|&v| g.neighbors(v).len() >= 3)
+            .unwrap();
+        let (a, c, d) = (g.neighbors(b)[0], g.neighbors(b)[1], g.neighbors(b)[2]);
+        let far = (0..ws.len() as u32)
+            .find(|&v| v != b && ws.free.data[v as usize] && !g.neighbors(b).contains(&v))
+            .unwrap();
+        let table_of = |paths: &[Vec<u32>]| {
+            let mut table = Reservations::new(&g, paths.len());
+            for (i, p) in paths.iter().enumerate() {
+                table.insert(i as u32, p.clone());
+            }
+            table
+        };
+        // Robot 0 waits on `a` while robot 1 crosses its goal `b` (at step 1), then follows it
+        // in: one step of distance, two of cost. Robot 2 rests on `far`, its goal.
+        let goals = [b, d, far];
+        let dist: Vec<Vec<u32>> = goals.iter().map(|&v| g.distances(v)).collect();
+        let table = table_of(&[vec![a, a, b], vec![c, b, d], vec![far]]);
+        assert!(valid_by_nodes(&table));
+        let mut s = Search::new(table, &dist, &goals, (3, 5), None);
+        assert_eq!((s.ways, s.shuffle_ties), (4, true));
+        assert_eq!(s.goal_busy(), vec![0, 1]);
+        // Robot 1 leaves `b` as robot 0 comes in: no one is kept off a goal.
+        let table = table_of(&[vec![a, b], vec![b, d], vec![far]]);
+        assert!(valid_by_nodes(&table));
+        let mut s = Search::new(table, &dist, &goals, (3, 2), None);
+        assert_eq!(s.goal_busy().len(), 1);
+    }
+
+    /// Outside MAPF's rule (separation 1.0 here) the refinement draws its neighbourhoods three
+    /// ways and keeps the A*'s ties, so those plans are what they were before session 10.
+    #[test]
+    fn outside_mapfs_rule_the_neighbourhoods_are_drawn_three_ways_and_ties_kept() {
+        let ws = crate::workspace::Workspace::with_moves(&crate::Scenario::paper().world, 4);
+        let g = Graph::new(&ws, 1.0);
+        assert!(!g.node_rule);
+        let goals = [0u32; 0];
+        let s = Search::new(Reservations::new(&g, 0), &[], &goals, (1, 0), None);
+        assert_eq!((s.ways, s.shuffle_ties, s.seen.tie), (3, false, 0));
+        assert_eq!(s.weights[3], 0.0);
+    }
+
     /// The packed open list pops what the tuple pops, in the same order (ties of `f` to the
     /// later step, then to the lower node), for entries up to the packing's bounds.
     #[test]
     fn the_packed_open_list_pops_in_the_tuples_order() {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         let bound = PACK_MAX as u32;
-        let mut packed = Open::new(bound as usize, bound);
-        let mut tuple = Open::new(bound as usize + 1, bound);
-        assert!(matches!(packed, Open::Packed(_)) && matches!(tuple, Open::Tuple(_)));
+        let mut packed = Open::new(bound as usize, bound, 0);
+        let mut tuple = Open::new(bound as usize + 1, bound, 0);
+        assert!(matches!(packed, Open::Packed(..)) && matches!(tuple, Open::Tuple(_)));
         for round in 0..2_000 {
             let small = round % 2 == 0;
             let pick = |rng: &mut ChaCha8Rng| {

@@ -143,6 +143,11 @@ impl<'g> Reservations<'g> {
         }
     }
 
+    /// Every visit (step, robot) to node `v` before a path's end, in no order.
+    pub fn visits_of(&self, v: u32) -> &[(u32, u32)] {
+        &self.visits[v as usize]
+    }
+
     /// The robots that pass node `v` or rest there, each once.
     pub fn robots_through(&self, v: u32) -> Vec<u32> {
         let mut r: Vec<u32> = self.visits[v as usize].iter().map(|e| e.1).collect();

@@ -17,6 +17,11 @@ pub(crate) struct Seen {
     now: u32,
     dense: bool,
     map: FxMap<u64, u32>,
+    /// The next space-time A*'s tie mask (its open list orders equal `f` and step by the node
+    /// XOR this; 0, the default, keeps the lower node first): set by the refinement under
+    /// MAPF's rule, where a new order per search lets a replanned robot take another of its
+    /// equally short paths (issue 10, session 10).
+    pub tie: u32,
 }
 
 #[inline]
@@ -33,6 +38,7 @@ impl Seen {
             now: 0,
             dense: false,
             map: FxMap::default(),
+            tie: 0,
         }
     }
 
