@@ -6,12 +6,12 @@
 //! (the robots in a late robot's way, the robots through a crossing of the map, robots at
 //! random), under MAPF's rule without blocks four (also a robot kept off its goal and the robots
 //! passing the goal later), each chosen as often as it has paid lately. Under MAPF's rule without
-//! blocks each A* also breaks ties among equal costs in a new random order. The plan is never worse and always keeps
-//! the contract's rule (the table's, checked once more whole at the end). Seeded; a wall-clock
-//! stop ends it early (then, and only then, the plan depends on the machine). With robots as
-//! wide as a cell and no blocks each robot is planned over safe intervals instead
-//! ([`super::sipp`]: as short a path, where the untied plans' long waits made the space-time A*
-//! hit its cap).
+//! blocks each A* also breaks ties among equal costs in a new random order. The plan is never
+//! worse and always keeps the contract's rule (the table's, checked once more whole at the
+//! end). Seeded; a wall-clock stop ends it early (then, and only then, the plan depends on the
+//! machine). With robots as wide as a cell and no blocks each robot is planned over safe
+//! intervals instead ([`super::sipp`]: as short a path, where the untied plans' long waits made
+//! the space-time A* hit its cap).
 //!
 //! Among moving blocks ([`AmongBlocks`], beyond MAPF-LNS) the A* also keeps every move the
 //! blocks' table allows at its step and rests a robot on its goal only where the table lets it
@@ -52,8 +52,8 @@ pub(super) const SEARCH_EXPANSIONS: u64 = 20_000;
 const ROUND_AMONG_BLOCKS: u64 = 1_000;
 /// How fast a way of drawing neighbourhoods forgets what it paid.
 const REACTION: f64 = 0.1;
-/// Robots drawn to find one kept off its goal ([`Search::goal_busy`]): at the plateau about one
-/// robot in seven waits so (random-32-32-10 × 200), so sixteen draws nearly always find one.
+/// Robots drawn to find one kept off its goal ([`Search::goal_busy`]): at the stall about one
+/// robot in eight waits so (random-32-32-10 × 200), so sixteen draws find one nine times in ten.
 const GOAL_DRAWS: usize = 16;
 
 /// How much a refinement may do: A* expansions in all (deterministic), and a wall-clock stop.
