@@ -225,8 +225,8 @@ fn at_separation_one_a_mapf_plan_run_by_delays_passes_the_verifier_in_warehouse_
 /// Under MAPF's rule (separation 0.7, four moves) the refinement draws a fourth kind of
 /// neighbourhood (a robot kept off its goal with the robots passing there later) and breaks the
 /// A*'s ties anew in every search (issue 10, session 10): 1 M expansions bring random-32-32-10
-/// × 200 within 6.5% of the lower bound (1.0629; with the three ways and fixed ties, `catswarm
-/// run` with the same budget left scen 1–5 at 1.070–1.085).
+/// × 200 within 6.5% of the lower bound (1.0629; the same call with the three ways and fixed
+/// ties of before gives 1.0695, 4,693 over a bound of 4,388).
 #[test]
 fn at_separation_0_7_the_refinement_brings_random_32_32_10_with_200_robots_within_6_5_percent_of_the_bound(
 ) {

@@ -11,7 +11,8 @@
 //! the only pair of moves MAPF's rule allows and the wider rule does not is a follow into a node
 //! left sideways (the two come within `1/√2`), so the schedule keeps the rule; the result is
 //! checked whole all the same ([`super::lns::valid`]). A cycle of robots rotating together has
-//! no such schedule (at 1.0 every rotation turns somewhere): then there is no plan from here.
+//! no such schedule (at 1.0 every rotation turns somewhere): then the delays give no plan, and
+//! the search at 1.0 plans alone.
 
 use super::graph::Graph;
 use super::reserve::Reservations;
@@ -58,7 +59,7 @@ pub(crate) fn delay(g: &Graph<'_>, plan: &[Vec<Node>]) -> Option<Plan> {
 /// `at`), as early as the robots' own orders and each node's order of visits allow; `None` on
 /// a cycle.
 fn schedule(g: &Graph<'_>, nodes: &[Vec<u32>], at: &[Vec<u32>]) -> Option<Vec<Vec<u32>>> {
-    // Every node's visits in the plan's order: (step reached, robot, index in its nodes).
+    // Every node's visits in the plan's order: (node, step reached, robot, index in its nodes).
     let mut visits: Vec<(u32, u32, u32, u32)> = Vec::new();
     for (i, p) in nodes.iter().enumerate() {
         for (k, &v) in p.iter().enumerate() {
@@ -231,6 +232,11 @@ mod tests {
             square.to_vec(),
             vec![square[1], square[2], square[3], square[0]],
         ];
+        // The schedule itself finds the cycle (not only the whole check after it).
+        let nodes: Vec<Vec<u32>> = (0..4)
+            .map(|i| vec![square[i] as u32, square[(i + 1) % 4] as u32])
+            .collect();
+        assert!(schedule(&g, &nodes, &vec![vec![0, 1]; 4]).is_none());
         assert_eq!(delay(&g, &plan), None);
     }
 
@@ -280,11 +286,6 @@ mod tests {
             other => panic!("{other:?}"),
         };
         let (free_plan, narrow_plan) = (plan(&plain), plan(&wide.narrow()));
-        eprintln!(
-            "{k} robots: rotations {} allowed, {} not",
-            rotations(&free_plan),
-            rotations(&narrow_plan)
-        );
         assert!(rotations(&free_plan) > 0);
         assert_eq!(rotations(&narrow_plan), 0);
         let out = delay(&wide.g, &narrow_plan).expect("a schedule");

@@ -387,18 +387,25 @@ impl<'w> Fleet<'w> {
         } else {
             (None, 0)
         };
+        let delayed = delayed.map(|(d, narrow)| (cost(&d, &self.goals), d, narrow));
         let (delayed, cap) = match delayed {
-            Some((d, narrow)) if cost(&d, &self.goals) * 100 <= narrow * DELAY_ENOUGH => {
-                (Some(d), before.saturating_mul(DELAY_CHECK))
+            Some((dc, d, narrow)) if dc * 100 <= narrow * DELAY_ENOUGH => {
+                (Some((dc, d)), before.saturating_mul(DELAY_CHECK))
             }
-            d => (d.map(|(d, _)| d), u64::MAX),
+            d => (d.map(|(dc, d, _)| (dc, d)), u64::MAX),
         };
         // Otherwise the search at 1.0 keeps the time it had before the delays were tried (so it
         // finds what it found without them); the refinement has that much less.
+        // The extension is at most a quarter of the search's own time, so that where the delays
+        // failed after a long search the run's clock is not overrun (the planner's share of the
+        // time left, plus untying's, stays below the run's limit).
         let budget = if tried {
+            let spent_here = began.elapsed();
             Budget {
                 robot_moves: budget.robot_moves.min(cap),
-                deadline: budget.deadline.map(|d| d + began.elapsed()),
+                deadline: budget
+                    .deadline
+                    .map(|d| d + spent_here.min(d.saturating_duration_since(began) / 4)),
                 ..budget
             }
         } else {
@@ -407,11 +414,11 @@ impl<'w> Fleet<'w> {
         let (outcome, spent, nearest) = untie::solve(self, starts, seed, budget);
         let spent = spent + before;
         match (outcome, delayed) {
-            (Outcome::Solved(p), Some(d)) if cost(&d, &self.goals) < cost(&p, &self.goals) => {
+            (Outcome::Solved(p), Some((dc, d))) if dc < cost(&p, &self.goals) => {
                 (Outcome::Solved(d), spent, None, None)
             }
             (Outcome::Solved(p), _) => (Outcome::Solved(p), spent, None, None),
-            (_, Some(d)) => (Outcome::Solved(d), spent, None, None),
+            (_, Some((_, d))) => (Outcome::Solved(d), spent, None, None),
             (outcome, None) => (outcome, spent, nearest, None),
         }
     }
