@@ -114,7 +114,8 @@ pub struct Run {
     pub deadlocks_resolved: usize,
     /// Seek-mode decisions made (for the paper's seek-mode timing).
     pub seek_decisions: usize,
-    /// Time spent in the decisions that ended in a seek move (the paper reports 1.3082 s).
+    /// Time spent in the decisions that ended in a seek move (the paper reports 1.3082 s),
+    /// measured on one decision in eight and counted eight times (see `step::CLOCK_EVERY`).
     pub seek_seconds: f64,
     /// Why the run stopped.
     pub end: End,

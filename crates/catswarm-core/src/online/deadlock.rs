@@ -306,10 +306,11 @@ fn refuge(
     let avoid = Buckets::new(&avoid, sep + hop * 0.5);
     let on_path = |q: Point| avoid.near_any(q);
     let blocked_by_served = |q: Point| q.distance(s.pos) < sep + 1e-6;
-    // No robot has moved yet this step: the hash's points are where the robots stand.
+    // No robot has moved yet this step: the hash's points are where the robots stand, and its
+    // squared distance is the one `distance` takes the root of (no robot read again).
     let taken = |q: Point| {
-        hash.any_within(q, sep + 1e-6, |j| {
-            j != mover && bots[j].pos.distance(q) < sep + 1e-6
+        hash.any_within_at(q, sep + 1e-6, |j, _, d2| {
+            j != mover && d2.sqrt() < sep + 1e-6
         })
     };
     let start = bots[mover].pos;

@@ -354,6 +354,7 @@ impl<'a> Online<'a> {
             rng: &mut self.rng,
             scratch: Default::default(),
             pool: Vec::new(),
+            decisions: 0,
             run: &mut self.run,
         };
         for i in step.order() {

@@ -47,8 +47,15 @@ pub(super) struct Step<'a> {
     /// Buffers for the pushes' neighbours (the hash's answer and the list cut from it), one
     /// pair a level of the chain, kept for their memory.
     pub(super) pool: Vec<PushBuffers>,
+    /// Decisions started this step, for timing one in [`CLOCK_EVERY`] of them.
+    pub(super) decisions: u32,
     pub(super) run: &'a mut Run,
 }
+
+/// Seek mode's time is measured on one decision in this many and counted this many times over:
+/// reading the clock around every decision cost about 1% of a step (two reads a robot) for a
+/// number a reproducible report writes as 0.
+const CLOCK_EVERY: u32 = 8;
 
 macro_rules! view {
     ($s:expr) => {
@@ -112,7 +119,8 @@ impl Step<'_> {
         if !self.bots[i].script.is_empty() && requester.is_none() && self.settle_pair(i) {
             return;
         }
-        let clock = std::time::Instant::now();
+        self.decisions += 1;
+        let clock = (self.decisions % CLOCK_EVERY == 1).then(std::time::Instant::now);
         let here = self.bots[i].pos;
         let (mut next, mut mode, mut replan) = match requester {
             Some(_) => self.vacate(i),
@@ -151,7 +159,9 @@ impl Step<'_> {
         }
         if mode == Mode::Seek {
             self.run.seek_decisions += 1;
-            self.run.seek_seconds += clock.elapsed().as_secs_f64();
+            if let Some(clock) = clock {
+                self.run.seek_seconds += f64::from(CLOCK_EVERY) * clock.elapsed().as_secs_f64();
+            }
         }
         self.commit(i, next, mode, replan);
     }
