@@ -68,8 +68,8 @@ fn key(p: Point) -> (i64, i64) {
     (round_i64(p.x * 1e6), round_i64(p.y * 1e6))
 }
 
-/// `v.round() as i64` (half away from zero, saturating, NaN to 0) without the library call
-/// `round` is on the baseline x86-64 target (the watch asks it twice per robot and step). Below
+/// `v.round() as i64` (half away from zero, saturating, NaN to 0) without `round`, a libm call
+/// on baseline x86-64 without SSE4.1 (the watch asks it twice per robot and step). Below
 /// 2^53 the truncation is exact and so is the fraction left; above, `v` is whole and the fraction
 /// 0; beyond `i64`'s range the truncation saturates as the plain version does. Tested against it.
 #[inline]

@@ -17,6 +17,8 @@ pub(crate) struct StepView<'a> {
     pub clear: f64,
     pub pos: &'a [Point],
     pub committed: &'a [Option<Point>],
+    /// Built from `pos` (the same points, bit for bit): the safety test reads a robot's point
+    /// and squared distance from the hash's answer instead of from `pos`.
     pub hash: &'a SpatialHash,
     pub future: &'a [Vec<Point>],
     /// Half sizes of the blocks.
@@ -99,9 +101,6 @@ impl StepView<'_> {
     /// at most their two lengths): farther than the separation and both, it is left out too.
     /// The bound is exact (`len` carries 1e-6 of slack, far above rounding), so no robot
     /// `too_close` finds is left out; in the ring's crowd most committed neighbours are that far.
-    /// Always inlined: asked millions of times a run, mostly answered by the bound in a few
-    /// instructions, which the call cost as much as.
-    ///
     /// The step asks it through [`Self::hits_at`] (the safety test, on the hash's numbers) and
     /// [`Self::hits_near`] (the pushes, on numbers read once); this is their oracle in the tests.
     #[cfg(test)]
@@ -558,6 +557,7 @@ mod tests {
         let ws = Workspace::new(&sc.world);
         let (sep, reach) = (1.0, ws.max_step());
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
+        let (mut in_cut, mut in_all) = (0, 0);
         for _ in 0..200 {
             let n = 40;
             let pos: Vec<Point> = (0..n)
@@ -624,7 +624,7 @@ mod tests {
             hash.within(from, sep + 2.0 * reach, &mut all);
             let mut cut = Vec::new();
             view.near_list(0, from, longest, &all, &mut cut);
-            assert!(cut.len() <= all.len());
+            (in_cut, in_all) = (in_cut + cut.len(), in_all + all.len());
             for &to in &moves {
                 let len = from.distance(to) + 1e-6;
                 let plain: Vec<usize> = all
@@ -640,5 +640,7 @@ mod tests {
                 assert_eq!(listed, plain);
             }
         }
+        // The cut leaves robots out (else it would save nothing), and only those the bound may.
+        assert!(in_cut < in_all, "{in_cut} of {in_all}");
     }
 }
