@@ -16,6 +16,7 @@ mod lns;
 mod monte_carlo;
 mod online;
 mod pibt;
+mod repair;
 mod reserve;
 mod scatter;
 mod seen;
@@ -276,6 +277,21 @@ impl<'w> Fleet<'w> {
     ) -> Option<Vec<Vec<Node>>> {
         let goals: Vec<u32> = self.goals.iter().map(|&v| v as u32).collect();
         arrive::arrive(&self.g, &self.dist, &goals, plan, table, budget).0
+    }
+
+    /// `plan` (a whole plan being followed, from where the fleet stands) with only the robots
+    /// whose moves `table` now cuts planned again, against the others' paths and the table
+    /// ([`repair`]); `None` when it is not cut, or some robot cut within `keep` steps found no
+    /// path within `budget` (one cut further ahead keeps its old path).
+    pub fn repair_among(
+        &self,
+        plan: &[Vec<Node>],
+        table: &BlockTable,
+        budget: Refine,
+        keep: usize,
+    ) -> Option<Vec<Vec<Node>>> {
+        let goals: Vec<u32> = self.goals.iter().map(|&v| v as u32).collect();
+        repair::repair(&self.g, &self.dist, &goals, plan, table, (budget, keep)).0
     }
 
     /// What the step from configuration `cur` to `next` costs plus what is left (the

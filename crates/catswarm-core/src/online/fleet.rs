@@ -127,6 +127,9 @@ pub(crate) const ARRIVE_PER_ROBOT: u64 = 1_000;
 /// Steps between two tries at timing the end of a followed whole plan that ends past the
 /// table's horizon ([`Planner::arrive_again`]).
 pub(crate) const ARRIVE_EVERY: usize = 8;
+/// A* expansions per robot of the fleet that repairing a whole plan the table cuts may make
+/// ([`Fleet::repair_among`]; deterministic).
+pub(crate) const REPAIR_PER_ROBOT: u64 = 1_000;
 /// Configurations a safe search may generate.
 pub(crate) const SAFE_CONFIGS: u64 = 64;
 /// The share of the time left before the deadline one whole search among blocks may take.
@@ -367,7 +370,12 @@ impl<'w> Planner<'w> {
         let escape = self.fleet.as_ref()?.escapes(&cur, table);
         if let Some((plan, at, _)) = &self.among {
             if !followable(plan, *at, table) {
-                self.spare = self.among.take().map(|(p, at, _)| (p, at));
+                // Only the robots the table now cuts are planned again; when that fails, the
+                // whole fleet is searched again from here, as before.
+                match self.repair(&cur, table, deadline) {
+                    Some(c) => self.among = Some((c, 0, true)),
+                    None => self.spare = self.among.take().map(|(p, at, _)| (p, at)),
+                }
             }
         }
         let spare = self.spare.take();
@@ -433,6 +441,30 @@ impl<'w> Planner<'w> {
             };
         }
         Some((next.iter().map(|&v| ws.node_point(v)).collect(), cornered))
+    }
+
+    /// The whole plan being followed, which the table now cuts, with only the robots it cuts
+    /// planned again ([`Fleet::repair_among`]): a search of the whole fleet from mid-run is
+    /// what fails at scale (Berlin_1_256 × 1,000 among 100 blocks at 1.0: seven in a row).
+    fn repair(
+        &self,
+        cur: &[Node],
+        table: &BlockTable,
+        deadline: Option<Instant>,
+    ) -> Option<Vec<Vec<Node>>> {
+        let (fleet, (plan, at, true)) = (self.fleet.as_ref()?, self.among.as_ref()?) else {
+            return None;
+        };
+        if plan[*at] != cur {
+            return None;
+        }
+        let budget = lacam::Refine {
+            expansions: REPAIR_PER_ROBOT * cur.len() as u64,
+            stop: deadline,
+        };
+        fleet
+            .repair_among(&plan[*at..], table, budget, FOLLOW_CHECK)
+            .filter(|c| followable(c, 0, table))
     }
 
     /// The whole plan being followed, when it ends past the table's horizon, ending instead
