@@ -657,3 +657,73 @@ fn without_crossing_a_trapped_robot_takes_a_cut_move_only_when_surrounded() {
     assert!(catswarm_core::lacam::straight_only(&ws, 1.0));
     assert!(!catswarm_core::lacam::straight_only(&ws, 0.7));
 }
+
+/// A whole plan made blind to the blocks (as a whole plan is past the table's first view) and
+/// then cut by them is repaired: the robots the table cuts get paths it allows, every robot
+/// still gets home, and the robots the plan still serves keep their paths (session 10: on
+/// Berlin_1_256 × 1,000 among 100 blocks at 1.0 the whole fleet was searched again instead,
+/// from mid-run, and those searches failed till the run's budget was gone).
+#[test]
+fn a_cut_plan_repaired_keeps_the_robots_it_still_serves() {
+    let sc = map_scen_with_blocks("random-32-32-10", 1, 50, 20, 1.0);
+    let ws = Workspace::for_scenario(&sc);
+    let (future, half) = foresee(&sc, 62);
+    let table = BlockTable::new(&ws, &future, &half, sc.sim.obstacle_clearance);
+    let node = |p| ws.node_at(p).unwrap();
+    let starts: Vec<Node> = sc.robots.iter().map(|r| node(r.start)).collect();
+    let goals: Vec<Node> = sc.robots.iter().map(|r| node(r.goal)).collect();
+    let fleet = Fleet::new(&ws, &goals, sc.sim.robot_separation);
+    let budget = Budget {
+        robot_moves: 4_000_000,
+        retries: 0,
+        deadline: None,
+    };
+    let (Outcome::Solved(plan), _) = fleet.solve(&starts, 1, budget) else {
+        panic!("no static plan");
+    };
+    let h = table.horizon();
+    let at = |p: &[Vec<Node>], t: usize, i: usize| p[t.min(p.len() - 1)][i] as u32;
+    let cut_at = |p: &[Vec<Node>], i: usize| {
+        (1..=h).find(|&s| !table.allowed(s, at(p, s - 1, i), at(p, s, i)))
+    };
+    let cut: Vec<usize> = (0..starts.len())
+        .filter(|&i| cut_at(&plan, i).is_some_and(|s| s < plan.len()))
+        .collect();
+    assert!(!cut.is_empty(), "the blocks cut no robot of the blind plan");
+    let budget = catswarm_core::lacam::Refine {
+        expansions: 1_000_000,
+        stop: None,
+    };
+    let fixed = fleet
+        .repair_among(&plan, &table, budget, h)
+        .expect("the cut plan is repaired");
+    assert_eq!(fixed[0], plan[0]);
+    assert_eq!(fixed.last().unwrap(), &goals);
+    for i in 0..starts.len() {
+        assert_eq!(cut_at(&fixed, i), None, "robot {i} is still cut");
+    }
+    // No two robots on one node, no swap, every move a wait or one of the grid's moves.
+    for t in 1..fixed.len() {
+        let (a, b) = (&fixed[t - 1], &fixed[t]);
+        let mut seen = std::collections::HashSet::new();
+        assert!(
+            b.iter().all(|v| seen.insert(*v)),
+            "two robots on one node at {t}"
+        );
+        for i in 0..b.len() {
+            assert!(a[i] == b[i] || ws.neighbors(a[i]).any(|(m, _)| m == b[i]));
+            assert!((0..b.len()).all(|j| j == i || a[j] != b[i] || b[j] != a[i] || a[i] == b[i]));
+        }
+    }
+    let len = plan.len().max(fixed.len());
+    let path = |p: &[Vec<Node>], i: usize| (0..len).map(|t| at(p, t, i)).collect::<Vec<u32>>();
+    let kept = (0..starts.len())
+        .filter(|&i| path(&plan, i) == path(&fixed, i))
+        .count();
+    assert!(
+        kept + cut.len() >= starts.len() - 12 && kept < starts.len(),
+        "{kept} kept of {}, {} cut",
+        starts.len(),
+        cut.len()
+    );
+}
