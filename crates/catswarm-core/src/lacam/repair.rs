@@ -134,15 +134,15 @@ fn repair_once(
             // A robot cut only further ahead than `keep` steps keeps its old path (the others
             // were planned around it): the repair is tried again when its cut comes nearer, with
             // the table seeing further and the robots around it elsewhere.
-            let tolerate = |ctx: &mut Ctx<'_, '_>, res: &mut Reservations<'_>| {
-                at > keep && (near.is_empty() || !ctx.replan_with(res, i, &near))
-            };
-            if tolerate(&mut ctx, &mut res) {
-                replanned.retain(|&j| j != i);
-            } else if near.is_empty() || !ctx.replan_with(&mut res, i, &near) {
-                return (None, ctx.spent);
-            } else {
+            // (Asked once: a second search after one that succeeded was work thrown away, and
+            // could fail a repair that had succeeded.)
+            let joined = !near.is_empty() && ctx.replan_with(&mut res, i, &near);
+            if joined {
                 replanned.extend(near);
+            } else if at > keep {
+                replanned.retain(|&j| j != i);
+            } else {
+                return (None, ctx.spent);
             }
             order = later[1..].to_vec();
         } else {
@@ -155,7 +155,9 @@ fn repair_once(
     let configs = lns::configs(&res);
     let ok = home(configs.last().expect("a plan has steps"))
         && replanned.iter().all(|&i| keeps(&res, i, blocks));
-    debug_assert!(!ok || lns::valid(&res, Some(blocks)));
+    // Robots kept on their old paths may still be cut beyond `keep` (tolerated above, repaired
+    // when the cut comes nearer), so the whole check here is between the robots only.
+    debug_assert!(!ok || lns::valid(&res, None));
     (ok.then_some(configs), ctx.spent)
 }
 
