@@ -67,6 +67,9 @@ pub struct RunReport {
 /// the robots followed, seconds to each (0 in a reproducible report), neighbourhoods replanned.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct JointPlanEntry {
+    /// Which planner made the first plan: `search` (the joint search at the fleet's own
+    /// separation) or `delays` (a plan under MAPF's rule run at separation 1.0 by delays).
+    pub first_plan: &'static str,
     pub first_sum_of_costs: u64,
     pub first_seconds: f64,
     pub sum_of_costs: u64,
@@ -314,6 +317,11 @@ impl RunReport {
                 // A reproducible report (all timings zero) writes no seconds either.
                 let timed = t != Timings::default();
                 JointPlanEntry {
+                    first_plan: if j.first_by_delays {
+                        "delays"
+                    } else {
+                        "search"
+                    },
                     first_sum_of_costs: j.first_sum_of_costs,
                     first_seconds: if timed { j.first_seconds } else { 0.0 },
                     sum_of_costs: j.sum_of_costs,

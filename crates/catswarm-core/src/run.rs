@@ -140,6 +140,9 @@ pub struct JointPlan {
     pub first_seconds: f64,
     /// That plan's sum of costs.
     pub first_sum_of_costs: u64,
+    /// That plan was made under MAPF's rule and run at separation 1.0 by delays
+    /// ([`crate::lacam::FirstPlan::by_delays`]), not by the search at 1.0.
+    pub first_by_delays: bool,
     /// After the refinement.
     pub sum_of_costs: u64,
     /// Seconds from the search's start to the end of the refinement.

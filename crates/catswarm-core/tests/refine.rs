@@ -219,6 +219,8 @@ fn at_separation_one_a_mapf_plan_run_by_delays_passes_the_verifier_in_warehouse_
     assert!(v.reached.iter().all(|&r| r));
     let j = run.joint_plan.expect("a joint plan was made");
     assert!(j.first_sum_of_costs < 30_000, "{}", j.first_sum_of_costs);
+    // The report says which planner made that first plan.
+    assert!(j.first_by_delays);
     assert!(j.sum_of_costs <= j.first_sum_of_costs);
 }
 

@@ -87,3 +87,21 @@ fn summary_planner_names_the_cat_swarm_layer_and_the_joint_plan() {
         assert_eq!(by.joint + by.partial + by.reactive, run.steps, "{planner}");
     }
 }
+
+/// `joint_plan.first_plan` names the planner of the fleet's first plan: the search under MAPF's
+/// rule at separation 0.7, and in warehouse aisles at 1.0 a plan under MAPF's rule run by
+/// delays (issue 10, session 10: there the delayed plan is the cheaper).
+#[test]
+fn joint_plan_names_the_planner_of_its_first_plan() {
+    for (map, robots, sep, first) in [
+        ("random-32-32-10", 30, 0.7, "search"),
+        ("warehouse-10-20-10-2-1", 100, 1.0, "delays"),
+    ] {
+        let sc = crate::common::on_map(map, robots, 4, sep, "catswarm");
+        let (run, verdict) = crate::common::run(&sc);
+        assert!(verdict.violations.is_empty(), "{map}");
+        let report = RunReport::new(&sc, &[], &run, &verdict, Timings::default());
+        let j = report.joint_plan.expect("a joint plan");
+        assert_eq!(j.first_plan, first, "{map} at {sep}");
+    }
+}

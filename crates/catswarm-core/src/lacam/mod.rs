@@ -63,6 +63,9 @@ pub struct Budget {
 pub struct FirstPlan {
     pub at: std::time::Instant,
     pub cost: u64,
+    /// Made under MAPF's rule and run at separation 1.0 by delays ([`delay`]), not by the
+    /// search at the fleet's own separation.
+    pub by_delays: bool,
 }
 
 /// How a search ended.
@@ -403,6 +406,7 @@ impl<'w> Fleet<'w> {
         } else {
             (None, 0)
         };
+        let delayed_at = std::time::Instant::now();
         let delayed = delayed.map(|(d, narrow)| (cost(&d, &self.goals), d, narrow));
         let (delayed, cap) = match delayed {
             Some((dc, d, narrow)) if dc * 100 <= narrow * DELAY_ENOUGH => {
@@ -429,12 +433,21 @@ impl<'w> Fleet<'w> {
         };
         let (outcome, spent, nearest) = untie::solve(self, starts, seed, budget);
         let spent = spent + before;
+        // A delayed plan kept is the first plan, found when the delays gave it (the search at
+        // 1.0 that ran after it was not needed for it).
+        let by_delays = |dc| {
+            Some(FirstPlan {
+                at: delayed_at,
+                cost: dc,
+                by_delays: true,
+            })
+        };
         match (outcome, delayed) {
             (Outcome::Solved(p), Some((dc, d))) if dc < cost(&p, &self.goals) => {
-                (Outcome::Solved(d), spent, None, None)
+                (Outcome::Solved(d), spent, None, by_delays(dc))
             }
             (Outcome::Solved(p), _) => (Outcome::Solved(p), spent, None, None),
-            (_, Some((_, d))) => (Outcome::Solved(d), spent, None, None),
+            (_, Some((dc, d))) => (Outcome::Solved(d), spent, None, by_delays(dc)),
             (outcome, None) => (outcome, spent, nearest, None),
         }
     }
@@ -542,6 +555,7 @@ impl<'w> Fleet<'w> {
         *found = Some(FirstPlan {
             at: std::time::Instant::now(),
             cost: best_cost,
+            by_delays: false,
         });
         for k in 0..retries {
             if spent + once > cap.min(budget.robot_moves) {

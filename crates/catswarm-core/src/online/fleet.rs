@@ -310,6 +310,7 @@ impl<'w> Planner<'w> {
                 self.refined.get_or_insert(JointPlan {
                     first_seconds: first,
                     first_sum_of_costs: found.map_or(done.first_cost, |f| f.cost),
+                    first_by_delays: found.is_some_and(|f| f.by_delays),
                     sum_of_costs: done.cost,
                     seconds: began.elapsed().as_secs_f64(),
                     rounds: done.rounds,
