@@ -114,10 +114,7 @@ pub(crate) fn refine(
     blocks: Option<AmongBlocks<'_>>,
 ) -> (Vec<Vec<Node>>, Refined) {
     let n = goals.len();
-    let mut table = Reservations::new(g, n);
-    for (i, &goal) in goals.iter().enumerate() {
-        table.insert(i as u32, robot_path(&plan, i, goal));
-    }
+    let table = plan_table(g, &plan, goals);
     let lb: u64 = (0..n).map(|i| dist[i][plan[0][i]] as u64).sum();
     let first_cost = total(&table);
 
@@ -168,6 +165,19 @@ pub(super) fn robot_path(plan: &[Vec<Node>], i: usize, goal: u32) -> Vec<u32> {
         .rposition(|c| c[i] as u32 != goal)
         .map_or(0, |t| t + 1);
     plan[..=end].iter().map(|c| c[i] as u32).collect()
+}
+
+/// The table of every robot's path in `plan` ([`robot_path`]: up to its rest on its goal).
+pub(super) fn plan_table<'g>(
+    g: &'g Graph<'g>,
+    plan: &[Vec<Node>],
+    goals: &[u32],
+) -> Reservations<'g> {
+    let mut table = Reservations::new(g, goals.len());
+    for (i, &goal) in goals.iter().enumerate() {
+        table.insert(i as u32, robot_path(plan, i, goal));
+    }
+    table
 }
 
 fn total(table: &Reservations<'_>) -> u64 {
@@ -661,6 +671,27 @@ impl Open {
 mod tests {
     use super::*;
 
+    /// The table of `paths`, one per robot, as given.
+    fn table_of<'g>(g: &'g Graph<'g>, paths: &[Vec<u32>]) -> Reservations<'g> {
+        let mut table = Reservations::new(g, paths.len());
+        for (i, p) in paths.iter().enumerate() {
+            table.insert(i as u32, p.clone());
+        }
+        table
+    }
+
+    /// A node `b` with three neighbours `a`, `c`, `d`, and a free node `far` none of them.
+    fn crossing(ws: &crate::workspace::Workspace, g: &Graph<'_>) -> [u32; 5] {
+        let b = (0..ws.len() as u32)
+            .find(|&v| g.neighbors(v).len() >= 3)
+            .unwrap();
+        let (a, c, d) = (g.neighbors(b)[0], g.neighbors(b)[1], g.neighbors(b)[2]);
+        let far = (0..ws.len() as u32)
+            .find(|&v| v != b && ws.free.data[v as usize] && !g.neighbors(b).contains(&v))
+            .unwrap();
+        [a, b, c, d, far]
+    }
+
     /// The refined plan's final check by nodes (MAPF's rule, separation 0.7 with four moves)
     /// answers what the scan around every robot does: a joint plan and a robot following another
     /// pass; a swap, two robots ending on one node, a move that is no edge, two starting on one
@@ -671,10 +702,7 @@ mod tests {
         let g = Graph::new(&ws, 0.7);
         assert!(g.node_rule);
         let check = |paths: &[Vec<u32>]| {
-            let mut t = Reservations::new(&g, paths.len());
-            for (i, p) in paths.iter().enumerate() {
-                t.insert(i as u32, p.clone());
-            }
+            let t = table_of(&g, paths);
             let fast = valid_by_nodes(&t);
             assert_eq!(fast, valid_by_scan(&t, None), "{paths:?}");
             fast
@@ -685,13 +713,7 @@ mod tests {
             .collect();
         assert!(check(&paths));
         // A crossing `b` with neighbours `a`, `c`, `d`, and a node `far` two steps or more away.
-        let b = (0..ws.len() as u32)
-            .find(|&v| g.neighbors(v).len() >= 3)
-            .unwrap();
-        let (a, c, d) = (g.neighbors(b)[0], g.neighbors(b)[1], g.neighbors(b)[2]);
-        let far = (0..ws.len() as u32)
-            .find(|&v| v != b && ws.free.data[v as usize] && !g.neighbors(b).contains(&v))
-            .unwrap();
+        let [a, b, c, d, far] = crossing(&ws, &g);
         assert!(check(&[vec![a, b], vec![b, d]]), "following");
         assert!(!check(&[vec![a, b], vec![b, a]]), "a swap");
         assert!(!check(&[vec![a, b], vec![c, b]]), "one node");
@@ -739,20 +761,8 @@ mod tests {
         let ws = crate::workspace::Workspace::with_moves(&crate::Scenario::paper().world, 4);
         let g = Graph::new(&ws, 0.7);
         // A node `b` with neighbours `a`, `c`, `d`, and a node `far` away from them.
-        let b = (0..ws.len() as u32)
-            .find(|&v| g.neighbors(v).len() >= 3)
-            .unwrap();
-        let (a, c, d) = (g.neighbors(b)[0], g.neighbors(b)[1], g.neighbors(b)[2]);
-        let far = (0..ws.len() as u32)
-            .find(|&v| v != b && ws.free.data[v as usize] && !g.neighbors(b).contains(&v))
-            .unwrap();
-        let table_of = |paths: &[Vec<u32>]| {
-            let mut table = Reservations::new(&g, paths.len());
-            for (i, p) in paths.iter().enumerate() {
-                table.insert(i as u32, p.clone());
-            }
-            table
-        };
+        let [a, b, c, d, far] = crossing(&ws, &g);
+        let table_of = |paths: &[Vec<u32>]| table_of(&g, paths);
         // Robot 0 waits on `a` while robot 1 crosses its goal `b` (at step 1), then follows it
         // in: one step of distance, two of cost. Robot 2 rests on `far`, its goal.
         let goals = [b, d, far];

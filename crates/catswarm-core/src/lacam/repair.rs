@@ -98,10 +98,7 @@ fn repair_once(
         table,
         rest_until: limit,
     };
-    let mut res = Reservations::new(g, goals.len());
-    for (i, &goal) in goals.iter().enumerate() {
-        res.insert(i as u32, lns::robot_path(plan, i, goal));
-    }
+    let mut res = lns::plan_table(g, plan, goals);
     let mut ctx = Ctx {
         dist,
         goals,

@@ -191,7 +191,7 @@ fn unwind(states: &[State], mut k: u32, arrive: u32) -> Vec<u32> {
 mod tests {
     use super::*;
     use crate::lacam::graph::Graph;
-    use crate::lacam::lns::{robot_path, space_time_astar};
+    use crate::lacam::lns::{plan_table, space_time_astar};
     use crate::lacam::reserve::tests::joint_plan;
     use crate::lacam::seen::Seen;
     use crate::workspace::{Node, Workspace};
@@ -221,10 +221,7 @@ mod tests {
         .waits_by_node());
         let (goals, plan) = plan_at_one(&ws, 60, 13);
         let k = goals.len();
-        let mut table = Reservations::new(&g, k);
-        for (i, &goal) in goals.iter().enumerate() {
-            table.insert(i as u32, robot_path(&plan, i, goal));
-        }
+        let mut table = plan_table(&g, &plan, &goals);
         let dist: Vec<Vec<u32>> = goals.iter().map(|&v| g.distances(v)).collect();
         let (mut seen, mut cache) = (Seen::new(ws.len()), Intervals::new(ws.len()));
         let (mut waited, mut shorter) = (0, 0);

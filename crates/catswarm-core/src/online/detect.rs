@@ -190,14 +190,7 @@ impl SpatialHash {
     /// not depend on it (an `any` or `all` over the ids), without the sort.
     pub fn within_unordered(&self, p: Point, radius: f64, out: &mut Vec<usize>) {
         out.clear();
-        let r2 = (radius + 1e-9) * (radius + 1e-9);
-        for range in self.rows_over(p, radius) {
-            for k in range {
-                if self.pts[k].distance_squared(p) <= r2 {
-                    out.push(self.items[k] as usize);
-                }
-            }
-        }
+        self.for_each_within(p, radius, |j, _, _| out.push(j));
     }
 
     /// Whether `hit` holds for some id of [`Self::near`]'s cells (in no set order: for tests
@@ -242,15 +235,7 @@ impl SpatialHash {
     /// order: for tests whose answer does not depend on it).
     #[inline]
     pub fn any_within(&self, p: Point, radius: f64, mut hit: impl FnMut(usize) -> bool) -> bool {
-        let r2 = (radius + 1e-9) * (radius + 1e-9);
-        for range in self.rows_over(p, radius) {
-            for k in range {
-                if self.pts[k].distance_squared(p) <= r2 && hit(self.items[k] as usize) {
-                    return true;
-                }
-            }
-        }
-        false
+        self.any_within_at(p, radius, |j, _, _| hit(j))
     }
 
     /// [`Self::any_within`], `hit` told each id's point as the hash holds it and its squared

@@ -444,6 +444,35 @@ mod tests {
     use crate::online::detect::cell_index;
     use rand::{Rng, SeedableRng};
 
+    /// No blocks, now or ahead, on the 8 × 8 square the tests' robots stand in.
+    fn no_blocks() -> (Vec<Vec<Point>>, BlockIndex) {
+        let index = BlockIndex::new(Point::ZERO, Point::splat(8.0));
+        (vec![Vec::new(), Vec::new()], index)
+    }
+
+    /// The step's view of robots at `pos` (some committed) without blocks or dodges.
+    fn bare_view<'a>(
+        ws: &'a Workspace,
+        (sep, reach): (f64, f64),
+        (pos, committed): (&'a [Point], &'a [Option<Point>]),
+        hash: &'a SpatialHash,
+        (future, near_blocks): (&'a [Vec<Point>], &'a BlockIndex),
+    ) -> StepView<'a> {
+        StepView {
+            ws,
+            sep,
+            clear: 0.0,
+            pos,
+            committed,
+            hash,
+            future,
+            half: &[],
+            near_blocks,
+            reach,
+            dodges: &[],
+        }
+    }
+
     /// The hash's, the block index's and the refuge buckets' cell, without `floor` and through
     /// `i64`, is the one `floor`, `as usize` and the clamp to the grid gave: negatives, NaN,
     /// infinities, values at and around 2^63 and 2^64 (where `i64` saturates and `usize` does
@@ -503,8 +532,7 @@ mod tests {
         let sc = crate::Scenario::paper();
         let ws = Workspace::new(&sc.world);
         let (sep, reach) = (1.0, ws.max_step());
-        let index = BlockIndex::new(Point::ZERO, Point::splat(8.0));
-        let future = vec![Vec::new(), Vec::new()];
+        let (future, index) = no_blocks();
         let mut found = 0;
         for k in 0..=20 {
             let (l, m) = (
@@ -518,19 +546,13 @@ mod tests {
                 let committed = vec![None, Some(at - Point::new(m, 0.0))];
                 let mut hash = SpatialHash::new(sep + 2.0 * reach, Point::ZERO, Point::splat(8.0));
                 hash.rebuild(&pos);
-                let view = StepView {
-                    ws: &ws,
-                    sep,
-                    clear: 0.0,
-                    pos: &pos,
-                    committed: &committed,
-                    hash: &hash,
-                    future: &future,
-                    half: &[],
-                    near_blocks: &index,
-                    reach,
-                    dodges: &[],
-                };
+                let view = bare_view(
+                    &ws,
+                    (sep, reach),
+                    (&pos, &committed),
+                    &hash,
+                    (&future, &index),
+                );
                 let plain = view.too_close(1, from, to);
                 found += usize::from(plain);
                 assert_eq!(
@@ -574,21 +596,14 @@ mod tests {
                 .collect();
             let mut hash = SpatialHash::new(sep + 2.0 * reach, Point::ZERO, Point::splat(8.0));
             hash.rebuild(&pos);
-            let index = BlockIndex::new(Point::ZERO, Point::splat(8.0));
-            let future = vec![Vec::new(), Vec::new()];
-            let view = StepView {
-                ws: &ws,
-                sep,
-                clear: 0.0,
-                pos: &pos,
-                committed: &committed,
-                hash: &hash,
-                future: &future,
-                half: &[],
-                near_blocks: &index,
-                reach,
-                dodges: &[],
-            };
+            let (future, index) = no_blocks();
+            let view = bare_view(
+                &ws,
+                (sep, reach),
+                (&pos, &committed),
+                &hash,
+                (&future, &index),
+            );
             let from = Point::new(rng.gen_range(2.0..6.0), rng.gen_range(2.0..6.0));
             // The seek copies' test on the neighbours read once gives the plain safety test's
             // answer (robot 0 deciding; moves over the speed limit and none at all too).
