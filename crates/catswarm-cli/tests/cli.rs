@@ -259,6 +259,29 @@ fn demo_exits_0_and_writes_the_contract_report_and_trajectories() {
     );
 }
 
+/// The demo's seek-mode time is part of its online phase: once one decision in eight was timed
+/// and counted eight times, and the paper's 12 robots reported 0.00143 s of seek mode in a
+/// 0.00125 s online phase.
+#[test]
+fn demo_seek_seconds_never_exceed_the_online_phase() {
+    let case = Case::new();
+    for seed in ["1", "2", "3"] {
+        let out = catswarm(
+            case.path(),
+            &["demo", "--out", "out", "--no-figures", "--seed", seed],
+        );
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        let s = &read_report(&case.out())["summary"];
+        let (seek, online) = (s["seek_seconds"].as_f64(), s["online_seconds"].as_f64());
+        let (seek, online) = (seek.expect("a number"), online.expect("a number"));
+        assert!(seek > 0.0, "seed {seed}: seek mode timed at 0");
+        assert!(
+            seek <= online,
+            "seed {seed}: seek {seek} s > online {online} s"
+        );
+    }
+}
+
 #[test]
 fn out_defaults_to_catswarm_out() {
     let case = Case::new();

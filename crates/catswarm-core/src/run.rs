@@ -115,7 +115,9 @@ pub struct Run {
     /// Seek-mode decisions made (for the paper's seek-mode timing).
     pub seek_decisions: usize,
     /// Time spent in the decisions that ended in a seek move (the paper reports 1.3082 s),
-    /// measured on one decision in eight and counted eight times (see `step::CLOCK_EVERY`).
+    /// measured on one decision in eight and counted eight times (see `step::CLOCK_EVERY`), on
+    /// every decision in a fleet of at most 64 robots; the report caps it at the online phase's
+    /// time (a decision inside a push is timed inside its pusher's too).
     pub seek_seconds: f64,
     /// Why the run stopped.
     pub end: End,

@@ -56,6 +56,10 @@ pub(super) struct Step<'a> {
 /// reading the clock around every decision cost about 1% of a step (two reads a robot) for a
 /// number a reproducible report writes as 0.
 const CLOCK_EVERY: u32 = 8;
+/// A fleet of at most this many robots has every decision timed: there the clock's two reads
+/// cost little, and one decision in eight, counted eight times, is too coarse an estimate (the
+/// paper's 12 robots: 0.00143 s of seek mode in a 0.00125 s online phase).
+const CLOCK_ALL: usize = 64;
 
 macro_rules! view {
     ($s:expr) => {
@@ -120,7 +124,12 @@ impl Step<'_> {
             return;
         }
         self.decisions += 1;
-        let clock = (self.decisions % CLOCK_EVERY == 1).then(std::time::Instant::now);
+        let every = if self.bots.len() <= CLOCK_ALL {
+            1
+        } else {
+            CLOCK_EVERY
+        };
+        let clock = ((self.decisions - 1) % every == 0).then(std::time::Instant::now);
         let here = self.bots[i].pos;
         let (mut next, mut mode, mut replan) = match requester {
             Some(_) => self.vacate(i),
@@ -160,7 +169,7 @@ impl Step<'_> {
         if mode == Mode::Seek {
             self.run.seek_decisions += 1;
             if let Some(clock) = clock {
-                self.run.seek_seconds += f64::from(CLOCK_EVERY) * clock.elapsed().as_secs_f64();
+                self.run.seek_seconds += f64::from(every) * clock.elapsed().as_secs_f64();
             }
         }
         self.commit(i, next, mode, replan);
