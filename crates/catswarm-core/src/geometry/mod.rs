@@ -9,7 +9,10 @@ mod segment;
 pub use circle::{segment_circle_distance, smallest_enclosing_circle};
 pub use polygon::{point_in_polygon, polygon_distance, segment_enters_polygon};
 pub use rect::{point_rect_distance, robot_block_distance, segment_rect_distance};
-pub use segment::{closest_approach, segment_point_distance, segment_segment_distance};
+pub use segment::{
+    closest_approach, closest_approach_squared, segment_point_distance,
+    segment_point_distance_squared, segment_segment_distance,
+};
 
 /// Tolerance on the contract's distances. The verifier flags a distance below `limit - 1e-7`;
 /// the planners allow down to `limit - 1e-9` (`limit + MARGIN`), so robots on neighbouring cells
@@ -22,6 +25,34 @@ pub const SAME_POINT: f64 = 1e-9;
 
 /// A position or displacement in the plane (world units).
 pub type Point = glam::DVec2;
+
+/// `d2.sqrt() < c` for a sum of squares `d2` (never below 0), the same answer, with the root
+/// taken only when `d2` lies within a relative 1e-9 of `c²`: the safety tests compare a distance
+/// with the separation for every neighbour they ask, and a root costs a dozen cycles or more.
+/// Exact: below `c²(1 - 1e-9)` (its rounding is a relative 1e-16 or so) the root is below `c` by
+/// far more than its own rounding; above `c²(1 + 1e-9)`, above it. A `c` under 1e-100 (its square
+/// may underflow; a separation of 0 makes it negative) and NaN take the root.
+///
+/// # Example
+/// ```
+/// use catswarm_core::geometry::root_below;
+/// assert!(root_below(0.81, 1.0));
+/// assert!(!root_below(1.0, 1.0));
+/// assert!(!root_below(f64::NAN, 1.0));
+/// ```
+#[inline(always)]
+pub fn root_below(d2: f64, c: f64) -> bool {
+    let c2 = c * c;
+    if c.is_nan() || c < 1e-100 {
+        d2.sqrt() < c
+    } else if d2 < c2 * (1.0 - 1e-9) {
+        true
+    } else if d2 > c2 * (1.0 + 1e-9) {
+        false
+    } else {
+        d2.sqrt() < c
+    }
+}
 
 /// A static obstacle shape as a scenario writes it.
 #[derive(Debug, Clone, PartialEq)]

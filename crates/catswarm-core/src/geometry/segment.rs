@@ -26,6 +26,12 @@ pub fn segment_point_distance(a: Point, b: Point, p: Point) -> f64 {
     closest_point_on_segment(a, b, p).distance(p)
 }
 
+/// [`segment_point_distance`] squared: the number it takes the root of, bit for bit.
+#[inline]
+pub fn segment_point_distance_squared(a: Point, b: Point, p: Point) -> f64 {
+    closest_point_on_segment(a, b, p).distance_squared(p)
+}
+
 #[inline]
 fn orient(p: Point, q: Point, r: Point) -> f64 {
     (q - p).perp_dot(r - p)
@@ -53,6 +59,12 @@ pub fn segment_segment_distance(a: Point, b: Point, c: Point, d: Point) -> f64 {
 /// `q0`→`q1`. This is what makes a swap or a crossing between whole steps visible.
 #[inline]
 pub fn closest_approach(p0: Point, p1: Point, q0: Point, q1: Point) -> f64 {
+    closest_approach_squared(p0, p1, q0, q1).sqrt()
+}
+
+/// [`closest_approach`] squared: the number it takes the root of, bit for bit.
+#[inline]
+pub fn closest_approach_squared(p0: Point, p1: Point, q0: Point, q1: Point) -> f64 {
     let r = p0 - q0;
     let d = (p1 - p0) - (q1 - q0);
     let l = d.length_squared();
@@ -61,5 +73,5 @@ pub fn closest_approach(p0: Point, p1: Point, q0: Point, q1: Point) -> f64 {
     } else {
         (-r.dot(d) / l).clamp(0.0, 1.0)
     };
-    (r + d * t).length()
+    (r + d * t).length_squared()
 }

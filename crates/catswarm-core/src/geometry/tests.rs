@@ -113,3 +113,68 @@ fn segment_rect_distance_matches_edge_by_edge_distance() {
         );
     }
 }
+
+/// `root_below` answers as the root compared: on random squares near and far from the bound,
+/// on the floats next to `c²` and to the bound's own rounding, on 0, infinities and NaN.
+#[test]
+fn root_below_answers_as_the_root_compared() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let plain = |d2: f64, c: f64| d2.sqrt() < c;
+    for _ in 0..200_000 {
+        let c: f64 = rng.gen_range(1e-6..1e3);
+        let c2 = c * c;
+        let d2 = match rng.gen_range(0..4) {
+            0 => rng.gen_range(0.0..4.0 * c2),
+            1 => c2 * (1.0 + rng.gen_range(-1e-8..1e-8)),
+            2 => c2 * (1.0 + rng.gen_range(-1e-14..1e-14)),
+            _ => {
+                // The floats next to c²: step up or down a few ulps.
+                let k: i64 = rng.gen_range(-4..=4);
+                f64::from_bits((c2.to_bits() as i64 + k) as u64)
+            }
+        };
+        assert_eq!(root_below(d2, c), plain(d2, c), "d2 {d2:e}, c {c:e}");
+        // The float whose root is c exactly, when one is: both sides of it.
+        for x in [
+            c2,
+            f64::from_bits(c2.to_bits() + 1),
+            f64::from_bits(c2.to_bits() - 1),
+        ] {
+            assert_eq!(root_below(x, c), plain(x, c), "d2 {x:e}, c {c:e}");
+        }
+    }
+    for (d2, c) in [
+        (0.0, 1.0),
+        (f64::INFINITY, 1.0),
+        (f64::NAN, 1.0),
+        (1.0, f64::INFINITY),
+        (f64::INFINITY, f64::INFINITY),
+        (1e-300, 1e-150),
+        (1e-300, 1e-200),
+        (0.25, -1e-9),
+        (0.0, -1e-9),
+        (1e-19, 0.0),
+    ] {
+        assert_eq!(root_below(d2, c), plain(d2, c), "d2 {d2:e}, c {c:e}");
+    }
+}
+
+/// The squared forms are the numbers the distances take the root of.
+#[test]
+fn squared_distances_are_the_roots_arguments() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
+    let mut q = || p(rng.gen_range(-5.0..5.0), rng.gen_range(-5.0..5.0));
+    for _ in 0..10_000 {
+        let (a, b, c, d) = (q(), q(), q(), q());
+        assert_eq!(
+            closest_approach_squared(a, b, c, d).sqrt().to_bits(),
+            closest_approach(a, b, c, d).to_bits()
+        );
+        assert_eq!(
+            segment_point_distance_squared(a, b, c).sqrt().to_bits(),
+            segment_point_distance(a, b, c).to_bits()
+        );
+    }
+}

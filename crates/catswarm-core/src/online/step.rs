@@ -38,6 +38,8 @@ pub(super) struct Step<'a> {
     pub(super) flags: &'a [bool],
     pub(super) bots: &'a mut Vec<Bot>,
     pub(super) committed: Vec<Option<Point>>,
+    /// Each committed move's length (see [`StepView::moved`]).
+    pub(super) moved: Vec<f64>,
     /// Robots settled or being settled (on the chain of pushes) this step.
     pub(super) busy: Vec<bool>,
     pub(super) modes: Vec<Mode>,
@@ -69,6 +71,7 @@ macro_rules! view {
             clear: $s.sc.sim.obstacle_clearance,
             pos: $s.pos,
             committed: &$s.committed,
+            moved: &$s.moved,
             hash: $s.hash,
             future: $s.future,
             half: $s.half,
@@ -214,6 +217,7 @@ impl Step<'_> {
                 let b = &mut self.bots[k];
                 let mode = if to == b.pos { Mode::Wait } else { Mode::Track };
                 self.committed[k] = Some(to);
+                self.moved[k] = to.distance(self.pos[k]);
                 self.modes[k] = mode;
                 b.pos = to;
                 b.stall = if go { 0 } else { waited + 1 };
@@ -452,6 +456,7 @@ impl Step<'_> {
     fn commit(&mut self, i: usize, next: Point, mode: Mode, replan: bool) {
         let (ws, hop) = (self.ws, self.hop);
         self.committed[i] = Some(next);
+        self.moved[i] = next.distance(self.pos[i]);
         self.modes[i] = mode;
         let b = &mut self.bots[i];
         // Decided outside its pair (which dropped its script): no script any more.

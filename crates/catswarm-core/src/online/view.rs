@@ -1,6 +1,8 @@
 //! What a robot knows when it decides: the safety test and the blocks' threat.
 
-use crate::geometry::{closest_approach, segment_point_distance, Point, MARGIN};
+use crate::geometry::{
+    closest_approach_squared, root_below, segment_point_distance_squared, Point, MARGIN,
+};
 use crate::online::detect::{cell_index, SpatialHash};
 use crate::online::obstacles::robot_block_distance;
 use crate::workspace::Workspace;
@@ -17,6 +19,10 @@ pub(crate) struct StepView<'a> {
     pub clear: f64,
     pub pos: &'a [Point],
     pub committed: &'a [Option<Point>],
+    /// How far each robot moves this step: its committed move's length from where it stands
+    /// (`pos`), 0 while it is still to decide. Measured once when it commits, not once for each
+    /// robot near it that asks (a root each).
+    pub moved: &'a [f64],
     /// Built from `pos` (the same points, bit for bit): the safety test reads a robot's point
     /// and squared distance from the hash's answer instead of from `pos`.
     pub hash: &'a SpatialHash,
@@ -75,7 +81,9 @@ impl StepView<'_> {
         let hit = self
             .hash
             .any_within_at(from, self.sep + self.reach + len, |j, at, d2| {
-                j != i && j != except && self.hits_at(at, self.committed[j], d2, (from, to), len)
+                j != i
+                    && j != except
+                    && self.hits_at(at, (self.committed[j], self.moved[j]), d2, (from, to), len)
             });
         !hit && self.clear_of_blocks(from, to, 1)
     }
@@ -105,10 +113,10 @@ impl StepView<'_> {
     /// [`Self::hits_near`] (the pushes, on numbers read once); this is their oracle in the tests.
     #[cfg(test)]
     pub(crate) fn hits(&self, j: usize, from: Point, to: Point, len: f64) -> bool {
-        let at = self.pos[j];
+        let (at, then) = (self.pos[j], self.committed[j]);
         self.hits_at(
             at,
-            self.committed[j],
+            (then, moved(at, then)),
             at.distance_squared(from),
             (from, to),
             len,
@@ -116,17 +124,17 @@ impl StepView<'_> {
     }
 
     /// [`Self::hits`] on a robot standing at `at`, `d2` (squared) from `from`, with the
-    /// committed move `then`.
+    /// committed move `then`, `moved` long.
     #[inline(always)]
     fn hits_at(
         &self,
         at: Point,
-        then: Option<Point>,
+        (then, moved): (Option<Point>, f64),
         d2: f64,
         (from, to): (Point, Point),
         len: f64,
     ) -> bool {
-        within_bound(d2, self.sep + len, moved(at, then)) && self.too_close_at(at, then, from, to)
+        within_bound(d2, self.sep + len, moved) && self.too_close_at(at, then, from, to)
     }
 
     /// The robots other than `i` that a move from `from` could come too close to (those within
@@ -151,12 +159,11 @@ impl StepView<'_> {
                 if j == i {
                     return;
                 }
-                let then = self.committed[j];
                 let near = Near {
                     at,
-                    then,
+                    then: self.committed[j],
                     d2,
-                    moved: moved(at, then),
+                    moved: self.moved[j],
                 };
                 if within_bound(near.d2, longest, near.moved) {
                     out.push(near);
@@ -182,12 +189,12 @@ impl StepView<'_> {
         out.clear();
         let reach = self.sep + longest;
         out.extend(ids.iter().filter(|&&j| j != i).filter_map(|&j| {
-            let (at, then) = (self.pos[j], self.committed[j]);
+            let at = self.pos[j];
             let near = Near {
                 at,
-                then,
+                then: self.committed[j],
                 d2: at.distance_squared(from),
-                moved: moved(at, then),
+                moved: self.moved[j],
             };
             within_bound(near.d2, reach, near.moved).then_some((j, near))
         }));
@@ -247,11 +254,12 @@ impl StepView<'_> {
     /// [`Self::too_close`] for a robot standing at `at` with the committed move `then`.
     #[inline]
     fn too_close_at(&self, at: Point, then: Option<Point>, from: Point, to: Point) -> bool {
-        let d = match then {
-            Some(nj) => closest_approach(from, to, at, nj),
-            None => segment_point_distance(from, to, at),
+        // The distance's square against the bound's (`root_below`: the same answer as the root).
+        let d2 = match then {
+            Some(nj) => closest_approach_squared(from, to, at, nj),
+            None => segment_point_distance_squared(from, to, at),
         };
-        d < self.sep + MARGIN
+        root_below(d2, self.sep + MARGIN)
     }
 
     /// Whether the move `from`→`to` over the step that ends `s` steps ahead keeps the clearance
@@ -321,7 +329,8 @@ fn within_bound(d2: f64, reach: f64, moved: f64) -> bool {
 
 /// How far a robot at `at` moves this step: its committed move's length, 0 while it is still to
 /// decide (it stands still; `reach + 0.0` is `reach` exactly, the bound the safety test had).
-#[inline]
+/// The step keeps it in [`StepView::moved`]; the tests' oracle measures it here.
+#[cfg(test)]
 fn moved(at: Point, then: Option<Point>) -> f64 {
     then.map_or(0.0, |nj| nj.distance(at))
 }
@@ -454,7 +463,7 @@ mod tests {
     fn bare_view<'a>(
         ws: &'a Workspace,
         (sep, reach): (f64, f64),
-        (pos, committed): (&'a [Point], &'a [Option<Point>]),
+        (pos, committed, moved): (&'a [Point], &'a [Option<Point>], &'a [f64]),
         hash: &'a SpatialHash,
         (future, near_blocks): (&'a [Vec<Point>], &'a BlockIndex),
     ) -> StepView<'a> {
@@ -464,6 +473,7 @@ mod tests {
             clear: 0.0,
             pos,
             committed,
+            moved,
             hash,
             future,
             half: &[],
@@ -471,6 +481,14 @@ mod tests {
             reach,
             dodges: &[],
         }
+    }
+
+    /// Each robot's committed move's length, as the step keeps it.
+    fn lengths(pos: &[Point], committed: &[Option<Point>]) -> Vec<f64> {
+        pos.iter()
+            .zip(committed)
+            .map(|(&p, &c)| moved(p, c))
+            .collect()
     }
 
     /// The hash's, the block index's and the refuge buckets' cell, without `floor` and through
@@ -544,12 +562,13 @@ mod tests {
                 let at = Point::new(1.0 + l + m + sep + gap, 4.0);
                 let pos = vec![from, at];
                 let committed = vec![None, Some(at - Point::new(m, 0.0))];
+                let moved = lengths(&pos, &committed);
                 let mut hash = SpatialHash::new(sep + 2.0 * reach, Point::ZERO, Point::splat(8.0));
                 hash.rebuild(&pos);
                 let view = bare_view(
                     &ws,
                     (sep, reach),
-                    (&pos, &committed),
+                    (&pos, &committed, &moved),
                     &hash,
                     (&future, &index),
                 );
@@ -597,10 +616,11 @@ mod tests {
             let mut hash = SpatialHash::new(sep + 2.0 * reach, Point::ZERO, Point::splat(8.0));
             hash.rebuild(&pos);
             let (future, index) = no_blocks();
+            let moved = lengths(&pos, &committed);
             let view = bare_view(
                 &ws,
                 (sep, reach),
-                (&pos, &committed),
+                (&pos, &committed, &moved),
                 &hash,
                 (&future, &index),
             );
