@@ -99,8 +99,16 @@ impl Bot {
         }
         suffix.clear();
         suffix.resize(path.len(), 0.0);
+        // Each leg's length first (the roots independent of each other), then the sums from
+        // the end: `suffix[k] = suffix[k + 1] + |path[k] path[k + 1]|`, the same additions.
+        for (s, w) in suffix.iter_mut().zip(path.windows(2)) {
+            *s = w[0].distance(w[1]);
+        }
+        if let Some(last) = suffix.last_mut() {
+            *last = 0.0;
+        }
         for k in (0..path.len().saturating_sub(1)).rev() {
-            suffix[k] = suffix[k + 1] + path[k].distance(path[k + 1]);
+            suffix[k] += suffix[k + 1];
         }
         self.path = path;
         self.suffix = suffix;

@@ -6,7 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::geometry::{Point, SAME_POINT};
 use crate::online::bot::Bot;
 use crate::online::csa;
-use crate::online::detect::{classify, DistanceClass};
+use crate::online::detect::within_medium;
 use crate::online::navigate::{GoalField, GoalFields};
 use crate::online::view::{Scratch, StepView};
 use crate::run::Mode;
@@ -120,12 +120,16 @@ fn collision(
                 view.pos[j],
                 view.committed[j].unwrap_or_else(|| bots[j].next_point()),
             );
-            let d = here
-                .distance(oc)
-                .min(here.distance(on))
-                .min(intent.distance(oc))
-                .min(intent.distance(on));
-            classify(d, unit) <= DistanceClass::Medium
+            // The least of the four distances is in the class when one of them is: each
+            // asked in turn, on its square (`within_medium`: the same answer).
+            [
+                here.distance_squared(oc),
+                here.distance_squared(on),
+                intent.distance_squared(oc),
+                intent.distance_squared(on),
+            ]
+            .into_iter()
+            .any(|d2| within_medium(d2, unit))
         })
 }
 

@@ -41,6 +41,25 @@ pub fn classify(d: f64, unit: f64) -> DistanceClass {
     }
 }
 
+/// `classify(d2.sqrt(), unit) <= DistanceClass::Medium` for a squared distance `d2`, the same
+/// answer, with the root and the division taken only when `d2` lies within a relative 1e-9 of
+/// `(3 unit)²`: Algorithm 2's flag asks it of four distances for every robot near. Exact: the
+/// two roundings cost a relative 1e-15 or so, far under the 1e-9 around the bound. A `unit`
+/// under 1e-100 (its square may underflow) takes the plain way.
+#[inline(always)]
+pub(crate) fn within_medium(d2: f64, unit: f64) -> bool {
+    let b2 = (3.0 * unit) * (3.0 * unit);
+    if unit.is_nan() || unit < 1e-100 {
+        classify(d2.sqrt(), unit) <= DistanceClass::Medium
+    } else if d2 < b2 * (1.0 - 1e-9) {
+        true
+    } else if d2 > b2 * (1.0 + 1e-9) {
+        false
+    } else {
+        classify(d2.sqrt(), unit) <= DistanceClass::Medium
+    }
+}
+
 /// What the detection found around one robot.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Detection {
@@ -323,9 +342,40 @@ pub fn detect(
 
 #[cfg(test)]
 mod tests {
-    use super::SpatialHash;
+    use super::{classify, within_medium, DistanceClass, SpatialHash};
     use crate::geometry::Point;
     use rand::{Rng, SeedableRng};
+
+    /// `within_medium` answers as the root, the division and the class compared: squares near
+    /// the bound and far from it, the floats next to `(3 unit)²`, units from tiny to large, 0,
+    /// infinities and NaN.
+    #[test]
+    fn within_medium_answers_as_the_class_of_the_root() {
+        let plain = |d2: f64, unit: f64| classify(d2.sqrt(), unit) <= DistanceClass::Medium;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for _ in 0..200_000 {
+            let unit: f64 = rng.gen_range(1e-3..1e3);
+            let b2 = (3.0 * unit) * (3.0 * unit);
+            let d2 = match rng.gen_range(0..4) {
+                0 => rng.gen_range(0.0..4.0 * b2),
+                1 => b2 * (1.0 + rng.gen_range(-1e-8..1e-8)),
+                2 => b2 * (1.0 + rng.gen_range(-1e-14..1e-14)),
+                _ => f64::from_bits((b2.to_bits() as i64 + rng.gen_range(-6i64..=6)) as u64),
+            };
+            assert_eq!(within_medium(d2, unit), plain(d2, unit), "{d2:e} {unit:e}");
+        }
+        for (d2, unit) in [
+            (0.0, 1.0),
+            (9.0, 1.0),
+            (f64::INFINITY, 1.0),
+            (f64::NAN, 1.0),
+            (1.0, 1e-200),
+            (0.0, 0.0),
+            (1.0, f64::INFINITY),
+        ] {
+            assert_eq!(within_medium(d2, unit), plain(d2, unit), "{d2:e} {unit:e}");
+        }
+    }
 
     /// `within` (over the cells the query's box overlaps) finds exactly the points a scan of
     /// all of them finds, `any_within` agrees, and `within_unordered` holds the same ids; with

@@ -467,15 +467,21 @@ fn straight_into(p: Point, goal: Point, hop: f64, max_points: usize, out: &mut V
     // `hop` carries a hair of slack over the speed limit: stay under it.
     let moves = (d / (hop - 2e-9)).ceil().max(0.0) as usize;
     let take = moves.min(max_points.max(2) - 1);
+    // `p`, then `p + (goal - p) * (k / moves)` for k = 1.., the goal itself last when the way
+    // ends within the points. Written into the slice, not pushed one by one: a robot replans
+    // after every seek move, and the 47 divisions then run back to back.
+    let inner = if take == moves {
+        take.saturating_sub(1)
+    } else {
+        take
+    };
     out.clear();
-    out.reserve(take + 1);
-    out.push(p);
-    for k in 1..=take {
-        out.push(if k == moves {
-            goal
-        } else {
-            p + (goal - p) * (k as f64 / moves as f64)
-        });
+    out.resize(take + 1, goal);
+    out[0] = p;
+    let (dir, m) = (goal - p, moves as f64);
+    for (k, q) in (1i32..).zip(&mut out[1..=inner]) {
+        // `k` is below `max_points`: an `i32`'s conversion is exact, and vectorises.
+        *q = p + dir * (f64::from(k) / m);
     }
     if take == moves {
         0.0
