@@ -60,9 +60,7 @@ pub fn execute(
         offline: offline_seconds,
         online: online_seconds,
         verify: verify_seconds,
-        // Seek mode's time is part of the online phase's: an estimate (see `Run::seek_seconds`)
-        // never says more.
-        seek: run.seek_seconds.min(online_seconds),
+        seek: run.seek_seconds,
     };
     Ok(Finished {
         loaded,

@@ -287,7 +287,9 @@ impl RunReport {
                 offline_seconds: t.offline,
                 online_seconds: t.online,
                 verify_seconds: t.verify,
-                seek_seconds: t.seek,
+                // Seek mode's time is part of the online phase's: an estimate (one chain of
+                // decisions in eight in a large fleet, `Run::seek_seconds`) never says more.
+                seek_seconds: t.seek.min(t.online),
                 deadlocks_resolved: run.deadlocks_resolved,
                 seek_decisions: run.seek_decisions,
                 local_minima: robots.iter().filter(|r| r.local_minimum).count(),

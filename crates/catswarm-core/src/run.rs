@@ -115,9 +115,10 @@ pub struct Run {
     /// Seek-mode decisions made (for the paper's seek-mode timing).
     pub seek_decisions: usize,
     /// Time spent in the decisions that ended in a seek move (the paper reports 1.3082 s),
-    /// measured on one decision in eight and counted eight times (see `step::CLOCK_EVERY`), on
-    /// every decision in a fleet of at most 64 robots; the report caps it at the online phase's
-    /// time (a decision inside a push is timed inside its pusher's too).
+    /// each decision's own time (a push's decisions are not counted in the pusher's), measured
+    /// on one chain of decisions in eight and counted eight times (see `step::CLOCK_EVERY`), on
+    /// every decision in a fleet of at most 64 robots; the report caps the estimate at the
+    /// online phase's time.
     pub seek_seconds: f64,
     /// Why the run stopped.
     pub end: End,

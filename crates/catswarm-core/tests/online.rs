@@ -6,6 +6,8 @@ use catswarm_core::scenario::Scenario;
 use catswarm_core::verify::Verdict;
 
 use crate::common::{run, scenario};
+use catswarm_core::offline::plan_all;
+use catswarm_core::online::simulate;
 use catswarm_core::{Point, Workspace};
 
 fn assert_success(sc: &Scenario, run: &Run, v: &Verdict) {
@@ -40,6 +42,30 @@ fn paper_demo_reaches_every_goal_without_violation() {
         run.robots.iter().any(|r| r.seek_steps > 0),
         "the demo should exercise seek mode"
     );
+}
+
+/// Seek mode's time is each decision's own, within the online phase: a pushed robot's decision
+/// runs inside its pusher's and was counted in both, and the paper's 12 robots once reported
+/// more seek time than their whole online phase. Uncapped here (the report caps an estimate at
+/// the online phase; that cap is not what is tested).
+#[test]
+fn seek_seconds_count_each_decision_once_within_the_online_phase() {
+    for seed in 1..=3 {
+        let mut sc = Scenario::paper();
+        sc.seed = seed;
+        let ws = Workspace::for_scenario(&sc);
+        let paths = plan_all(&ws, &sc.robots, &sc.apf).unwrap_or_else(|e| panic!("{e}"));
+        let clock = std::time::Instant::now();
+        let run = simulate(&sc, &ws, &paths);
+        let online = clock.elapsed().as_secs_f64();
+        assert!(run.seek_decisions > 0, "seed {seed}: no seek decision");
+        assert!(run.seek_seconds > 0.0, "seed {seed}: seek mode timed at 0");
+        assert!(
+            run.seek_seconds <= online,
+            "seed {seed}: seek {} s in an online phase of {online} s",
+            run.seek_seconds
+        );
+    }
 }
 
 #[test]

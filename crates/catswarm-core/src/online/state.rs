@@ -17,7 +17,7 @@ use crate::online::end::{self, Watch};
 use crate::online::fleet::{FleetPlan, Planner, TABLE_STEPS};
 use crate::online::navigate::GoalFields;
 use crate::online::obstacles::Blocks;
-use crate::online::step::Step;
+use crate::online::step::{SeekClock, Step};
 use crate::online::view::{BlockIndex, StepView};
 use crate::online::LOOKAHEAD;
 use crate::run::{End, Mode, RobotTrack, Run};
@@ -356,7 +356,7 @@ impl<'a> Online<'a> {
             rng: &mut self.rng,
             scratch: Default::default(),
             pool: Vec::new(),
-            decisions: 0,
+            clock: SeekClock::default(),
             run: &mut self.run,
         };
         for i in step.order() {

@@ -49,19 +49,71 @@ pub(super) struct Step<'a> {
     /// Buffers for the pushes' neighbours (the hash's answer and the list cut from it), one
     /// pair a level of the chain, kept for their memory.
     pub(super) pool: Vec<PushBuffers>,
-    /// Decisions started this step, for timing one in [`CLOCK_EVERY`] of them.
-    pub(super) decisions: u32,
+    /// Seek mode's clock over this step's decisions.
+    pub(super) clock: SeekClock,
     pub(super) run: &'a mut Run,
 }
 
-/// Seek mode's time is measured on one decision in this many and counted this many times over:
-/// reading the clock around every decision cost about 1% of a step (two reads a robot) for a
-/// number a reproducible report writes as 0.
+/// Seek mode's time is measured on one chain of decisions in this many (a robot's decision with
+/// the pushes it starts) and counted this many times over: reading the clock around every
+/// decision cost about 1% of a step (two reads a robot) for a number a reproducible report writes
+/// as 0.
 const CLOCK_EVERY: u32 = 8;
 /// A fleet of at most this many robots has every decision timed: there the clock's two reads
-/// cost little, and one decision in eight, counted eight times, is too coarse an estimate (the
+/// cost little, and one chain in eight, counted eight times, is too coarse an estimate (the
 /// paper's 12 robots: 0.00143 s of seek mode in a 0.00125 s online phase).
 const CLOCK_ALL: usize = 64;
+
+/// Seek mode's clock. A timed chain times each of its decisions, and each counts its own time
+/// only: the decisions a push starts run inside their pusher's and are counted on their own
+/// (counted in the pusher's as well, a pushed robot's seek time was counted twice).
+#[derive(Debug, Default)]
+pub(super) struct SeekClock {
+    chains: u32,
+    timing: bool,
+    /// Time of the decisions started inside the one being timed, so far.
+    inner: f64,
+}
+
+/// One decision's start on the [`SeekClock`].
+struct Lap {
+    at: Option<std::time::Instant>,
+    outer: f64,
+}
+
+impl SeekClock {
+    fn every(robots: usize) -> u32 {
+        if robots <= CLOCK_ALL {
+            1
+        } else {
+            CLOCK_EVERY
+        }
+    }
+
+    /// A decision starts: `top` when no robot asked (a chain starts).
+    fn start(&mut self, top: bool, robots: usize) -> Lap {
+        if top {
+            self.chains += 1;
+            self.timing = (self.chains - 1) % Self::every(robots) == 0;
+        }
+        Lap {
+            at: self.timing.then(std::time::Instant::now),
+            outer: std::mem::take(&mut self.inner),
+        }
+    }
+
+    /// The decision ends: its own seconds, weighted by the sample (0 when it was not timed).
+    fn stop(&mut self, lap: Lap, robots: usize) -> f64 {
+        let Some(at) = lap.at else {
+            self.inner = lap.outer;
+            return 0.0;
+        };
+        let whole = at.elapsed().as_secs_f64();
+        let own = (whole - self.inner).max(0.0);
+        self.inner = lap.outer + whole;
+        f64::from(Self::every(robots)) * own
+    }
+}
 
 macro_rules! view {
     ($s:expr) => {
@@ -126,13 +178,7 @@ impl Step<'_> {
         if !self.bots[i].script.is_empty() && requester.is_none() && self.settle_pair(i) {
             return;
         }
-        self.decisions += 1;
-        let every = if self.bots.len() <= CLOCK_ALL {
-            1
-        } else {
-            CLOCK_EVERY
-        };
-        let clock = ((self.decisions - 1) % every == 0).then(std::time::Instant::now);
+        let lap = self.clock.start(requester.is_none(), self.bots.len());
         let here = self.bots[i].pos;
         let (mut next, mut mode, mut replan) = match requester {
             Some(_) => self.vacate(i),
@@ -169,11 +215,10 @@ impl Step<'_> {
                 }
             }
         }
+        let own = self.clock.stop(lap, self.bots.len());
         if mode == Mode::Seek {
             self.run.seek_decisions += 1;
-            if let Some(clock) = clock {
-                self.run.seek_seconds += f64::from(every) * clock.elapsed().as_secs_f64();
-            }
+            self.run.seek_seconds += own;
         }
         self.commit(i, next, mode, replan);
     }
@@ -214,10 +259,9 @@ impl Step<'_> {
         let waited = self.bots[i].stall.max(self.bots[p].stall);
         if go || stay && waited < 8 {
             for (k, to) in [(i, if go { a1 } else { a0 }), (p, if go { p1 } else { p0 })] {
+                self.set_committed(k, to);
                 let b = &mut self.bots[k];
                 let mode = if to == b.pos { Mode::Wait } else { Mode::Track };
-                self.committed[k] = Some(to);
-                self.moved[k] = to.distance(self.pos[k]);
                 self.modes[k] = mode;
                 b.pos = to;
                 b.stall = if go { 0 } else { waited + 1 };
@@ -453,10 +497,16 @@ impl Step<'_> {
     }
 
     /// Records robot `i`'s decision and updates its plan.
+    /// Robot `k` commits to `to`: its move's length is kept with it, for the safety tests of
+    /// the robots that decide after it ([`StepView::moved`]); the two are written only here.
+    fn set_committed(&mut self, k: usize, to: Point) {
+        self.committed[k] = Some(to);
+        self.moved[k] = to.distance(self.pos[k]);
+    }
+
     fn commit(&mut self, i: usize, next: Point, mode: Mode, replan: bool) {
         let (ws, hop) = (self.ws, self.hop);
-        self.committed[i] = Some(next);
-        self.moved[i] = next.distance(self.pos[i]);
+        self.set_committed(i, next);
         self.modes[i] = mode;
         let b = &mut self.bots[i];
         // Decided outside its pair (which dropped its script): no script any more.
