@@ -23,6 +23,7 @@ mod scatter;
 mod seen;
 mod sipp;
 mod table;
+mod turn;
 mod untie;
 
 pub use escape::MARGIN as ESCAPE_MARGIN;
@@ -213,7 +214,28 @@ impl<'w> Fleet<'w> {
         match narrow.solve_first(starts, seed, b, (None, None), &mut None) {
             (Outcome::Solved(plan), spent) => {
                 let c = cost(&plan, &self.goals);
-                (delay::delay(&self.g, &plan).map(|d| (d, c)), spent)
+                // The plan repaired toward fewer follows round a turn ([`turn`]; as it is
+                // when the repair's trial fails, or its repair has no schedule), run by delays.
+                let goals: Vec<u32> = self.goals.iter().map(|&v| v as u32).collect();
+                // Under a clock the repair may run to the search's deadline: where it pays it
+                // leaves the search at 1.0 only a short budget ([`DELAY_ENOUGH`]), and where it
+                // does not it stops early ([`turn`]'s trial).
+                let repair = turn::Budget {
+                    expansions: turn::PER_ROBOT * starts.len() as u64,
+                    stop: budget.deadline,
+                };
+                let (fixed, _, _) = turn::repair(
+                    &narrow.g,
+                    &self.g,
+                    &self.dist,
+                    &goals,
+                    &plan,
+                    (seed, repair),
+                );
+                let best = fixed
+                    .and_then(|p| delay::delay(&self.g, &p))
+                    .or_else(|| delay::delay(&self.g, &plan));
+                (best.map(|d| (d, c)), spent)
             }
             (_, spent) => (None, spent),
         }
