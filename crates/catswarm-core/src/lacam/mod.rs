@@ -214,15 +214,19 @@ impl<'w> Fleet<'w> {
         match narrow.solve_first(starts, seed, b, (None, None), &mut None) {
             (Outcome::Solved(plan), spent) => {
                 let c = cost(&plan, &self.goals);
-                // The plan repaired toward fewer follows round a turn ([`turn`]; as it is
-                // when the repair's trial fails, or its repair has no schedule), run by delays.
+                // The plan repaired toward fewer follows round a turn ([`turn`]), run by
+                // delays; the plan as it was when the repair's trial fails. Under a clock the
+                // repair stops halfway to the search's deadline: the search at 1.0 after it
+                // keeps the other half where the delayed plan is not near its 0.7 plan
+                // ([`DELAY_ENOUGH`]; review: to the deadline it could leave that search a
+                // quarter of its time only).
                 let goals: Vec<u32> = self.goals.iter().map(|&v| v as u32).collect();
-                // Under a clock the repair may run to the search's deadline: where it pays it
-                // leaves the search at 1.0 only a short budget ([`DELAY_ENOUGH`]), and where it
-                // does not it stops early ([`turn`]'s trial).
+                let now = std::time::Instant::now();
                 let repair = turn::Budget {
                     expansions: turn::PER_ROBOT * starts.len() as u64,
-                    stop: budget.deadline,
+                    stop: budget
+                        .deadline
+                        .map(|d| now + d.saturating_duration_since(now) / 2),
                 };
                 let (fixed, _, _) = turn::repair(
                     &narrow.g,
@@ -232,9 +236,16 @@ impl<'w> Fleet<'w> {
                     &plan,
                     (seed, repair),
                 );
-                let best = fixed
-                    .and_then(|p| delay::delay(&self.g, &p))
-                    .or_else(|| delay::delay(&self.g, &plan));
+                // A round is kept on arrivals plus the turns' price, so the repaired plan
+                // delayed is cheaper as a rule, not always: both are delayed, the cheaper kept.
+                let plain = || delay::delay(&self.g, &plan);
+                let best = match fixed.and_then(|p| delay::delay(&self.g, &p)) {
+                    Some(f) => match plain() {
+                        Some(d) if cost(&d, &self.goals) < cost(&f, &self.goals) => Some(d),
+                        _ => Some(f),
+                    },
+                    None => plain(),
+                };
                 (best.map(|d| (d, c)), spent)
             }
             (_, spent) => (None, spent),
