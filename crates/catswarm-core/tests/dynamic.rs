@@ -727,3 +727,80 @@ fn a_cut_plan_repaired_keeps_the_robots_it_still_serves() {
         cut.len()
     );
 }
+
+/// A one-wide corridor (row 2, dead end at x = 29) crossed at x = 8 by a one-wide lane that a
+/// block runs up and down, and a side branch at x = 17 (rows 3-4) that joins it.
+const LANE_AND_DEAD_END: &str = "type octile\nheight 5\nwidth 30\nmap\n\
+    @@@@@@@@.@@@@@@@@@@@@@@@@@@@@@\n\
+    @@@@@@@@.@@@@@@@@@@@@@@@@@@@@@\n\
+    ..............................\n\
+    @@@@@@@@.@@@@@@@@.@@@@@@@@@@@@\n\
+    @@@@@@@@.@@@@@@@@.@@@@@@@@@@@@\n";
+
+/// Session 11 (Berlin_1_256 × 1,000 among 100 blocks at 1.0, step 101: the repair failed and
+/// two whole searches from mid-run took half the run's time): a robot the block makes late
+/// meets, further on, a robot that was nowhere near it where it was cut, close behind it in a
+/// one-wide dead end it cannot leave; the repair plans that robot again with it, so that both
+/// are late together, instead of failing.
+#[test]
+fn a_robot_made_late_by_a_block_and_the_robot_close_behind_it_further_on_are_late_together() {
+    // A drives along row 2 and meets the block at the lane (x = 8) at step 2; B waits in the
+    // side branch and follows A into the dead end one step behind it, to stop short of A's goal.
+    let text = "seed = 1\n[workspace]\nmap = \"map.map\"\n[sim]\nrobot_separation = 0.7\n\
+        [[robots]]\nname = \"A\"\nstart = [6.0, 2.0]\ngoal = [29.0, 2.0]\n\
+        [[robots]]\nname = \"B\"\nstart = [17.0, 4.0]\ngoal = [27.0, 2.0]\n\
+        [[moving_obstacles]]\nname = \"M1\"\ncenter = [8.0, 0.0]\nsize = [1.0, 1.0]\nvelocity = [0.0, 1.0]\n";
+    let sc = load(text, Some(LANE_AND_DEAD_END));
+    let ws = Workspace::for_scenario(&sc);
+    let (future, half) = foresee(&sc, 62);
+    let table = BlockTable::new(&ws, &future, &half, sc.sim.obstacle_clearance);
+    let node = |x: usize, y: usize| ws.node_at(Point::new(x as f64, y as f64)).unwrap();
+    // The plan blind to the block: A at (6 + t, 2); B in the branch until step 11, at (17, 2)
+    // at step 12, then one cell behind A.
+    let a: Vec<Node> = (6..=29).map(|x| node(x, 2)).collect();
+    let mut b: Vec<Node> = vec![node(17, 4); 11];
+    b.push(node(17, 3));
+    b.extend((17..=27).map(|x| node(x, 2)));
+    let len = a.len().max(b.len());
+    let at = |p: &[Node], t: usize| p[t.min(p.len() - 1)];
+    let plan: Vec<Vec<Node>> = (0..len).map(|t| vec![at(&a, t), at(&b, t)]).collect();
+    let cut_at = |p: &[Vec<Node>], i: usize| {
+        (1..=table.horizon().min(p.len() - 1))
+            .find(|&s| !table.allowed(s, p[s - 1][i] as u32, p[s][i] as u32))
+    };
+    assert_eq!(
+        cut_at(&plan, 0),
+        Some(2),
+        "the block cuts A where it crosses the lane"
+    );
+    assert_eq!(cut_at(&plan, 1), None, "B's path is clear of the block");
+    let goals = vec![node(29, 2), node(27, 2)];
+    let fleet = Fleet::new(&ws, &goals, sc.sim.robot_separation);
+    let budget = catswarm_core::lacam::Refine {
+        expansions: 100_000,
+        stop: None,
+    };
+    let fixed = fleet
+        .repair_among(&plan, &table, budget, table.horizon())
+        .expect("A and B are repaired together");
+    assert_eq!(fixed[0], plan[0]);
+    assert_eq!(fixed.last().unwrap(), &goals);
+    assert_eq!(cut_at(&fixed, 0), None, "A is still cut");
+    assert_eq!(cut_at(&fixed, 1), None, "B is cut");
+    for t in 1..fixed.len() {
+        let (p, q) = (&fixed[t - 1], &fixed[t]);
+        assert_ne!(q[0], q[1], "A and B on one node at step {t}");
+        assert!(!(p[0] == q[1] && p[1] == q[0]), "A and B swap at step {t}");
+        assert!(
+            brute_sep(&ws, p, q) >= sc.sim.robot_separation - 1e-9,
+            "step {t}"
+        );
+    }
+    // B, which the block never cuts, was planned again: A's way into the dead end is late.
+    let path = |p: &[Vec<Node>], i: usize| -> Vec<Node> {
+        (0..len.max(p.len()))
+            .map(|t| p[t.min(p.len() - 1)][i])
+            .collect()
+    };
+    assert_ne!(path(&fixed, 1), path(&plan, 1), "B kept its old path");
+}

@@ -9,7 +9,8 @@
 //! robots the table cuts are planned again, each by space-time A* (`lns`'s, with the table's
 //! moves) against every other robot's old path, which they keep. A robot that finds no path is
 //! tried again after the others (one of them may have stood in its way), and when that fails
-//! too, the robots near it at the step it was cut join it, each planned again in turn.
+//! too, the robots near it at the step it was cut join it, each planned again in turn, and then
+//! the robots its late rejoins met further on (session 11): late, its followers must be too.
 
 use std::time::Instant;
 
@@ -28,6 +29,10 @@ pub(crate) const SLACK: usize = 32;
 const AROUND: u32 = 5;
 /// Robots that may join one that found no path.
 const JOIN: usize = 12;
+/// Robots met by late rejoins that may join it as well ([`Ctx::replan_with_blockers`]).
+const BLOCKERS: usize = 12;
+/// Rounds of robots met by late rejoins at most.
+const BLOCKER_ROUNDS: usize = 4;
 
 /// The robots of `plan` (from where the fleet stands now, to every robot home) with a move
 /// over its first steps the table does not allow, each with the first such step.
@@ -107,6 +112,7 @@ fn repair_once(
         seen: Seen::new(g.ws.len()),
         spent: 0,
         budget,
+        blockers: Vec::new(),
     };
     // The robot cut soonest first: it has the fewest steps left to leave the blocks' way.
     let mut order = cut.clone();
@@ -133,9 +139,18 @@ fn repair_once(
             // the table seeing further and the robots around it elsewhere.
             // (Asked once: a second search after one that succeeded was work thrown away, and
             // could fail a repair that had succeeded.)
-            let joined = !near.is_empty() && ctx.replan_with(&mut res, i, &near);
+            let mut joined = !near.is_empty() && ctx.replan_with(&mut res, i, &near);
+            let mut near = near;
+            // Before it fails the repair: the robots its late rejoins met join it as well.
+            if !joined && at <= keep {
+                (joined, near) = ctx.replan_with_blockers(&mut res, i, around(g, plan, i, at, &[]));
+            }
             if joined {
-                replanned.extend(near);
+                for j in near {
+                    if !replanned.contains(&j) {
+                        replanned.push(j);
+                    }
+                }
             } else if at > keep {
                 replanned.retain(|&j| j != i);
             } else {
@@ -167,6 +182,9 @@ struct Ctx<'a, 't> {
     seen: Seen,
     spent: u64,
     budget: Refine,
+    /// Robots whose paths a late rejoin of robot `.0` met (`.1`), as the detours found them:
+    /// the ones that may have to be late too.
+    blockers: Vec<(u32, u32)>,
 }
 
 impl Ctx<'_, '_> {
@@ -224,7 +242,15 @@ impl Ctx<'_, '_> {
                 let t0 = s.saturating_sub(before);
                 let left = (self.budget.expansions - self.spent).min(DETOUR_EXPANSIONS);
                 let window = (t0, s + after);
-                let (d, n) = detour(res, i, &path, window, self.blocks, (left, self.limit));
+                let (d, n) = detour(
+                    res,
+                    i,
+                    &path,
+                    window,
+                    self.blocks,
+                    (left, self.limit),
+                    &mut self.blockers,
+                );
                 self.spent += n;
                 if d.is_some() {
                     mended = d;
@@ -234,6 +260,46 @@ impl Ctx<'_, '_> {
             path = mended?;
         }
         Some(path)
+    }
+
+    /// Robot `i` planned again with the robots `near` it where it was cut and, when that fails,
+    /// with the robots its late rejoins met as well (and theirs in turn, [`BLOCKER_ROUNDS`]
+    /// times at most): where the blocks make it late, the robots following its path close
+    /// behind must be late too (Berlin_1_256 × 1,000 among 100 blocks at 1.0, step 101: robot
+    /// 639, cut 8 steps ahead in open ground, could rejoin its path only 2 steps late, and
+    /// late it met a robot 39 steps on that was not within [`AROUND`] cells of the cut; the
+    /// repair failed, and two whole searches from mid-run took half the run's time). Whether
+    /// all were planned, with the robots planned with it.
+    fn replan_with_blockers(
+        &mut self,
+        res: &mut Reservations<'_>,
+        i: u32,
+        mut near: Vec<u32>,
+    ) -> (bool, Vec<u32>) {
+        let mut from: Vec<u32> = vec![i];
+        for _ in 0..BLOCKER_ROUNDS {
+            let more: Vec<u32> = self
+                .blockers
+                .iter()
+                .filter(|&&(r, b)| from.contains(&r) && b != i && !near.contains(&b))
+                .map(|&(_, b)| b)
+                .collect();
+            let before = near.len();
+            for b in more {
+                if !near.contains(&b) && near.len() < JOIN + BLOCKERS {
+                    near.push(b);
+                }
+            }
+            if near.len() == before || self.out() {
+                break;
+            }
+            self.blockers.clear();
+            if self.replan_with(res, i, &near) {
+                return (true, near);
+            }
+            from = std::iter::once(i).chain(near.iter().copied()).collect();
+        }
+        (false, near)
     }
 
     /// Robot `i` and the robots `near` taken out and mended in turn, `i` first (each against
@@ -299,6 +365,40 @@ fn keeps(res: &Reservations<'_>, i: u32, blocks: AmongBlocks<'_>) -> bool {
     })
 }
 
+/// The robot that robot `i`'s `rest` (the rest of its path, its first node at `step`) first
+/// meets, noted in `met` as `(i, robot)` once.
+fn note_met(
+    res: &Reservations<'_>,
+    i: u32,
+    (rest, step): (&[u32], usize),
+    met: &mut Vec<(u32, u32)>,
+) {
+    let g = res.g;
+    let len = res.paths.iter().map(Vec::len).max().unwrap_or(1);
+    let at = |s: usize| rest[s.min(rest.len() - 1)];
+    let Some(s) = (0..len.saturating_sub(step))
+        .find(|&s| !res.move_ok(i, (step + s) as u32, at(s), at(s + 1)))
+    else {
+        return;
+    };
+    let (t, u, v) = ((step + s) as u32, at(s), at(s + 1));
+    let mut who = res.who(v, t + 1);
+    if who == u32::MAX || who == i {
+        who = u32::MAX;
+        g.around(u, |w| {
+            let j = res.who(w, t);
+            let hit = j != u32::MAX && j != i && g.conflict(u, v, w, res.node(j, t + 1));
+            if hit {
+                who = j;
+            }
+            !hit
+        });
+    }
+    if who != u32::MAX && !met.contains(&(i, who)) {
+        met.push((i, who));
+    }
+}
+
 /// (Steps before, steps after) a cut within which a detour is searched, shortest first.
 const WINDOWS: [(usize, usize); 5] = [(2, 4), (4, 8), (8, 16), (16, 32), (32, 48)];
 /// Nodes one detour's A* may expand.
@@ -343,6 +443,7 @@ fn detour(
     (t0, k): (usize, usize),
     blocks: AmongBlocks<'_>,
     (expansions, limit): (u64, u64),
+    met: &mut Vec<(u32, u32)>,
 ) -> (Option<Vec<u32>>, u64) {
     use std::cmp::Reverse;
     use std::collections::BinaryHeap;
@@ -377,7 +478,9 @@ fn detour(
     open.push(Reverse(((t0 + h(from)).max(k), Reverse(t0), from)));
     let mut spent = 0;
     while let Some(Reverse((_, Reverse(t), v))) = open.pop() {
-        if v == to && t >= k && rest_ok(t - k) {
+        if v == to && t >= k && !rest_ok(t - k) {
+            note_met(res, i, (&path[k.min(end)..], t), met);
+        } else if v == to && t >= k {
             let mut d = vec![v];
             let (mut s, mut w) = (t, v);
             while s > t0 {
