@@ -727,3 +727,57 @@ fn a_cut_plan_repaired_keeps_the_robots_it_still_serves() {
         cut.len()
     );
 }
+
+/// An aisle one cell wide with a pocket on each side at x = 8.
+const AISLE: &str = "type octile\nheight 3\nwidth 20\nmap\n@@@@@@@@.@@@@@@@@@@@\n....................\n@@@@@@@@.@@@@@@@@@@@\n";
+
+/// Issue 9, session 11 (warehouse-10-20-10-2-1 × 200 among 20 blocks at 0.7, lost when the
+/// repair ran below 500 robots): a robot resting on its goal in an aisle a block drives along is
+/// repaired by stepping into the pocket behind it and back, every new step within the table's
+/// view. Past the horizon the table sees no block, and a detour that fled ahead of the block to
+/// the horizon and turned back through it there rejoined the rest as soon: that robot was caught
+/// fleeing down the aisle fifty steps later, and no repair could take it out.
+#[test]
+fn a_detour_around_a_block_in_an_aisle_is_back_within_the_tables_view() {
+    let text = "seed = 1\n[workspace]\nmap = \"map.map\"\n[sim]\nrobot_separation = 0.7\n\
+        [[robots]]\nname = \"R1\"\nstart = [10.0, 1.0]\ngoal = [10.0, 1.0]\n\
+        [[moving_obstacles]]\nname = \"M1\"\ncenter = [2.0, 1.0]\nsize = [1.0, 1.0]\nvelocity = [1.0, 0.0]\n";
+    let sc = load(text, Some(AISLE));
+    let ws = Workspace::for_scenario(&sc);
+    let (future, half) = foresee(&sc, 11);
+    let table = BlockTable::new(&ws, &future, &half, sc.sim.obstacle_clearance);
+    let h = table.horizon();
+    let goal = ws.node_at(Point::new(10.0, 1.0)).unwrap();
+    let fleet = Fleet::new(&ws, &[goal], sc.sim.robot_separation);
+    // The robot rests on its goal past the horizon; the block sweeps the goal at steps 8-9.
+    let plan = vec![vec![goal]; h + 1];
+    let g = goal as u32;
+    assert!(
+        (1..=h).any(|s| !table.clear(s, g, g)),
+        "the block cuts no rest"
+    );
+    let budget = catswarm_core::lacam::Refine {
+        expansions: 100_000,
+        stop: None,
+    };
+    let fixed = fleet
+        .repair_among(&plan, &table, budget, h)
+        .expect("the rest is repaired");
+    let at = |t: usize| fixed[t.min(fixed.len() - 1)][0];
+    assert!(
+        (1..=h).any(|t| at(t) != goal),
+        "the robot never left its goal"
+    );
+    for s in 1..=h {
+        let (u, v) = (at(s - 1) as u32, at(s) as u32);
+        assert!(table.clear(s, u, v), "step {s}: {u} -> {v} is cut");
+    }
+    // Home by the horizon, and resting there: nothing the table could not see was planned.
+    assert!(
+        (h..fixed.len().max(h + 1)).all(|t| at(t) == goal),
+        "{:?}",
+        (0..fixed.len())
+            .map(|t| ws.node_point(at(t)))
+            .collect::<Vec<_>>()
+    );
+}

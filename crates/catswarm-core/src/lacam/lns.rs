@@ -80,6 +80,14 @@ impl AmongBlocks<'_> {
         self.table.allowed(t as usize + 1, u, v)
     }
 
+    /// Whether the table allows a robot's stay on `goal` over the plan's step `t` → `t + 1`
+    /// when that is its rest, past its path's end: as [`Self::rest_from`] asks, the stay must
+    /// also be clear of every block's sweep (not the any-move a trapped robot is allowed).
+    #[inline]
+    pub(super) fn allows_rest(&self, t: u32, goal: u32) -> bool {
+        self.table.allowed_clear(t as usize + 1, goal, goal)
+    }
+
     /// The first step from which a robot may rest on `goal` up to [`Self::rest_until`]: after
     /// the last step over which staying there is not allowed, or not clear (the table allows a
     /// robot it has trapped any move, and a stay on a goal that a block is sweeping then is one:

@@ -30,16 +30,42 @@ const AROUND: u32 = 5;
 const JOIN: usize = 12;
 
 /// The robots of `plan` (from where the fleet stands now, to every robot home) with a move
-/// over its first steps the table does not allow, each with the first such step.
-pub(crate) fn cut_robots(plan: &[Vec<Node>], table: &BlockTable) -> Vec<(u32, usize)> {
+/// over its first steps the table does not allow (on its rest on its goal, a stay a block's
+/// sweep cuts: [`allowed_on`]), each with the first such step.
+pub(crate) fn cut_robots(
+    plan: &[Vec<Node>],
+    goals: &[u32],
+    table: &BlockTable,
+) -> Vec<(u32, usize)> {
     let h = (plan.len() - 1).min(table.horizon());
+    let blocks = AmongBlocks {
+        table,
+        rest_until: plan.len() - 1,
+    };
     (0..plan[0].len())
         .filter_map(|i| {
+            let end = lns::robot_path(plan, i, goals[i]).len() - 1;
             (1..=h)
-                .find(|&s| !table.allowed(s, plan[s - 1][i] as u32, plan[s][i] as u32))
+                .find(|&s| {
+                    let (u, v) = (plan[s - 1][i] as u32, plan[s][i] as u32);
+                    !allowed_on(blocks, s as u32 - 1, (u, v), end)
+                })
                 .map(|s| (i as u32, s))
         })
         .collect()
+}
+
+/// Whether the table allows a robot's move `u`→`v` over the plan's step `t` → `t + 1`, its
+/// path's last step being `end`: past it (its rest on its goal) the stay must also keep clear of
+/// every block's sweep, as the refinement asks of a rest ([`AmongBlocks::rest_from`]). The
+/// any-move the table allows a robot it has trapped lets the others still be planned; on a rest
+/// it would let a repaired plan rest a robot into a hit.
+fn allowed_on(blocks: AmongBlocks<'_>, t: u32, (u, v): (u32, u32), end: usize) -> bool {
+    if t as usize >= end {
+        blocks.allows_rest(t, v)
+    } else {
+        blocks.allows(t, u, v)
+    }
 }
 
 /// `plan` with the robots the table cuts planned again against the others, or `None` when
@@ -58,7 +84,7 @@ pub(crate) fn repair(
     let (mut c, mut spent) = repair_once(g, dist, goals, plan, table, (budget, keep));
     for _ in 1..ROUNDS {
         let Some(p) = c.as_ref() else { break };
-        if p.len() == plan.len() || cut_robots(p, table).iter().all(|&(_, s)| s > keep) {
+        if p.len() == plan.len() || cut_robots(p, goals, table).iter().all(|&(_, s)| s > keep) {
             break;
         }
         let left = Refine {
@@ -89,7 +115,7 @@ fn repair_once(
     if end == 0 || !home(&plan[end]) {
         return (None, 0);
     }
-    let cut = cut_robots(plan, table);
+    let cut = cut_robots(plan, goals, table);
     if cut.is_empty() {
         return (None, 0);
     }
@@ -223,7 +249,7 @@ impl Ctx<'_, '_> {
                 }
                 let t0 = s.saturating_sub(before);
                 let left = (self.budget.expansions - self.spent).min(DETOUR_EXPANSIONS);
-                let window = (t0, s + after);
+                let window = within_view((t0, s, s + after), horizon);
                 let (d, n) = detour(res, i, &path, window, self.blocks, (left, self.limit));
                 self.spent += n;
                 if d.is_some() {
@@ -292,15 +318,35 @@ fn around(g: &Graph<'_>, plan: &[Vec<Node>], i: u32, at: usize, done: &[u32]) ->
 /// asked of it, checked once more (the others' paths are the old plan's, checked when made).
 fn keeps(res: &Reservations<'_>, i: u32, blocks: AmongBlocks<'_>) -> bool {
     let len = res.paths.iter().map(Vec::len).max().unwrap_or(1) as u32;
+    let end = res.paths[i as usize].len() - 1;
     let g = res.g;
     (0..len.saturating_sub(1)).all(|t| {
         let (u, v) = (res.node(i, t), res.node(i, t + 1));
-        (u == v || g.neighbors(u).contains(&v)) && blocks.allows(t, u, v) && res.move_ok(i, t, u, v)
+        (u == v || g.neighbors(u).contains(&v))
+            && allowed_on(blocks, t, (u, v), end)
+            && res.move_ok(i, t, u, v)
     })
 }
 
 /// (Steps before, steps after) a cut within which a detour is searched, shortest first.
 const WINDOWS: [(usize, usize); 5] = [(2, 4), (4, 8), (8, 16), (16, 32), (32, 48)];
+/// The window of a detour from step `t0` for a cut at step `s` rejoining at step `k`: (`t0`,
+/// the step it rejoins at, the latest step it may come back, up to `k - t0` steps late). A cut
+/// the table sees keeps the detour's new steps within its view: they rejoin by the horizon. Past
+/// it the table sees no block, and a detour that ran ahead of a block along its lane to the
+/// horizon and turned back through it there was as short as one that stepped aside
+/// (warehouse-10-20-10-2-1 × 200 among 20 blocks at 0.7: a robot fled so along an aisle, was
+/// caught there fifty steps later with the block at its heels, and no repair nor whole search
+/// could take it out; the safe plans meanwhile led another robot into the blocks).
+fn within_view((t0, s, k): (usize, usize, usize), horizon: usize) -> (usize, usize, usize) {
+    let late = k + (k - t0);
+    if s >= horizon {
+        return (t0, k, late);
+    }
+    let k = k.min(horizon);
+    (t0, k, (k + (k - t0)).min(horizon))
+}
+
 /// Nodes one detour's A* may expand.
 const DETOUR_EXPANSIONS: u64 = 4_000;
 
@@ -317,7 +363,7 @@ fn first_cut(
     let at = |t: usize| path[t.min(path.len() - 1)];
     (1..last).find(|&s| {
         let (t, u, v) = (s as u32 - 1, at(s - 1), at(s));
-        !blocks.allows(t, u, v) || !res.move_ok(i, t, u, v)
+        !allowed_on(blocks, t, (u, v), path.len() - 1) || !res.move_ok(i, t, u, v)
     })
 }
 
@@ -340,7 +386,7 @@ fn detour(
     res: &Reservations<'_>,
     i: u32,
     path: &[u32],
-    (t0, k): (usize, usize),
+    (t0, k, latest): (usize, usize, usize),
     blocks: AmongBlocks<'_>,
     (expansions, limit): (u64, u64),
 ) -> (Option<Vec<u32>>, u64) {
@@ -350,7 +396,6 @@ fn detour(
     let at = |t: usize| path[t.min(path.len() - 1)];
     let end = path.len() - 1;
     let (from, to) = (at(t0), at(k));
-    let latest = k + (k - t0);
     let nx = g.ws.nx as i64;
     let h = |v: u32| {
         let (a, b) = (v as i64 % nx, v as i64 / nx);

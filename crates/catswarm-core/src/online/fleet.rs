@@ -130,13 +130,9 @@ pub(crate) const ARRIVE_EVERY: usize = 8;
 /// A* expansions per robot of the fleet that repairing a whole plan the table cuts may make
 /// ([`Fleet::repair_among`]; deterministic).
 pub(crate) const REPAIR_PER_ROBOT: u64 = 1_000;
-/// Fleets from this many robots repair a cut whole plan ([`Planner::repair`]); smaller ones
-/// search it again whole, as before. On the 32 × 32 and warehouse maps (up to 200 robots) the
-/// repair gained 5 solved instances of the scen-1 sample and lost one (warehouse-10-20-10-2-1 ×
-/// 200 + 20 at 0.7, 10 hits), and the whole search from mid-run does not fail there as it does
-/// at 1,000 (docs/benchmarks.md, *Session 10, repair*): kept as it was until that loss is
-/// understood.
-pub(crate) const REPAIR_FROM_ROBOTS: usize = 500;
+/// The share of the time left before the deadline one repair may take: when it fails, the
+/// whole search that follows has its own share ([`WHOLE_SHARE`]) of what is left.
+pub(crate) const REPAIR_SHARE: f64 = 0.25;
 /// Configurations a safe search may generate.
 pub(crate) const SAFE_CONFIGS: u64 = 64;
 /// The share of the time left before the deadline one whole search among blocks may take.
@@ -466,12 +462,13 @@ impl<'w> Planner<'w> {
         let (fleet, (plan, at, true)) = (self.fleet.as_ref()?, self.among.as_ref()?) else {
             return None;
         };
-        if plan[*at] != cur || cur.len() < REPAIR_FROM_ROBOTS {
+        if plan[*at] != cur {
             return None;
         }
+        let now = Instant::now();
         let budget = lacam::Refine {
             expansions: REPAIR_PER_ROBOT * cur.len() as u64,
-            stop: deadline,
+            stop: deadline.map(|d| now + d.saturating_duration_since(now).mul_f64(REPAIR_SHARE)),
         };
         fleet
             .repair_among(&plan[*at..], table, budget, FOLLOW_CHECK)
