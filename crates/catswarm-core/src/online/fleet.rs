@@ -465,10 +465,12 @@ impl<'w> Planner<'w> {
         if plan[*at] != cur {
             return None;
         }
-        let now = Instant::now();
         let budget = lacam::Refine {
             expansions: REPAIR_PER_ROBOT * cur.len() as u64,
-            stop: deadline.map(|d| now + d.saturating_duration_since(now).mul_f64(REPAIR_SHARE)),
+            stop: deadline.map(|d| {
+                let now = Instant::now();
+                now + d.saturating_duration_since(now).mul_f64(REPAIR_SHARE)
+            }),
         };
         fleet
             .repair_among(&plan[*at..], table, budget, FOLLOW_CHECK)
