@@ -269,13 +269,6 @@ impl Ctx<'_, '_> {
                 return None;
             }
             mended_to = s;
-            let at = |t: usize| path[t.min(path.len() - 1)];
-            let by_table = !allowed_on(
-                self.blocks,
-                s as u32 - 1,
-                (at(s - 1), at(s)),
-                path.len() - 1,
-            );
             let mut mended = None;
             for &(before, after) in &WINDOWS {
                 if self.out() {
@@ -283,7 +276,7 @@ impl Ctx<'_, '_> {
                 }
                 let t0 = s.saturating_sub(before);
                 let left = (self.budget.expansions - self.spent).min(DETOUR_EXPANSIONS);
-                let window = within_view((t0, s, s + after), horizon, by_table);
+                let window = within_view((t0, s, s + after), horizon);
                 let (d, n) = detour(
                     res,
                     i,
@@ -454,15 +447,9 @@ const WINDOWS: [(usize, usize); 5] = [(2, 4), (4, 8), (8, 16), (16, 32), (32, 48
 /// (warehouse-10-20-10-2-1 × 200 among 20 blocks at 0.7: a robot fled so along an aisle, was
 /// caught there fifty steps later with the block at its heels, and no repair nor whole search
 /// could take it out; the safe plans meanwhile led another robot into the blocks).
-/// A cut by a robot (`by_table` false) keeps its window: a late rejoin that makes the robots
-/// behind late too may have to be later than the horizon (review of gate).
-fn within_view(
-    (t0, s, k): (usize, usize, usize),
-    horizon: usize,
-    by_table: bool,
-) -> (usize, usize, usize) {
+fn within_view((t0, s, k): (usize, usize, usize), horizon: usize) -> (usize, usize, usize) {
     let late = k + (k - t0);
-    if s >= horizon || !by_table {
+    if s >= horizon {
         return (t0, k, late);
     }
     let k = k.min(horizon);
