@@ -105,9 +105,10 @@ pub struct RunSummary {
     pub offline_seconds: f64,
     pub online_seconds: f64,
     pub verify_seconds: f64,
-    /// Time spent in seek-mode decisions (the paper reports 1.3082 s for its MATLAB): measured
-    /// on every decision in a fleet of at most 64 robots, estimated from one decision in eight
-    /// in larger ones, and never more than `online_seconds`.
+    /// Time spent in seek-mode decisions (the paper reports 1.3082 s for its MATLAB), each its
+    /// own (not the decisions of the robots it pushed): measured on every decision in a fleet
+    /// of at most 64 robots, estimated from one chain of decisions in eight in larger ones,
+    /// and never more than `online_seconds`.
     pub seek_seconds: f64,
     pub deadlocks_resolved: usize,
     /// Seek-mode decisions made over the run (the paper times this work).
