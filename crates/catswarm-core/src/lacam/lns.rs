@@ -503,66 +503,92 @@ impl Search<'_, '_> {
     }
 
     /// Takes `set`'s paths out, plans each robot again in a random order, and keeps the new
-    /// paths when their sum is no higher; the gain.
+    /// paths when their sum is no higher ([`replan_set`]); the gain.
     fn replan(&mut self, set: &mut [u32], budget: u64) -> u64 {
         set.shuffle(&mut self.rng);
-        let old: Vec<Vec<u32>> = set.iter().map(|&i| self.table.remove(i)).collect();
-        let old_cost: u64 = old.iter().map(|p| p.len() as u64 - 1).sum();
-        let start = |k: usize| old[k][0];
-        let mut rest: u64 = (0..set.len())
-            .map(|k| self.dist[set[k] as usize][start(k) as usize] as u64)
-            .sum();
-        let mut new_cost = 0;
-        let mut done = 0;
-        for (k, &i) in set.iter().enumerate() {
-            rest -= self.dist[i as usize][start(k) as usize] as u64;
-            // The new sum may not exceed the old one: what this robot may take at most. An
-            // equal sum is kept too (a sideways step: other paths of the same cost open other
-            // neighbourhoods; kept only when lower, random-32-32-10 x 200 stalled at SoC / LB
-            // 1.059, with ties 1.051, docs/benchmarks.md "Session 7, lead").
-            let Some(limit) = old_cost.checked_sub(new_cost + rest) else {
-                break;
-            };
-            let left = budget.saturating_sub(self.spent).min(SEARCH_EXPANSIONS);
-            let goal = self.goals[i as usize];
-            let (path, spent) = if self.intervals {
-                let d = &self.dist[i as usize];
-                let at = (i, start(k), goal);
-                super::sipp::path(&self.table, d, at, limit, left, &mut self.cache)
+        let (dist, goals, blocks) = (self.dist, self.goals, self.blocks);
+        let (intervals, shuffle_ties) = (self.intervals, self.shuffle_ties);
+        let (rng, seen, cache, spent) = (
+            &mut self.rng,
+            &mut self.seen,
+            &mut self.cache,
+            &mut self.spent,
+        );
+        let kept = replan_set(&mut self.table, dist, set, 0, |table, i, start, limit| {
+            let left = budget.saturating_sub(*spent).min(SEARCH_EXPANSIONS);
+            let goal = goals[i as usize];
+            let (path, n) = if intervals {
+                let at = (i, start, goal);
+                super::sipp::path(table, &dist[i as usize], at, limit, left, cache)
             } else {
-                if self.shuffle_ties {
-                    self.seen.tie = self.rng.gen_range(0..=PACK_MAX as u32);
+                if shuffle_ties {
+                    seen.tie = rng.gen_range(0..=PACK_MAX as u32);
                 }
-                space_time_astar(
-                    &self.table,
-                    self.dist,
-                    (i, (0, start(k)), goal),
-                    limit,
-                    left,
-                    self.blocks,
-                    &mut self.seen,
-                )
+                let at = (i, (0, start), goal);
+                space_time_astar(table, dist, at, limit, left, blocks, seen)
             };
-            self.spent += spent;
-            let Some(path) = path else {
-                break;
-            };
-            new_cost += path.len() as u64 - 1;
-            self.table.insert(i, path);
-            done += 1;
-        }
-        if done < set.len() {
-            for &i in &set[..done] {
-                self.table.remove(i);
-            }
-            for (k, p) in old.into_iter().enumerate() {
-                self.table.insert(set[k], p);
-            }
+            *spent += n;
+            path.map(|p| {
+                let len = p.len() as u64 - 1;
+                (p, len)
+            })
+        });
+        let Some((old_cost, new_cost)) = kept else {
             return 0;
-        }
+        };
         self.cost -= old_cost - new_cost;
         old_cost - new_cost
     }
+}
+
+/// `set`'s paths taken out of `table` and each robot planned again, in `set`'s order, by `plan`
+/// (given the table, the robot, its start at step 0 and the most its path may score), kept when
+/// every robot found a path and the new scores sum to no more than the old (the old paths'
+/// lengths plus `extra`); else the old paths are put back. Each robot may score at most what
+/// the robots planned before it left of the old sum, less the distances to their goals of the
+/// robots after it. `Some((old, new))` sums when kept. The refinement scores a path by its
+/// length, the turn repair (`turn.rs`) adds the price of its follows round a turn.
+pub(super) fn replan_set(
+    table: &mut Reservations<'_>,
+    dist: &[Vec<u32>],
+    set: &[u32],
+    extra: u64,
+    mut plan: impl FnMut(&Reservations<'_>, u32, u32, u64) -> Option<(Vec<u32>, u64)>,
+) -> Option<(u64, u64)> {
+    let old: Vec<Vec<u32>> = set.iter().map(|&i| table.remove(i)).collect();
+    let old_score = old.iter().map(|p| p.len() as u64 - 1).sum::<u64>() + extra;
+    let start = |k: usize| old[k][0];
+    let mut rest: u64 = (0..set.len())
+        .map(|k| dist[set[k] as usize][start(k) as usize] as u64)
+        .sum();
+    let mut score = 0;
+    let mut done = 0;
+    for (k, &i) in set.iter().enumerate() {
+        rest -= dist[i as usize][start(k) as usize] as u64;
+        // The new sum may not exceed the old one: what this robot may take at most. An equal
+        // sum is kept too (a sideways step: other paths of the same cost open other
+        // neighbourhoods; kept only when lower, random-32-32-10 x 200 stalled at SoC / LB 1.059,
+        // with ties 1.051, docs/benchmarks.md "Session 7, lead").
+        let Some(limit) = old_score.checked_sub(score + rest) else {
+            break;
+        };
+        let Some((path, s)) = plan(table, i, start(k), limit) else {
+            break;
+        };
+        score += s;
+        table.insert(i, path);
+        done += 1;
+    }
+    if done < set.len() {
+        for &i in &set[..done] {
+            table.remove(i);
+        }
+        for (k, p) in old.into_iter().enumerate() {
+            table.insert(set[k], p);
+        }
+        return None;
+    }
+    Some((old_score, score))
 }
 
 /// Robot `i`'s cheapest path from `start` at step `t0` to rest on `goal` for good, arriving by

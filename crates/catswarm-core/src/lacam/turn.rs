@@ -234,115 +234,91 @@ impl Repair<'_, '_> {
     /// costs plus [`TURN_COST`] a follow round a turn is no higher; whether kept.
     fn round(&mut self, mut set: Vec<u32>, budget: u64) -> bool {
         set.shuffle(&mut self.rng);
-        let tc = TURN_COST;
         let old_pairs = self.set_pairs(&set);
         self.book(&set, false);
-        let old: Vec<Vec<u32>> = set.iter().map(|&i| self.table.remove(i)).collect();
-        let old_score = old.iter().map(|p| p.len() as u64 - 1).sum::<u64>() + tc * old_pairs;
-        let start = |k: usize| old[k][0];
-        let mut rest: u64 = (0..set.len())
-            .map(|k| self.dist[set[k] as usize][start(k) as usize] as u64)
-            .sum();
-        let mut score = 0;
-        let mut done = 0;
-        for (k, &i) in set.iter().enumerate() {
-            rest -= self.dist[i as usize][start(k) as usize] as u64;
-            let Some(limit) = old_score.checked_sub(score + rest) else {
-                break;
-            };
-            let left = budget.saturating_sub(self.spent).min(SEARCH);
-            let (found, spent) = self.astar(i, start(k), limit, left);
-            self.spent += spent;
-            let Some((path, s)) = found else {
-                break;
-            };
-            score += s;
-            self.table.insert(i, path);
-            done += 1;
-        }
-        let kept = done == set.len();
-        if !kept {
-            for &i in &set[..done] {
-                self.table.remove(i);
-            }
-            for (k, p) in old.into_iter().enumerate() {
-                self.table.insert(set[k], p);
-            }
-        }
+        let (wide, dist, goals, spent) = (self.wide, self.dist, self.goals, &mut self.spent);
+        let price = TURN_COST * old_pairs;
+        let kept =
+            super::lns::replan_set(&mut self.table, dist, &set, price, |t, i, start, limit| {
+                let left = budget.saturating_sub(*spent).min(SEARCH);
+                let at = (i, start, goals[i as usize]);
+                let (found, n) = astar(t, wide, &dist[i as usize], at, limit, left);
+                *spent += n;
+                found
+            })
+            .is_some();
         self.book(&set, true);
         kept
     }
+}
 
-    /// Robot `i`'s path from `start` at step 0 to rest on its goal, under MAPF's rule against
-    /// the table, closing no cycle, of least arrival plus [`TURN_COST`] a follow round a turn,
-    /// that score at most `limit`; with the expansions spent.
-    fn astar(
-        &self,
-        i: u32,
-        start: u32,
-        limit: u64,
-        expansions: u64,
-    ) -> (Option<(Vec<u32>, u64)>, u64) {
-        let table = &self.table;
-        let goal = self.goals[i as usize];
-        let d = &self.dist[i as usize];
-        let free = table.free_from(i, goal);
-        let limit = limit.min(u32::MAX as u64 / 2) as u32;
-        if free > limit || d[start as usize] > limit {
-            return (None, 0);
+/// Robot `i`'s path from `start` at step 0 to rest on `goal`, under MAPF's rule against the
+/// table, closing no cycle, of least arrival plus [`TURN_COST`] a follow round a turn (which the
+/// wider rule `wide` refuses), that score at most `limit`; `d`: the distances to `goal`; with the
+/// expansions spent.
+fn astar(
+    table: &Reservations<'_>,
+    wide: &Graph<'_>,
+    d: &[u32],
+    (i, start, goal): (u32, u32, u32),
+    limit: u64,
+    expansions: u64,
+) -> (Option<(Vec<u32>, u64)>, u64) {
+    let free = table.free_from(i, goal);
+    let limit = limit.min(u32::MAX as u64 / 2) as u32;
+    if free > limit || d[start as usize] > limit {
+        return (None, 0);
+    }
+    let h = |v: u32, t: u32| (t + d[v as usize]).max(free) - t;
+    // (step, node) → (penalty so far, the node at the step before, closed).
+    let mut seen: FxMap<u64, (u32, u32, bool)> = FxMap::default();
+    let key = |t: u32, v: u32| (t as u64) << 32 | v as u64;
+    // (score bound, later step first, node, step).
+    let mut open: BinaryHeap<Reverse<(u32, Reverse<u32>, u32)>> = BinaryHeap::new();
+    seen.insert(key(0, start), (0, NONE, false));
+    open.push(Reverse((h(start, 0), Reverse(0), start)));
+    let mut spent = 0;
+    while let Some(Reverse((f, Reverse(t), v))) = open.pop() {
+        let (pen, _, closed) = seen[&key(t, v)];
+        if closed || f != t + pen + h(v, t) {
+            continue;
         }
-        let h = |v: u32, t: u32| (t + d[v as usize]).max(free) - t;
-        // (step, node) → (penalty so far, the node at the step before, closed).
-        let mut seen: FxMap<u64, (u32, u32, bool)> = FxMap::default();
-        let key = |t: u32, v: u32| (t as u64) << 32 | v as u64;
-        // (score bound, later step first, node, step).
-        let mut open: BinaryHeap<Reverse<(u32, Reverse<u32>, u32)>> = BinaryHeap::new();
-        seen.insert(key(0, start), (0, NONE, false));
-        open.push(Reverse((h(start, 0), Reverse(0), start)));
-        let mut spent = 0;
-        while let Some(Reverse((f, Reverse(t), v))) = open.pop() {
-            let (pen, _, closed) = seen[&key(t, v)];
-            if closed || f != t + pen + h(v, t) {
+        seen.get_mut(&key(t, v)).expect("reached").2 = true;
+        spent += 1;
+        if v == goal && t >= free {
+            let mut path = vec![0; t as usize + 1];
+            let (mut s, mut x) = (t, v);
+            loop {
+                path[s as usize] = x;
+                let p = seen[&key(s, x)].1;
+                if p == NONE {
+                    break;
+                }
+                (s, x) = (s - 1, p);
+            }
+            return (Some((path, (t + pen) as u64)), spent);
+        }
+        if spent >= expansions {
+            break;
+        }
+        for &w in table.g.neighbors(v).iter().chain([v].iter()) {
+            if !table.move_ok(i, t, v, w) || closes_cycle(table, i, t, (v, w)) {
                 continue;
             }
-            seen.get_mut(&key(t, v)).expect("reached").2 = true;
-            spent += 1;
-            if v == goal && t >= free {
-                let mut path = vec![0; t as usize + 1];
-                let (mut s, mut x) = (t, v);
-                loop {
-                    path[s as usize] = x;
-                    let p = seen[&key(s, x)].1;
-                    if p == NONE {
-                        break;
-                    }
-                    (s, x) = (s - 1, p);
-                }
-                return (Some((path, (t + pen) as u64)), spent);
+            let turns = follows(table, wide, i, t, (v, w));
+            let p = pen + TURN_COST as u32 * turns.iter().filter(|&&j| j != NONE).count() as u32;
+            let fw = t + 1 + p + h(w, t + 1);
+            if fw > limit {
+                continue;
             }
-            if spent >= expansions {
-                break;
-            }
-            for &w in table.g.neighbors(v).iter().chain([v].iter()) {
-                if !table.move_ok(i, t, v, w) || closes_cycle(table, i, t, (v, w)) {
-                    continue;
-                }
-                let turns = follows(table, self.wide, i, t, (v, w));
-                let p =
-                    pen + TURN_COST as u32 * turns.iter().filter(|&&j| j != NONE).count() as u32;
-                let fw = t + 1 + p + h(w, t + 1);
-                if fw > limit {
-                    continue;
-                }
-                let e = seen.entry(key(t + 1, w)).or_insert((u32::MAX, NONE, false));
-                if !e.2 && p < e.0 {
-                    *e = (p, v, false);
-                    open.push(Reverse((fw, Reverse(t + 1), w)));
-                }
+            let e = seen.entry(key(t + 1, w)).or_insert((u32::MAX, NONE, false));
+            if !e.2 && p < e.0 {
+                *e = (p, v, false);
+                open.push(Reverse((fw, Reverse(t + 1), w)));
             }
         }
-        (None, spent)
     }
+    (None, spent)
 }
 
 #[cfg(test)]
