@@ -27,11 +27,8 @@ pub const SAME_POINT: f64 = 1e-9;
 pub type Point = glam::DVec2;
 
 /// `d2.sqrt() < c` for a sum of squares `d2` (never below 0), the same answer, with the root
-/// taken only when `d2` lies within a relative 1e-9 of `c²`: the safety tests compare a distance
-/// with the separation for every neighbour they ask, and a root costs a dozen cycles or more.
-/// Exact: below `c²(1 - 1e-9)` (its rounding is a relative 1e-16 or so) the root is below `c` by
-/// far more than its own rounding; above `c²(1 + 1e-9)`, above it. A `c` under 1e-100 (its square
-/// may underflow; a separation of 0 makes it negative) and NaN take the root.
+/// taken only near the bound ([`below_by_square`]): the safety tests compare a distance with the
+/// separation for every neighbour they ask, and a root costs a dozen cycles or more.
 ///
 /// # Example
 /// ```
@@ -42,15 +39,26 @@ pub type Point = glam::DVec2;
 /// ```
 #[inline(always)]
 pub fn root_below(d2: f64, c: f64) -> bool {
+    below_by_square(d2, c).unwrap_or_else(|| d2.sqrt() < c)
+}
+
+/// `Some(d2 < c²)` where that is the answer of a root of the sum of squares `d2` compared with
+/// `c` (or with a bound computed from the root), taken without the root; `None` where the root
+/// must be taken: `d2` within a relative 1e-9 of `c²`, or a `c` under 1e-100 (its square may
+/// underflow; a separation of 0 makes it negative) or NaN. Exact: below `c²(1 - 1e-9)` (its
+/// rounding is a relative 1e-16 or so, a root's and a division's as small) the root is below
+/// `c` by far more than its own rounding; above `c²(1 + 1e-9)`, above it.
+#[inline(always)]
+pub fn below_by_square(d2: f64, c: f64) -> Option<bool> {
     let c2 = c * c;
     if c.is_nan() || c < 1e-100 {
-        d2.sqrt() < c
+        None
     } else if d2 < c2 * (1.0 - 1e-9) {
-        true
+        Some(true)
     } else if d2 > c2 * (1.0 + 1e-9) {
-        false
+        Some(false)
     } else {
-        d2.sqrt() < c
+        None
     }
 }
 

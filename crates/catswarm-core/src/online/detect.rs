@@ -8,7 +8,7 @@
 //! "short not empty" AND "medium not empty", which would miss a robot with a single close
 //! neighbour: we raise the collision flag when either class is non-empty (OR).
 
-use crate::geometry::Point;
+use crate::geometry::{below_by_square, Point};
 
 /// The distance classes of Algorithm 3.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -42,22 +42,12 @@ pub fn classify(d: f64, unit: f64) -> DistanceClass {
 }
 
 /// `classify(d2.sqrt(), unit) <= DistanceClass::Medium` for a squared distance `d2`, the same
-/// answer, with the root and the division taken only when `d2` lies within a relative 1e-9 of
-/// `(3 unit)²`: Algorithm 2's flag asks it of four distances for every robot near. Exact: the
-/// two roundings cost a relative 1e-15 or so, far under the 1e-9 around the bound. A `unit`
-/// under 1e-100 (its square may underflow) takes the plain way.
+/// answer, with the root and the division taken only near the bound `3 unit`
+/// ([`below_by_square`]): Algorithm 2's flag asks it of four distances for every robot near.
 #[inline(always)]
 pub(crate) fn within_medium(d2: f64, unit: f64) -> bool {
-    let b2 = (3.0 * unit) * (3.0 * unit);
-    if unit.is_nan() || unit < 1e-100 {
-        classify(d2.sqrt(), unit) <= DistanceClass::Medium
-    } else if d2 < b2 * (1.0 - 1e-9) {
-        true
-    } else if d2 > b2 * (1.0 + 1e-9) {
-        false
-    } else {
-        classify(d2.sqrt(), unit) <= DistanceClass::Medium
-    }
+    below_by_square(d2, 3.0 * unit)
+        .unwrap_or_else(|| classify(d2.sqrt(), unit) <= DistanceClass::Medium)
 }
 
 /// What the detection found around one robot.
